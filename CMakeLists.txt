@@ -1,0 +1,114 @@
+cmake_minimum_required(VERSION 3.25)
+project(ipbench VERSION 0.1.0 LANGUAGES C CXX Fortran)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(IPBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(IPBENCH_BUILD_TESTS "Build the unit tests" ON)
+option(IPBENCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+if(IPBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+
+include(GNUInstallDirs)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(LAPACK REQUIRED)
+find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
+
+# Embeds a text file (default YAML, model XML) as a C++ string so the binary is self-contained.
+function(ipbench_embed_text target var file)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/embedded/${var}.hpp)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DIN=${file} -DOUT=${out} -DVAR=${var} -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+    DEPENDS ${file} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
+  target_sources(${target} PRIVATE ${out})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/embedded)
+endfunction()
+
+# Layer 1: linear algebra and control design (Eigen + SLICOT only).
+add_library(ipbench_control SHARED
+  src/control/linear_model.cpp
+  src/control/riccati.cpp
+  src/control/lti.cpp)
+target_include_directories(ipbench_control PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipbench>)
+target_link_libraries(ipbench_control PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)
+set_target_properties(ipbench_control PROPERTIES EXPORT_NAME control)
+
+# Layer 1b: the controller API that in-tree controllers and plugins share (config blocks, interface, ABI).
+add_library(ipbench_api SHARED
+  src/api/config.cpp
+  src/api/controller.cpp)
+target_link_libraries(ipbench_api PUBLIC ipbench_control yaml-cpp)
+set_target_properties(ipbench_api PROPERTIES EXPORT_NAME api)
+target_compile_definitions(ipbench_api PUBLIC IPBENCH_VERSION_STRING="${PROJECT_VERSION}")
+
+# Built-in controllers: one folder each under controllers/.
+add_library(ipbench_controllers STATIC
+  controllers/lqr/lqr.cpp
+  src/api/registry.cpp)
+target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ipbench_controllers PUBLIC ipbench_api)
+ipbench_embed_text(ipbench_controllers lqr_default_yaml ${PROJECT_SOURCE_DIR}/controllers/lqr/default.yaml)
+
+# Layer 2: the MuJoCo plant.
+add_library(ipbench_plant STATIC
+  src/plant/cartpole_plant.cpp)
+target_link_libraries(ipbench_plant PUBLIC ipbench_control mujoco::mujoco)
+target_compile_definitions(ipbench_plant PUBLIC IPBENCH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+ipbench_embed_text(ipbench_plant cartpole_xml ${PROJECT_SOURCE_DIR}/models/cartpole.xml)
+
+# Layer 3: scenarios, disturbances, closed-loop runner, metrics, outputs.
+add_library(ipbench_sim STATIC
+  src/sim/scenario.cpp
+  src/sim/disturbance.cpp
+  src/sim/simulation.cpp
+  src/sim/metrics.cpp
+  src/sim/plugin_loader.cpp
+  src/sim/outputs.cpp
+  src/sim/app.cpp)
+target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_controllers ipbench_api
+  nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
+
+# Layer 4: command line.
+add_executable(ipbench src/cli/main.cpp)
+target_link_libraries(ipbench PRIVATE ipbench_sim CLI11::CLI11)
+set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# Install and export the SDK so out-of-tree controllers can find_package(ipbench).
+include(CMakePackageConfigHelpers)
+install(TARGETS ipbench_control ipbench_api EXPORT ipbenchTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS ipbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY src/control src/api DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ipbench FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT ipbenchTargets NAMESPACE ipbench:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
+configure_package_config_file(cmake/ipbenchConfig.cmake.in ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake ${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
+
+if(IPBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(IPBENCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
