@@ -63,7 +63,7 @@ target_compile_definitions(ipbench_api PUBLIC IPBENCH_VERSION_STRING="${PROJECT_
 # Built-in controllers: one folder each under controllers/.
 add_library(ipbench_controllers STATIC
   controllers/lqr/lqr.cpp
-  src/api/registry.cpp)
+  controllers/registry.cpp)
 target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ipbench_controllers PUBLIC ipbench_api)
 ipbench_embed_text(ipbench_controllers lqr_default_yaml ${PROJECT_SOURCE_DIR}/controllers/lqr/default.yaml)
@@ -86,6 +86,7 @@ add_library(ipbench_sim STATIC
   src/sim/app.cpp)
 target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_controllers ipbench_api
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
+target_compile_definitions(ipbench_sim PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Layer 4: command line.
 add_executable(ipbench src/cli/main.cpp)

@@ -1,0 +1,376 @@
+#include "api/config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace ipbench {
+namespace {
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out;
+}
+
+// Const lookup: yaml-cpp's non-const operator[] would create the key.
+YAML::Node cget(const YAML::Node& n, const std::string& key) { return n[key]; }
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+std::string range_text(const Range& r) {
+  const bool lo = std::isfinite(r.min), hi = std::isfinite(r.max);
+  if (lo && hi) return "in [" + number_text(r.min) + ", " + number_text(r.max) + "]";
+  if (lo) return std::string(r.min_exclusive ? "> " : ">= ") + number_text(r.min);
+  if (hi) return "<= " + number_text(r.max);
+  return "";
+}
+
+YAML::Node matrix_to_yaml(const Eigen::MatrixXd& m) {
+  YAML::Node out;
+  if (m.rows() == 1 && m.cols() == 1) return YAML::Node(m(0, 0));
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    YAML::Node row;
+    row.SetStyle(YAML::EmitterStyle::Flow);
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    out.push_back(row);
+  }
+  return out;
+}
+
+}  // namespace
+
+ConfigBlock::ConfigBlock(YAML::Node node, std::shared_ptr<const ConfigSource> source, std::string path,
+                         YAML::Node defaults, std::shared_ptr<const ConfigSource> defaults_source)
+    : node_(node), defaults_(defaults), source_(std::move(source)), defaults_source_(std::move(defaults_source)),
+      path_(std::move(path)), resolved_(YAML::NodeType::Map) {
+  if (!source_) source_ = std::make_shared<ConfigSource>();
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
+    const auto mark = node_.Mark();
+    throw ConfigError(source_->file + ":" + std::to_string(mark.line + 1) + ": " + (path_.empty() ? "<top>" : path_) +
+                      ": expected a mapping of keys, got a " + (node_.IsSequence() ? "list" : "scalar"));
+  }
+}
+
+std::string ConfigBlock::full_key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+YAML::Node ConfigBlock::lookup(const std::string& key, bool* from_defaults) const {
+  const YAML::Node& user = node_;
+  if (user.IsMap()) {
+    YAML::Node v = user[key];
+    if (v.IsDefined()) {
+      if (from_defaults) *from_defaults = false;
+      return v;
+    }
+  }
+  const YAML::Node& def = defaults_;
+  if (def.IsMap()) {
+    YAML::Node v = def[key];
+    if (v.IsDefined()) {
+      if (from_defaults) *from_defaults = true;
+      return v;
+    }
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+bool ConfigBlock::has(const std::string& key) const { return lookup(key, nullptr).IsDefined(); }
+
+std::string ConfigBlock::where(const std::string& key) const {
+  const std::string fk = full_key(key);
+  if (source_->overridden_keys.count(fk)) return "--set " + fk;
+  bool from_defaults = false;
+  YAML::Node n = lookup(key, &from_defaults);
+  const ConfigSource* src = from_defaults && defaults_source_ ? defaults_source_.get() : source_.get();
+  YAML::Mark mark;
+  if (n.IsDefined())
+    mark = n.Mark();
+  else if (node_.IsDefined())
+    mark = node_.Mark();
+  std::string loc = src->file.empty() ? std::string("<input>") : src->file;
+  if (mark.line >= 0) loc += ":" + std::to_string(mark.line + 1);
+  return loc + ": " + fk;
+}
+
+std::string ConfigBlock::describe_value(const std::string& key) const {
+  YAML::Node n = lookup(key, nullptr);
+  if (!n.IsDefined()) return "nothing (key missing)";
+  if (n.IsNull()) return "null";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+  return "a mapping";
+}
+
+void ConfigBlock::fail(const std::string& key, const std::string& expected) const {
+  throw ConfigError(where(key) + ": expected " + expected + ", got " + describe_value(key));
+}
+
+double ConfigBlock::parse_double(const std::string& key, const YAML::Node& n, const Range& range) const {
+  double v = 0.0;
+  const std::string what = "a number" + (range_text(range).empty() ? "" : " " + range_text(range));
+  if (!n.IsScalar()) fail(key, what);
+  const std::string& s = n.Scalar();
+  if (s == ".inf" || s == "inf") v = std::numeric_limits<double>::infinity();
+  else if (s == "-.inf" || s == "-inf") v = -std::numeric_limits<double>::infinity();
+  else {
+    try {
+      size_t used = 0;
+      v = std::stod(s, &used);
+      if (used != s.size()) fail(key, what);
+    } catch (const std::logic_error&) {
+      fail(key, what);
+    }
+    if (!std::isfinite(v)) fail(key, what);
+  }
+  const bool below = range.min_exclusive ? !(v > range.min) : !(v >= range.min);
+  if (below || !(v <= range.max)) fail(key, what);
+  return v;
+}
+
+double ConfigBlock::get_double(const std::string& key, const Range& range) {
+  YAML::Node n = lookup(key, nullptr);
+  if (!n.IsDefined()) fail(key, "a number" + (range_text(range).empty() ? "" : " " + range_text(range)));
+  read_.insert(key);
+  const double v = parse_double(key, n, range);
+  resolved_[key] = v;
+  return v;
+}
+
+double ConfigBlock::get_double(const std::string& key, double fallback, const Range& range) {
+  if (!has(key)) {
+    read_.insert(key);
+    resolved_[key] = fallback;
+    return fallback;
+  }
+  return get_double(key, range);
+}
+
+int ConfigBlock::get_int(const std::string& key, int fallback, const Range& range) {
+  YAML::Node n = lookup(key, nullptr);
+  read_.insert(key);
+  if (!n.IsDefined()) {
+    resolved_[key] = fallback;
+    return fallback;
+  }
+  const std::string what = "an integer" + (range_text(range).empty() ? "" : " " + range_text(range));
+  if (!n.IsScalar()) fail(key, what);
+  long long v = 0;
+  try {
+    size_t used = 0;
+    v = std::stoll(n.Scalar(), &used);
+    if (used != n.Scalar().size()) fail(key, what);
+  } catch (const std::logic_error&) {
+    fail(key, what);
+  }
+  if (static_cast<double>(v) < range.min || static_cast<double>(v) > range.max ||
+      (range.min_exclusive && static_cast<double>(v) == range.min) || v > std::numeric_limits<int>::max() ||
+      v < std::numeric_limits<int>::min())
+    fail(key, what);
+  resolved_[key] = static_cast<int>(v);
+  return static_cast<int>(v);
+}
+
+bool ConfigBlock::get_bool(const std::string& key, bool fallback) {
+  YAML::Node n = lookup(key, nullptr);
+  read_.insert(key);
+  bool v = fallback;
+  if (n.IsDefined()) {
+    if (!n.IsScalar()) fail(key, "true or false");
+    const std::string& s = n.Scalar();
+    if (s == "true" || s == "True" || s == "yes") v = true;
+    else if (s == "false" || s == "False" || s == "no") v = false;
+    else fail(key, "true or false");
+  }
+  resolved_[key] = v;
+  return v;
+}
+
+std::string ConfigBlock::get_string(const std::string& key, const std::vector<std::string>& allowed) {
+  YAML::Node n = lookup(key, nullptr);
+  const std::string what = allowed.empty() ? "a string" : "one of " + join(allowed);
+  if (!n.IsDefined() || !n.IsScalar()) fail(key, what);
+  read_.insert(key);
+  const std::string v = n.Scalar();
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(key, what);
+  resolved_[key] = v;
+  return v;
+}
+
+std::string ConfigBlock::get_string(const std::string& key, const std::string& fallback,
+                                    const std::vector<std::string>& allowed) {
+  if (!has(key)) {
+    read_.insert(key);
+    resolved_[key] = fallback;
+    return fallback;
+  }
+  return get_string(key, allowed);
+}
+
+std::vector<std::string> ConfigBlock::get_string_list(const std::string& key, const std::vector<std::string>& fallback,
+                                                      const std::vector<std::string>& allowed) {
+  YAML::Node n = lookup(key, nullptr);
+  read_.insert(key);
+  std::vector<std::string> out = fallback;
+  const std::string what = "a list of " + (allowed.empty() ? std::string("strings") : join(allowed));
+  if (n.IsDefined()) {
+    if (!n.IsSequence()) fail(key, what);
+    out.clear();
+    for (const auto& item : n) {
+      if (!item.IsScalar()) fail(key, what);
+      if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), item.Scalar()) == allowed.end())
+        throw ConfigError(where(key) + ": expected " + what + ", got '" + item.Scalar() + "'");
+      out.push_back(item.Scalar());
+    }
+  }
+  YAML::Node list(YAML::NodeType::Sequence);
+  list.SetStyle(YAML::EmitterStyle::Flow);
+  for (const auto& s : out) list.push_back(s);
+  resolved_[key] = list;
+  return out;
+}
+
+Eigen::MatrixXd ConfigBlock::get_matrix(const std::string& key, int rows, int cols) {
+  YAML::Node n = lookup(key, nullptr);
+  const std::string what = "a " + std::to_string(rows) + "x" + std::to_string(cols) +
+                           " matrix (nested lists" + (rows == cols ? ", {diag: [...]}" : "") +
+                           (rows == 1 || cols == 1 ? ", a flat list" : "") + (rows * cols == 1 ? ", a number" : "") +
+                           ")";
+  if (!n.IsDefined()) fail(key, what);
+  read_.insert(key);
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(rows, cols);
+  auto num = [&](const YAML::Node& x) { return parse_double(key, x, {}); };
+  if (n.IsScalar() && rows * cols == 1) {
+    m(0, 0) = num(n);
+  } else if (n.IsMap() && rows == cols && n.size() == 1 && cget(n, "diag").IsSequence() &&
+             static_cast<int>(cget(n, "diag").size()) == rows) {
+    const YAML::Node diag = cget(n, "diag");
+    for (int i = 0; i < rows; ++i) m(i, i) = num(diag[i]);
+  } else if (n.IsSequence() && (rows == 1 || cols == 1) && static_cast<int>(n.size()) == rows * cols &&
+             (n.size() == 0 || n[0].IsScalar())) {
+    for (int i = 0; i < rows * cols; ++i) m(rows == 1 ? 0 : i, rows == 1 ? i : 0) = num(n[i]);
+  } else if (n.IsSequence() && static_cast<int>(n.size()) == rows) {
+    for (int r = 0; r < rows; ++r) {
+      if (!n[r].IsSequence() || static_cast<int>(n[r].size()) != cols) fail(key, what);
+      for (int c = 0; c < cols; ++c) m(r, c) = num(n[r][c]);
+    }
+  } else {
+    fail(key, what);
+  }
+  resolved_[key] = matrix_to_yaml(m);
+  return m;
+}
+
+Eigen::MatrixXd ConfigBlock::get_matrix(const std::string& key, const Eigen::MatrixXd& fallback) {
+  if (!has(key)) {
+    read_.insert(key);
+    resolved_[key] = matrix_to_yaml(fallback);
+    return fallback;
+  }
+  return get_matrix(key, static_cast<int>(fallback.rows()), static_cast<int>(fallback.cols()));
+}
+
+ConfigBlock ConfigBlock::child(const std::string& key) {
+  read_.insert(key);
+  YAML::Node user = node_.IsMap() ? cget(node_, key) : YAML::Node();
+  YAML::Node def = defaults_.IsMap() ? cget(defaults_, key) : YAML::Node();
+  const YAML::Node& cu = user;
+  if (cu.IsDefined() && !cu.IsNull() && !cu.IsMap()) fail(key, "a mapping of keys");
+  return ConfigBlock(user, source_, full_key(key), def, defaults_source_);
+}
+
+std::vector<ConfigBlock> ConfigBlock::child_list(const std::string& key) {
+  YAML::Node n = lookup(key, nullptr);
+  read_.insert(key);
+  std::vector<ConfigBlock> out;
+  if (!n.IsDefined() || n.IsNull()) return out;
+  if (!n.IsSequence()) fail(key, "a list of mappings");
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsMap()) {
+      const auto mark = n[i].Mark();
+      throw ConfigError(source_->file + ":" + std::to_string(mark.line + 1) + ": " + full_key(key) + "[" +
+                        std::to_string(i) + "]: expected a mapping of keys");
+    }
+    out.emplace_back(n[i], source_, full_key(key) + "[" + std::to_string(i) + "]");
+  }
+  return out;
+}
+
+YAML::Node ConfigBlock::raw(const std::string& key) {
+  read_.insert(key);
+  return lookup(key, nullptr);
+}
+
+void ConfigBlock::finish() const {
+  const YAML::Node& user = node_;
+  if (!user.IsMap()) return;
+  std::vector<std::string> known(read_.begin(), read_.end());
+  for (const auto& kv : user) {
+    const std::string key = kv.first.as<std::string>();
+    if (!read_.count(key)) {
+      const auto mark = kv.first.Mark();
+      std::string loc = source_->overridden_keys.count(full_key(key))
+                            ? "--set " + full_key(key)
+                            : source_->file + ":" + std::to_string(mark.line + 1) + ": " + full_key(key);
+      throw ConfigError(loc + ": unknown key; expected one of: " + (known.empty() ? "(no keys)" : join(known)));
+    }
+  }
+}
+
+YAML::Node load_yaml_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file for reading");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return load_yaml_string(buf.str(), path);
+}
+
+YAML::Node load_yaml_string(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
+
+void apply_override(YAML::Node& root, const std::string& assignment, ConfigSource& source) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set " + assignment + ": expected KEY=VALUE with a dotted KEY such as plant.pole_mass_kg=0.3");
+  const std::string key = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError("--set " + key + ": value is not valid YAML: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError("--set " + key + ": the scenario's top level is not a mapping");
+  // Walk with fresh node handles: yaml-cpp's operator= on a handle would alias, not descend.
+  std::vector<std::string> parts;
+  for (size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    if (!next.IsMap())
+      throw ConfigError("--set " + key + ": '" + parts[i] + "' is not a mapping in the scenario, cannot set below it");
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+  source.overridden_keys.insert(key);
+}
+
+}  // namespace ipbench

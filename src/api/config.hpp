@@ -1,0 +1,98 @@
+#pragma once
+// Typed, validated access to one YAML block of a scenario, with defaults and precise error messages.
+// Every value read is echoed into resolved(), so each run can write the scenario it really used.
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Dense>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ipbench {
+
+/// Bad input. what() is one line: "FILE:LINE: KEY: expected ..., got ...". Maps to exit code 2.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Where the YAML of a block came from: a file (lines are meaningful) and the dotted keys set by --set.
+struct ConfigSource {
+  std::string file;
+  std::set<std::string> overridden_keys;  ///< dotted paths replaced on the command line
+};
+
+/// Inclusive numeric range for validation; names the unit in error messages.
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;
+  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }
+  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false}; }
+  static Range closed(double lo, double hi) { return {lo, hi, false}; }
+};
+
+/// One mapping in a scenario (or a controller's block), looked up first in the user's YAML and then in
+/// the component's defaults. finish() rejects keys that were never read.
+class ConfigBlock {
+ public:
+  /// node: the user's mapping (may be null/undefined = empty); path: dotted key of this block.
+  ConfigBlock(YAML::Node node, std::shared_ptr<const ConfigSource> source, std::string path,
+              YAML::Node defaults = YAML::Node(), std::shared_ptr<const ConfigSource> defaults_source = nullptr);
+
+  bool has(const std::string& key) const;  ///< present in the user's YAML or the defaults
+  double get_double(const std::string& key, const Range& range = {});
+  double get_double(const std::string& key, double fallback, const Range& range = {});
+  int get_int(const std::string& key, int fallback, const Range& range = {});
+  bool get_bool(const std::string& key, bool fallback);
+  std::string get_string(const std::string& key, const std::vector<std::string>& allowed = {});
+  std::string get_string(const std::string& key, const std::string& fallback,
+                         const std::vector<std::string>& allowed = {});
+  std::vector<std::string> get_string_list(const std::string& key, const std::vector<std::string>& fallback,
+                                           const std::vector<std::string>& allowed = {});
+  /// A rows x cols matrix: nested lists, a flat list for a vector, a scalar for 1x1, or {diag: [...]} for square.
+  Eigen::MatrixXd get_matrix(const std::string& key, int rows, int cols);
+  Eigen::MatrixXd get_matrix(const std::string& key, const Eigen::MatrixXd& fallback);
+  /// Sub-block (a mapping); absent means empty.
+  ConfigBlock child(const std::string& key);
+  /// Items of a sequence of mappings; absent means empty.
+  std::vector<ConfigBlock> child_list(const std::string& key);
+  /// The raw user node for a key (undefined if absent), marking it read.
+  YAML::Node raw(const std::string& key);
+
+  /// Throws ConfigError on the first key of the user's mapping that nothing read.
+  void finish() const;
+  /// Everything read (defaults included), as YAML.
+  YAML::Node resolved() const { return resolved_; }
+  const std::string& path() const { return path_; }
+
+  /// "FILE:LINE: PATH.KEY" for messages about this key (uses the user's node, else the defaults').
+  std::string where(const std::string& key) const;
+  /// Throws ConfigError "WHERE: expected WHAT, got VALUE".
+  [[noreturn]] void fail(const std::string& key, const std::string& expected) const;
+
+ private:
+  YAML::Node lookup(const std::string& key, bool* from_defaults) const;
+  std::string full_key(const std::string& key) const;
+  std::string describe_value(const std::string& key) const;
+  double parse_double(const std::string& key, const YAML::Node& n, const Range& range) const;
+
+  YAML::Node node_, defaults_;
+  std::shared_ptr<const ConfigSource> source_, defaults_source_;
+  std::string path_;
+  std::set<std::string> read_;
+  YAML::Node resolved_;
+};
+
+/// Loads a YAML file; throws ConfigError "FILE: cannot read" or "FILE:LINE: YAML syntax error: ...".
+YAML::Node load_yaml_file(const std::string& path);
+/// Parses YAML text (embedded defaults); name is used in messages.
+YAML::Node load_yaml_string(const std::string& text, const std::string& name);
+/// Applies "a.b.c=VALUE" (VALUE parsed as YAML) to root, recording the key in source.
+void apply_override(YAML::Node& root, const std::string& assignment, ConfigSource& source);
+
+}  // namespace ipbench

@@ -1,0 +1,198 @@
+#include "sim/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "control/linear_model.hpp"
+
+namespace ipbench::sim {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string resolve_path(const std::string& path, const std::string& scenario_file) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  const fs::path base = fs::path(scenario_file).parent_path();
+  const fs::path candidate = base / path;
+  // Paths are relative to the scenario's folder; fall back to the working directory for convenience.
+  if (fs::exists(candidate) || !fs::exists(path)) return candidate.lexically_normal().string();
+  return path;
+}
+
+void parse_plant(ConfigBlock plant_block, const ScenarioOverrides& overrides, Scenario& s) {
+  const std::string model = plant_block.get_string("model", "builtin");
+  s.builtin_model = model == "builtin";
+  s.plant.model_path = s.builtin_model ? plant::builtin_model_path() : resolve_path(model, s.file);
+  if (!s.builtin_model && !fs::exists(s.plant.model_path))
+    plant_block.fail("model", "'builtin' or the path of an existing MJCF file (relative to the scenario)");
+  std::string preset = plant_block.get_string("preset", s.builtin_model ? "paper" : "none", {"paper", "ctms", "none"});
+  if (overrides.preset) preset = *overrides.preset;
+  s.preset = preset;
+  control::CartPoleParameters base;
+  bool have_base = false;
+  if (preset != "none") {
+    base = plant::preset_parameters(preset);
+    have_base = true;
+  }
+  auto param = [&](const char* key, double preset_value, std::optional<double>& out, Range range) {
+    if (plant_block.has(key))
+      out = plant_block.get_double(key, range);
+    else if (have_base)
+      out = plant_block.get_double(key, preset_value, range);
+  };
+  param("cart_mass_kg", base.cart_mass_kg, s.plant.cart_mass_kg, Range::positive());
+  param("pole_mass_kg", base.pole_mass_kg, s.plant.pole_mass_kg, Range::positive());
+  param("pole_inertia_kgm2", base.pole_inertia_kgm2, s.plant.pole_inertia_kgm2, Range::positive());
+  param("pole_com_length_m", base.pole_com_length_m, s.plant.pole_com_length_m, Range::positive());
+  param("cart_damping_Nspm", base.cart_damping_Nspm, s.plant.cart_damping_Nspm, Range::non_negative());
+  param("gravity_mps2", base.gravity_mps2, s.plant.gravity_mps2, Range::non_negative());
+  s.plant.slide_joint = plant_block.get_string("slide_joint", "cart_slide");
+  s.plant.hinge_joint = plant_block.get_string("hinge_joint", "pole_hinge");
+  s.plant.hinge_sign = plant_block.get_int("hinge_sign", 1, Range::closed(-1, 1));
+  if (s.plant.hinge_sign == 0) plant_block.fail("hinge_sign", "+1 or -1");
+  s.plant.timestep_s = plant_block.get_double("timestep_s", 0.001, Range::closed(1e-6, 0.1));
+  s.plant.integrator = plant_block.get_string("integrator", "RK4", {"RK4", "Euler"});
+  const std::string design = plant_block.get_string("design_model", "auto", {"auto", "analytic", "mujoco"});
+  s.design_model = design == "auto" ? (s.builtin_model ? "analytic" : "mujoco") : design;
+  ConfigBlock init = plant_block.child("initial_state");
+  for (int i = 0; i < control::kStateSize; ++i)
+    s.initial_state[i] = init.get_double(std::string(control::kStateNames[i]), 0.0);
+  init.finish();
+  plant_block.finish();
+}
+
+void parse_sensors(ConfigBlock b, Scenario& s) {
+  SensorOptions& so = s.sensors;
+  so.outputs = b.get_string_list("outputs", {"x", "theta"}, {"x", "x_dot", "theta", "theta_dot"});
+  if (so.outputs.empty()) b.fail("outputs", "at least one of x, x_dot, theta, theta_dot");
+  for (size_t i = 0; i < so.outputs.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (so.outputs[i] == so.outputs[j]) b.fail("outputs", "each output at most once");
+  // The scale a noise percentage refers to: the paper's stable range for theta, a matching cart excursion.
+  const std::array<double, 4> default_scale{0.1, 0.5, 0.05, 0.5};
+  ConfigBlock fsb = b.child("full_scale");
+  so.full_scale.clear();
+  for (const auto& o : so.outputs)
+    so.full_scale.push_back(fsb.get_double(o, default_scale[control::state_index(o)], Range::positive()));
+  fsb.finish();
+  const bool has_percent = b.has("noise_percent"), has_std = b.has("noise_std");
+  if (has_percent && has_std) b.fail("noise_std", "either noise_percent or noise_std, not both");
+  so.noise_std.assign(so.outputs.size(), 0.0);
+  if (has_std) {
+    ConfigBlock nb = b.child("noise_std");
+    for (size_t i = 0; i < so.outputs.size(); ++i) so.noise_std[i] = nb.get_double(so.outputs[i], 0.0, Range::non_negative());
+    nb.finish();
+  } else {
+    so.noise_percent = b.get_double("noise_percent", 0.0, Range::closed(0.0, 1000.0));
+    for (size_t i = 0; i < so.outputs.size(); ++i) so.noise_std[i] = *so.noise_percent / 100.0 * so.full_scale[i];
+  }
+  b.finish();
+}
+
+}  // namespace
+
+Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, const ScenarioOverrides& overrides) {
+  for (const auto& a : overrides.set) apply_override(root, a, *source);
+  Scenario s;
+  s.source = source;
+  s.file = source->file;
+  if (!root.IsMap()) throw ConfigError(source->file + ":1: expected a mapping of scenario keys at the top level");
+  ConfigBlock top(root, source, "");
+  s.name = top.get_string("name", fs::path(s.file).stem().string());
+  s.description = top.get_string("description", "");
+  s.duration_s = top.get_double("duration_s", 6.0, Range{0.0, 3600.0, true});
+  s.seed = static_cast<std::uint64_t>(top.get_int("seed", 1, Range::non_negative()));
+  parse_plant(top.child("plant"), overrides, s);
+
+  ConfigBlock control_block = top.child("control");
+  s.control_period_s = control_block.get_double("period_s", 0.01, Range::positive());
+  const double steps_per_control = s.control_period_s / *s.plant.timestep_s;
+  if (std::abs(steps_per_control - std::round(steps_per_control)) > 1e-9 * steps_per_control ||
+      std::round(steps_per_control) < 1)
+    control_block.fail("period_s", "a whole multiple of plant.timestep_s = " + std::to_string(*s.plant.timestep_s));
+  s.u_max_N = control_block.get_double("u_max_N", std::numeric_limits<double>::infinity(), Range::positive());
+  control_block.finish();
+
+  parse_sensors(top.child("sensors"), s);
+  s.disturbances = DisturbanceSet::parse(top.child_list("disturbances"));
+
+  ConfigBlock fail_block = top.child("failure");
+  s.failure.max_abs_theta_rad = fail_block.get_double("max_abs_theta_rad", 0.8, Range{0.0, M_PI, true});
+  s.failure.rail_margin_m = fail_block.get_double("rail_margin_m", 0.0, Range::non_negative());
+  fail_block.finish();
+
+  ConfigBlock metric_block = top.child("metrics");
+  s.metrics.band_fraction = metric_block.get_double("band_fraction", 0.02, Range{0.0, 1.0, true});
+  s.metrics.band_floor_rad = metric_block.get_double("band_floor_rad", 1e-3, Range::non_negative());
+  s.metrics.steady_window_s = metric_block.get_double("steady_window_s", 1.0, Range::positive());
+  if (s.metrics.steady_window_s > s.duration_s) metric_block.fail("steady_window_s", "at most duration_s");
+  metric_block.finish();
+
+  ConfigBlock ref_block = top.child("reference");
+  s.x_ref_m = ref_block.get_double("x_m", 0.0);
+  ref_block.finish();
+
+  ConfigBlock out_block = top.child("output");
+  s.trace_period_s = out_block.get_double("trace_period_s", s.control_period_s, Range::positive());
+  out_block.finish();
+
+  for (const auto& p : top.get_string_list("plugins", {})) s.plugins.push_back(resolve_path(p, s.file));
+
+  // controllers: a mapping instance-name -> block (optional `type`, default the instance name).
+  YAML::Node cnode = top.raw("controllers");
+  const YAML::Node& cconst = cnode;
+  if (cconst.IsDefined() && !cconst.IsNull()) {
+    if (!cconst.IsMap())
+      throw ConfigError(s.file + ":" + std::to_string(cconst.Mark().line + 1) +
+                        ": controllers: expected a mapping of controller names to their blocks (e.g. lqr: {})");
+    for (const auto& kv : cconst) {
+      ControllerEntry e;
+      e.name = kv.first.as<std::string>();
+      const YAML::Node block = kv.second;
+      if (block.IsDefined() && !block.IsNull() && !block.IsMap())
+        throw ConfigError(s.file + ":" + std::to_string(kv.second.Mark().line + 1) + ": controllers." + e.name +
+                          ": expected a mapping of the controller's keys (or {} for its defaults)");
+      e.type = e.name;
+      if (block.IsMap() && block["type"]) {
+        if (!block["type"].IsScalar())
+          throw ConfigError(s.file + ":" + std::to_string(block["type"].Mark().line + 1) + ": controllers." + e.name +
+                            ".type: expected a registered controller name");
+        e.type = block["type"].Scalar();
+      }
+      e.block = block;
+      s.controllers.push_back(std::move(e));
+    }
+  }
+  if (!overrides.controllers.empty()) {
+    std::vector<ControllerEntry> chosen;
+    for (const auto& want : overrides.controllers) {
+      auto it = std::find_if(s.controllers.begin(), s.controllers.end(),
+                             [&](const ControllerEntry& e) { return e.name == want; });
+      chosen.push_back(it != s.controllers.end() ? *it : ControllerEntry{want, want, YAML::Node()});
+    }
+    s.controllers = std::move(chosen);
+  }
+  if (s.controllers.empty() && overrides.require_controllers)
+    throw ConfigError(s.file + ": controllers: expected at least one controller (in the file or with --controller)");
+  top.finish();
+  s.resolved = top.resolved();
+  return s;
+}
+
+Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides) {
+  auto source = std::make_shared<ConfigSource>();
+  source->file = path;
+  YAML::Node root = load_yaml_file(path);
+  return parse_scenario(root, source, overrides);
+}
+
+plant::CartPoleModel load_plant(const Scenario& s) {
+  try {
+    return plant::CartPoleModel::load(s.plant);
+  } catch (const plant::PlantError& e) {
+    throw ConfigError(s.file + ": plant: " + e.what());
+  }
+}
+
+}  // namespace ipbench::sim

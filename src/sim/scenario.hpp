@@ -1,0 +1,87 @@
+#pragma once
+// A scenario: plant, sensors, disturbances, failure limits, metric options and the controllers to run.
+// Parsed from YAML with every default filled in and echoed back (resolved YAML) beside each run's results.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/config.hpp"
+#include "plant/cartpole_plant.hpp"
+#include "sim/disturbance.hpp"
+
+namespace ipbench::sim {
+
+/// Failure detection: any of these ends a run with a reason.
+struct FailureLimits {
+  double max_abs_theta_rad = 0.8;  ///< the pole has fallen beyond recovery
+  double rail_margin_m = 0.0;      ///< failed when the cart comes this close to a rail end
+};
+
+/// Options of the response metrics (definitions in docs/metrics.md).
+struct MetricOptions {
+  double band_fraction = 0.02;    ///< settling band as a fraction of the peak |theta|
+  double band_floor_rad = 1e-3;   ///< absolute floor of the settling band
+  double steady_window_s = 1.0;   ///< steady-state error: mean over the last this many seconds
+};
+
+/// One controller to run: the instance name (metrics key, folder) and the registered type.
+struct ControllerEntry {
+  std::string name;
+  std::string type;
+  YAML::Node block;  ///< user YAML of the controller (may be null)
+};
+
+/// Sensor model: which states are measured and the Gaussian noise on each.
+struct SensorOptions {
+  std::vector<std::string> outputs{"x", "theta"};
+  std::vector<double> noise_std;   ///< absolute std per output (resolved from percent when given that way)
+  std::optional<double> noise_percent;
+  std::vector<double> full_scale;  ///< per output, the scale that noise_percent refers to
+};
+
+struct Scenario {
+  std::string file;         ///< path it was read from
+  std::string name;
+  std::string description;
+  double duration_s = 6.0;
+  std::uint64_t seed = 1;
+  plant::PlantOptions plant;
+  bool builtin_model = true;
+  std::string preset;        ///< "paper", "ctms", or "none"
+  std::string design_model;  ///< "analytic" or "mujoco" (resolved from "auto")
+  std::array<double, 4> initial_state{0, 0, 0, 0};
+  double control_period_s = 0.01;
+  double u_max_N = 0.0;      ///< inf when unsaturated
+  SensorOptions sensors;
+  DisturbanceSet disturbances;
+  FailureLimits failure;
+  MetricOptions metrics;
+  double x_ref_m = 0.0;
+  double trace_period_s = 0.01;
+  std::vector<ControllerEntry> controllers;
+  std::vector<std::string> plugins;  ///< shared libraries, paths resolved against the scenario's folder
+  std::shared_ptr<ConfigSource> source;
+  YAML::Node resolved;       ///< the scenario with all defaults (controllers' blocks are added by the runner)
+};
+
+/// Command-line adjustments applied on top of the file.
+struct ScenarioOverrides {
+  std::vector<std::string> set;          ///< "a.b=VALUE" assignments
+  std::optional<std::string> preset;     ///< --preset
+  std::vector<std::string> controllers;  ///< --controller: run only these (added with defaults if absent)
+  bool require_controllers = true;       ///< false for commands that only need the plant
+};
+
+/// Reads and validates a scenario. Throws ConfigError with "FILE:LINE: KEY: expected ..." on bad input.
+Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides);
+
+/// Builds a scenario from YAML text (tests, programmatic use); `name` stands in for the file in messages.
+Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, const ScenarioOverrides& overrides);
+
+/// The plant of a scenario; throws ConfigError naming the plant keys when the model cannot be loaded.
+plant::CartPoleModel load_plant(const Scenario& scenario);
+
+}  // namespace ipbench::sim

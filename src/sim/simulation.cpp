@@ -1,0 +1,153 @@
+#include "sim/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace ipbench::sim {
+
+const char* failure_reason_name(FailureReason r) {
+  switch (r) {
+    case FailureReason::none: return "";
+    case FailureReason::theta_limit: return "theta_limit";
+    case FailureReason::rail_end: return "rail_end";
+    case FailureReason::controller_failed: return "controller_failed";
+    case FailureReason::controller_nan: return "controller_nan";
+    case FailureReason::controller_exception: return "controller_exception";
+    case FailureReason::plant_diverged: return "plant_diverged";
+  }
+  return "unknown";
+}
+
+ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenario, Controller& controller)
+    : model_(model), scenario_(scenario), controller_(controller), data_(model) {
+  dt_s_ = model.timestep_s();
+  total_steps_ = static_cast<std::size_t>(std::llround(scenario.duration_s / dt_s_));
+  steps_per_control_ = static_cast<std::size_t>(std::llround(scenario.control_period_s / dt_s_));
+  if (steps_per_control_ < 1) steps_per_control_ = 1;
+  for (const auto& name : scenario.sensors.outputs) output_state_index_.push_back(control::state_index(name));
+  y_.assign(output_state_index_.size(), 0.0);
+  columns_ = 7 + y_.size();
+  trace_.assign(total_steps_ * columns_, 0.0);
+  step_cost_ns_.assign(total_steps_ / steps_per_control_ + 1, 0.0);
+}
+
+void ClosedLoop::reset() {
+  data_.reset(scenario_.initial_state);
+  controller_.reset();
+  noise_rng_.seed(scenario_.seed);
+  normal_.reset();
+  u_hold_N_ = 0.0;
+  step_ = 0;
+  ticks_ = 0;
+  failure_ = FailureReason::none;
+  failure_time_s_ = 0.0;
+  done_ = false;
+}
+
+void ClosedLoop::fail(FailureReason reason) {
+  failure_ = reason;
+  failure_time_s_ = static_cast<double>(step_) * dt_s_;
+  done_ = true;
+}
+
+bool ClosedLoop::step() {
+  if (done_) return false;
+  // Time from the step index, not by accumulation, so event times are exact across runs.
+  const double t = static_cast<double>(step_) * dt_s_;
+  const std::array<double, 4> s = data_.state();
+  if (step_ % steps_per_control_ == 0) {
+    for (std::size_t i = 0; i < y_.size(); ++i)
+      y_[i] = s[output_state_index_[i]] + scenario_.sensors.noise_std[i] * normal_(noise_rng_);
+    StepInput in;
+    in.t_s = t;
+    in.y = y_.data();
+    in.num_outputs = static_cast<int>(y_.size());
+    in.x_ref_m = scenario_.x_ref_m;
+    in.true_state = s.data();
+    double u = 0.0;
+    StepStatus status = StepStatus::failed;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      status = controller_.compute(in, u);
+    } catch (...) {
+      fail(FailureReason::controller_exception);
+      return false;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    if (ticks_ < step_cost_ns_.size())
+      step_cost_ns_[ticks_++] = static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+    if (status != StepStatus::ok) {
+      fail(FailureReason::controller_failed);
+      return false;
+    }
+    if (!std::isfinite(u)) {
+      fail(FailureReason::controller_nan);
+      return false;
+    }
+    u_hold_N_ = std::clamp(u, -scenario_.u_max_N, scenario_.u_max_N);
+  }
+  // Disturbance force at the step's midpoint: robust to rounding at pulse edges, exact for a held pulse.
+  const double F = scenario_.disturbances.force_N(t + 0.5 * dt_s_);
+  const double J = scenario_.disturbances.impulse_Ns(t, t + dt_s_);
+  if (J != 0.0) data_.apply_cart_impulse(J);
+  const std::array<double, 4> s_logged = J != 0.0 ? data_.state() : s;
+  double* row = &trace_[step_ * columns_];
+  row[0] = t;
+  for (int i = 0; i < 4; ++i) row[1 + i] = s_logged[i];
+  row[5] = u_hold_N_;
+  row[6] = F + J / dt_s_;  // an ideal impulse is shown as its mean force over the step
+  for (std::size_t i = 0; i < y_.size(); ++i) row[7 + i] = y_[i];
+  data_.set_cart_force(u_hold_N_ + F);
+  const bool ok = data_.step();
+  ++step_;
+  if (!ok) {
+    fail(FailureReason::plant_diverged);
+    return false;
+  }
+  const std::array<double, 4> after = data_.state();
+  if (std::abs(after[2]) > scenario_.failure.max_abs_theta_rad) {
+    fail(FailureReason::theta_limit);
+    return false;
+  }
+  if (after[0] >= model_.rail_max_m() - scenario_.failure.rail_margin_m - 1e-9 ||
+      after[0] <= model_.rail_min_m() + scenario_.failure.rail_margin_m + 1e-9) {
+    fail(FailureReason::rail_end);
+    return false;
+  }
+  if (step_ >= total_steps_) {
+    done_ = true;
+    return false;
+  }
+  return true;
+}
+
+RunResult ClosedLoop::finish() {
+  RunResult r;
+  r.columns = {"t", "x", "x_dot", "theta", "theta_dot", "u", "F"};
+  for (const auto& o : scenario_.sensors.outputs) r.columns.push_back("y_" + o);
+  r.rows = step_;
+  r.data.assign(trace_.begin(), trace_.begin() + static_cast<std::ptrdiff_t>(step_ * columns_));
+  std::vector<double> t(step_), x(step_), th(step_), u(step_);
+  for (std::size_t k = 0; k < step_; ++k) {
+    t[k] = r.data[k * columns_ + 0];
+    x[k] = r.data[k * columns_ + 1];
+    th[k] = r.data[k * columns_ + 3];
+    u[k] = r.data[k * columns_ + 5];
+  }
+  r.metrics = compute_metrics({t.data(), x.data(), th.data(), u.data(), step_, dt_s_},
+                              scenario_.disturbances.onset_s(), scenario_.x_ref_m, scenario_.metrics);
+  std::vector<double> costs(step_cost_ns_.begin(), step_cost_ns_.begin() + static_cast<std::ptrdiff_t>(ticks_));
+  r.metrics.step_cost_ns = median_in_place(costs);
+  r.failure = failure_;
+  r.failure_time_s = failure_time_s_;
+  return r;
+}
+
+RunResult ClosedLoop::run() {
+  reset();
+  while (step()) {
+  }
+  return finish();
+}
+
+}  // namespace ipbench::sim

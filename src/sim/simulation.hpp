@@ -1,0 +1,72 @@
+#pragma once
+// The closed loop: MuJoCo plant + disturbance + seeded sensor noise + controller, with zero-order hold of u
+// between control ticks. All buffers are allocated at construction; step() allocates nothing.
+#include <array>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "api/controller.hpp"
+#include "plant/cartpole_plant.hpp"
+#include "sim/metrics.hpp"
+#include "sim/scenario.hpp"
+
+namespace ipbench::sim {
+
+/// Why a run ended early; none for a run that reached duration_s.
+enum class FailureReason { none, theta_limit, rail_end, controller_failed, controller_nan, controller_exception,
+                           plant_diverged };
+/// Stable lowercase name used in metrics.json ("" for none).
+const char* failure_reason_name(FailureReason reason);
+
+/// What one run produced: the physics-rate trace and its metrics.
+struct RunResult {
+  std::vector<std::string> columns;  ///< t, x, x_dot, theta, theta_dot, u, F, y_<output>...
+  std::vector<double> data;          ///< row-major, rows() x columns.size()
+  std::size_t rows = 0;
+  Metrics metrics;
+  FailureReason failure = FailureReason::none;
+  double failure_time_s = 0.0;
+  std::string failure_detail;
+};
+
+/// One closed loop of a scenario with one controller. The plant model, scenario and controller must outlive it.
+class ClosedLoop {
+ public:
+  ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenario, Controller& controller);
+  /// Back to t = 0: plant state, controller, noise and disturbance streams (same seed, same noise).
+  void reset();
+  /// Advances one physics step (and runs the controller when a control tick is due). Returns false when the
+  /// run is over (finished or failed). Allocates nothing.
+  bool step();
+  /// reset(), then step() until done; computes the metrics.
+  RunResult run();
+  bool failed() const { return failure_ != FailureReason::none; }
+  std::size_t steps_done() const { return step_; }
+  std::size_t total_steps() const { return total_steps_; }
+  /// Finishes the result of the steps taken so far (metrics, trimmed trace); moves the trace out.
+  RunResult finish();
+
+ private:
+  void fail(FailureReason reason);
+  const plant::CartPoleModel& model_;
+  const Scenario& scenario_;
+  Controller& controller_;
+  plant::CartPoleData data_;
+  std::size_t total_steps_ = 0, steps_per_control_ = 1, step_ = 0, columns_ = 0;
+  double dt_s_ = 0.0;
+  double u_hold_N_ = 0.0;
+  std::vector<double> y_;              // measured outputs of the last tick
+  std::vector<int> output_state_index_;
+  std::vector<double> trace_;          // total_steps x columns
+  std::vector<double> step_cost_ns_;   // one per control tick
+  std::size_t ticks_ = 0;
+  std::mt19937_64 noise_rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  FailureReason failure_ = FailureReason::none;
+  double failure_time_s_ = 0.0;
+  bool done_ = false;
+};
+
+}  // namespace ipbench::sim
