@@ -1,1 +1,4 @@
-
+find_package(benchmark REQUIRED)
+add_executable(bench_step bench_step.cpp)
+target_link_libraries(bench_step PRIVATE ipbench_sim benchmark::benchmark)
+target_compile_definitions(bench_step PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

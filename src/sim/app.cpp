@@ -28,11 +28,22 @@ std::string controller_names(const std::vector<ControllerFactory>& catalog) {
   return s;
 }
 
-std::vector<std::string> all_plugins(const Scenario& s, const std::vector<std::string>& cli) {
-  std::vector<std::string> out = cli;
-  for (const auto& p : s.plugins)
-    if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
-  return out;
+// Command-line plugins, then the scenario's; errors in the scenario's name the scenario file and key.
+std::vector<ControllerFactory> scenario_catalog(const Scenario& s, const std::vector<std::string>& cli) {
+  std::vector<ControllerFactory> catalog = controller_catalog(cli);
+  for (const auto& p : s.plugins) {
+    if (std::find(cli.begin(), cli.end(), p) != cli.end()) continue;
+    try {
+      ControllerFactory f = load_plugin(p);
+      for (const auto& existing : catalog)
+        if (existing.name == f.name)
+          throw ConfigError(p + ": plugin controller name '" + f.name + "' is already registered");
+      catalog.push_back(std::move(f));
+    } catch (const ConfigError& e) {
+      throw ConfigError(s.file + ": plugins: " + e.what());
+    }
+  }
+  return catalog;
 }
 
 }  // namespace
@@ -117,7 +128,7 @@ int command_list(const std::vector<std::string>& plugins, std::ostream& out) {
 
 int command_run(const RunOptions& o, std::ostream& log) {
   const Scenario s = load_scenario(o.scenario_path, o.overrides);
-  const auto catalog = controller_catalog(all_plugins(s, o.plugins));
+  const auto catalog = scenario_catalog(s, o.plugins);
   const plant::CartPoleModel model = load_plant(s);
   const ControllerContext context = make_context(s, model);
   // Configure everything first: a bad block must fail before any run starts or any file is written.
@@ -203,7 +214,7 @@ int command_design(const RunOptions& o, const std::string& controller, bool json
   RunOptions opt = o;
   opt.overrides.controllers = {controller};
   const Scenario s = load_scenario(opt.scenario_path, opt.overrides);
-  const auto catalog = controller_catalog(all_plugins(s, opt.plugins));
+  const auto catalog = scenario_catalog(s, opt.plugins);
   const plant::CartPoleModel model = load_plant(s);
   const ControllerContext context = make_context(s, model);
   const ConfiguredController cc = configure_controller(s, s.controllers.front(), catalog, context);

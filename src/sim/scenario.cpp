@@ -116,6 +116,8 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
 
   parse_sensors(top.child("sensors"), s);
   s.disturbances = DisturbanceSet::parse(top.child_list("disturbances"));
+  // Drawn once per scenario: every controller meets the same stochastic force.
+  s.disturbances.prepare(s.seed, s.duration_s);
 
   ConfigBlock fail_block = top.child("failure");
   s.failure.max_abs_theta_rad = fail_block.get_double("max_abs_theta_rad", 0.8, Range{0.0, M_PI, true});

@@ -1,0 +1,29 @@
+# End-to-end tests of the ipbench program, including an out-of-tree plugin built against the installed SDK.
+set(IPBENCH_TEST_PREFIX ${CMAKE_BINARY_DIR}/test-install)
+set(IPBENCH_EXAMPLE_BUILD ${CMAKE_BINARY_DIR}/example-plugin-build)
+
+add_test(NAME sdk_install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${IPBENCH_TEST_PREFIX})
+set_tests_properties(sdk_install PROPERTIES FIXTURES_SETUP sdk)
+add_test(NAME example_plugin_configure COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/examples/plugin_controller
+         -B ${IPBENCH_EXAMPLE_BUILD} -DCMAKE_PREFIX_PATH=${IPBENCH_TEST_PREFIX} -DCMAKE_BUILD_TYPE=Release
+         -DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS})
+set_tests_properties(example_plugin_configure PROPERTIES FIXTURES_REQUIRED sdk FIXTURES_SETUP plugin_configured)
+add_test(NAME example_plugin_build COMMAND ${CMAKE_COMMAND} --build ${IPBENCH_EXAMPLE_BUILD})
+set_tests_properties(example_plugin_build PROPERTIES FIXTURES_REQUIRED plugin_configured FIXTURES_SETUP example_plugin)
+
+# Deliberately broken plugins: one without the entry point, one with a wrong ABI version.
+add_library(broken_plugin_no_entry MODULE broken_no_entry.cpp)
+add_library(broken_plugin_wrong_abi MODULE broken_wrong_abi.cpp)
+target_link_libraries(broken_plugin_wrong_abi PRIVATE ipbench_api)
+
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+add_dependencies(test_cli ipbench broken_plugin_no_entry broken_plugin_wrong_abi)
+target_compile_definitions(test_cli PRIVATE
+  IPBENCH_BIN="$<TARGET_FILE:ipbench>"
+  IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  IPBENCH_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  EXAMPLE_PLUGIN="${IPBENCH_EXAMPLE_BUILD}/pole_placement_plugin.so"
+  BROKEN_NO_ENTRY="$<TARGET_FILE:broken_plugin_no_entry>"
+  BROKEN_WRONG_ABI="$<TARGET_FILE:broken_plugin_wrong_abi>")
+gtest_discover_tests(test_cli PROPERTIES FIXTURES_REQUIRED example_plugin)

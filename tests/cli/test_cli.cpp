@@ -1,0 +1,193 @@
+// The command-line contract, exercised through the real binary.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(IPBENCH_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string scenario(const std::string& name) { return std::string(IPBENCH_SOURCE_DIR) + "/scenarios/" + name; }
+
+fs::path tmp_dir(const std::string& name) {
+  fs::path d = fs::path(IPBENCH_TEST_TMP) / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+std::string write_file(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+}  // namespace
+
+TEST(Cli, ListShowsBuiltins) {
+  const Result r = run("list");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("lqr\n"), std::string::npos);
+}
+
+TEST(Cli, RunWritesMetricsTraceAndResolvedScenario) {
+  const fs::path out = tmp_dir("run_impulse");
+  for (const std::string preset : {"paper", "ctms"}) {
+    const Result r = run("run " + scenario("impulse_1N.yaml") + " --preset " + preset + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    const nlohmann::json m = read_json(out / "metrics.json");
+    EXPECT_EQ(m["scenario"], "impulse_1N");
+    EXPECT_EQ(m["preset"], preset);
+    const auto& lqr = m["controllers"]["lqr"];
+    for (const char* key : {"settling_time_s", "overshoot_rad", "undershoot_rad", "steady_state_error_rad",
+                            "max_abs_theta_rad", "max_abs_x_m", "max_abs_u_N", "control_energy_N2s", "failed",
+                            "failure_reason", "step_cost_ns"})
+      EXPECT_TRUE(lqr.contains(key)) << key;
+    EXPECT_FALSE(lqr["failed"].get<bool>());
+    EXPECT_LE(lqr["max_abs_theta_rad"].get<double>(), 0.05);
+    EXPECT_GT(lqr["step_cost_ns"].get<double>(), 0.0);
+    std::ifstream trace(out / "lqr" / "trace.csv");
+    std::string header;
+    std::getline(trace, header);
+    EXPECT_EQ(header.rfind("t,x,x_dot,theta,theta_dot,u,F,y_x,y_theta", 0), 0u) << header;
+    std::string line;
+    int rows = 0;
+    while (std::getline(trace, line)) ++rows;
+    EXPECT_EQ(rows, 600);  // 6 s at the 0.01 s trace period
+    EXPECT_TRUE(fs::exists(out / "resolved_scenario.yaml"));
+    std::ifstream resolved(out / "resolved_scenario.yaml");
+    std::stringstream text;
+    text << resolved.rdbuf();
+    EXPECT_NE(text.str().find("process_noise"), std::string::npos);  // controller defaults are echoed
+  }
+}
+
+TEST(Cli, LinearizeAnalyticMatchesMujoco) {
+  for (const std::string preset : {"paper", "ctms"}) {
+    const Result r = run("linearize --json --preset " + preset);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    double diff = 0, norm = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 4; ++k) {
+        const double a = j["analytic"]["A"][i][k], b = j["mujoco"]["A"][i][k];
+        diff += (a - b) * (a - b);
+        norm += a * a;
+      }
+    EXPECT_LT(std::sqrt(diff / norm), 1e-3) << preset;
+    // Notes: psi = (M+m)(I+ml^2)-(ml)^2 with M=.5, m=.2, l=.3, b=.1, g=9.8.
+    const double I = preset == "paper" ? 0.3 : 0.006, M = 0.5, m = 0.2, l = 0.3;
+    const double psi = (M + m) * (I + m * l * l) - (m * l) * (m * l);
+    EXPECT_NEAR(j["analytic"]["A"][3][2].get<double>(), m * 9.8 * l * (M + m) / psi, 1e-12);
+    EXPECT_NEAR(j["analytic"]["B"][1][0].get<double>(), (I + m * l * l) / psi, 1e-12);
+  }
+}
+
+TEST(Cli, DesignReportsLqrGainWeightsAndStableClosedLoop) {
+  const Result r = run("design " + scenario("impulse_1N.yaml") + " --controller lqr --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["gains"]["K"].size(), 1u);
+  EXPECT_EQ(j["gains"]["K"][0].size(), 4u);
+  EXPECT_EQ(j["gains"]["Q"].size(), 4u);
+  EXPECT_EQ(j["gains"]["R"][0][0].get<double>(), 1.0);
+  EXPECT_EQ(j["state_space"]["B"][0].size(), 2u);  // from the two measured outputs
+  EXPECT_EQ(j["closed_loop_poles"].size(), 8u);    // plant 4 + estimator 4
+  for (const auto& p : j["closed_loop_poles"]) EXPECT_LT(p[0].get<double>(), 0.0);
+}
+
+TEST(Cli, BadInputExitsTwoWithOneLineAndWritesNothing) {
+  const fs::path dir = tmp_dir("bad_inputs");
+  const std::string good = "name: bad\nplant: {preset: paper}\ncontrollers: {lqr: {}}\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"name: bad\nplant: {pole_mass_kg: heavy}\ncontrollers: {lqr: {}}\n", ":2: plant.pole_mass_kg: expected a number"},
+      {"name: bad\nplant: {preset: paper}\ncolour: red\ncontrollers: {lqr: {}}\n", ":3: colour: unknown key"},
+      {"name: bad\ncontrollers:\n  lqr: {R: -1}\n", ":3: controllers.lqr.R: expected a number > 0"},
+      {"name: bad\ncontrollers:\n  lqr: {Q: [[1, 2]]}\n", "controllers.lqr.Q: expected a 4x4 matrix"},
+      {"name: bad\ncontrollers:\n  lqr: {typo: 1}\n", "controllers.lqr.typo: unknown key"},
+      {"name: bad\ncontrollers: {nosuch: {}}\n", "unknown controller type 'nosuch'"},
+      {"name: bad\nplant: {model: missing.xml}\ncontrollers: {lqr: {}}\n", "plant.model: expected"},
+      {"name: bad\nplant: {slide_joint: nope}\ncontrollers: {lqr: {}}\n", "no slide joint named 'nope'"},
+      {"name: bad\nduration_s: [1, 2]\ncontrollers: {lqr: {}}\n", ":2: duration_s: expected a number"},
+      {"name: bad\nplant: {preset: paper\n", "YAML syntax error"},
+      {"name: bad\nplugins: [nothere.so]\ncontrollers: {lqr: {}}\n", "nothere.so: plugin file not found"},
+  };
+  int i = 0;
+  for (const auto& [yaml, expected] : cases) {
+    const std::string file = write_file(dir / ("case" + std::to_string(i++) + ".yaml"), yaml);
+    const fs::path out = dir / "out";
+    const Result r = run("run " + file + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << yaml << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << "expected '" << expected << "' in: " << r.out;
+    EXPECT_NE(r.out.find(file), std::string::npos) << r.out;  // names the file
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line
+    EXPECT_FALSE(fs::exists(out)) << "partial output for: " << yaml;
+  }
+  EXPECT_EQ(run("run " + write_file(dir / "ok.yaml", good) + " --out " + (dir / "ok").string()).code, 0);
+  EXPECT_EQ(run("run /nonexistent.yaml").code, 2);
+  EXPECT_EQ(run("run " + scenario("impulse_1N.yaml") + " --set plant.pole_mass_kg=-1 --out " + (dir / "o2").string()).code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+TEST(Cli, FailedRunExitsOneAndStillWritesItsResults) {
+  const fs::path out = tmp_dir("failing");
+  // A one-newton force held forever pushes the cart to the rail end: the run fails, reported, not crashed.
+  const Result r = run("run " + scenario("impulse_1N_noisefree.yaml") +
+                       " --set 'disturbances=[{type: step, start_s: 0.5, amplitude_N: 30}]' --out " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  const nlohmann::json m = read_json(out / "metrics.json");
+  EXPECT_TRUE(m["controllers"]["lqr"]["failed"].get<bool>());
+  EXPECT_FALSE(m["controllers"]["lqr"]["failure_reason"].get<std::string>().empty());
+}
+
+TEST(Cli, ExamplePluginBuiltAgainstTheInstalledSdkRunsEndToEnd) {
+  ASSERT_TRUE(fs::exists(EXAMPLE_PLUGIN)) << EXAMPLE_PLUGIN;
+  const Result list = run(std::string("list --plugin ") + EXAMPLE_PLUGIN);
+  EXPECT_EQ(list.code, 0) << list.out;
+  EXPECT_NE(list.out.find("pole_placement"), std::string::npos);
+  const fs::path out = tmp_dir("plugin_run");
+  const Result r = run("run " + scenario("impulse_1N_noisefree.yaml") + " --plugin " + EXAMPLE_PLUGIN +
+                       " --controller lqr --controller pole_placement --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json m = read_json(out / "metrics.json");
+  EXPECT_FALSE(m["controllers"]["pole_placement"]["failed"].get<bool>());
+  EXPECT_LE(m["controllers"]["pole_placement"]["max_abs_theta_rad"].get<double>(), 0.05);
+  EXPECT_TRUE(fs::exists(out / "pole_placement" / "trace.csv"));
+}
+
+TEST(Cli, BrokenPluginsAreRefusedWithAClearLine) {
+  const Result none = run(std::string("list --plugin ") + BROKEN_NO_ENTRY);
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.out.find("no entry point 'ipbench_plugin_entry_v1'"), std::string::npos) << none.out;
+  const Result abi = run(std::string("list --plugin ") + BROKEN_WRONG_ABI);
+  EXPECT_EQ(abi.code, 2);
+  EXPECT_NE(abi.out.find("plugin ABI version 2, expected 1"), std::string::npos) << abi.out;
+  EXPECT_EQ(run("list --plugin /nonexistent/plugin.so").code, 2);
+}
