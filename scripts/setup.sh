@@ -8,16 +8,17 @@ build_dir=build
 cmake_extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --sanitize) cmake_extra+=(-DIPBENCH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo); build_dir=build-asan ;;
+    --sanitize) cmake_extra+=(-DIPBENCH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIPBENCH_BUILD_BENCH=OFF); build_dir=build-asan ;;
     --build-dir) build_dir="$2"; shift ;;
     *) echo "setup.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
 done
 
+# libqhull-dev: Debian's mujoco CMake config lists /usr/include/libqhull_r in its include path.
 packages=(
   build-essential cmake pkg-config gfortran git
-  libmujoco-dev libeigen3-dev libslicot-dev liblapack-dev libblas-dev
+  libmujoco-dev libqhull-dev libeigen3-dev libslicot-dev liblapack-dev libblas-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libosmesa6-dev libopencv-dev libfuzzylite-dev libmgl-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -14,7 +14,12 @@ std::string join(const std::vector<std::string>& items) {
 }
 
 // Const lookup: yaml-cpp's non-const operator[] would create the key.
-YAML::Node cget(const YAML::Node& n, const std::string& key) { return n[key]; }
+// A missing key yields a valid Undefined node instead of yaml-cpp's invalid "zombie", whose Type() throws.
+YAML::Node cget(const YAML::Node& n, const std::string& key) {
+  if (!n.IsDefined() || !n.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  YAML::Node v = n[key];
+  return v.IsDefined() ? v : YAML::Node(YAML::NodeType::Undefined);
+}
 
 std::string number_text(double v) {
   std::ostringstream s;
@@ -47,7 +52,8 @@ YAML::Node matrix_to_yaml(const Eigen::MatrixXd& m) {
 
 ConfigBlock::ConfigBlock(YAML::Node node, std::shared_ptr<const ConfigSource> source, std::string path,
                          YAML::Node defaults, std::shared_ptr<const ConfigSource> defaults_source)
-    : node_(node), defaults_(defaults), source_(std::move(source)), defaults_source_(std::move(defaults_source)),
+    : node_(node.IsDefined() ? node : YAML::Node(YAML::NodeType::Undefined)),
+      defaults_(defaults.IsDefined() ? defaults : YAML::Node(YAML::NodeType::Undefined)), source_(std::move(source)), defaults_source_(std::move(defaults_source)),
       path_(std::move(path)), resolved_(YAML::NodeType::Map) {
   if (!source_) source_ = std::make_shared<ConfigSource>();
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
@@ -60,23 +66,14 @@ ConfigBlock::ConfigBlock(YAML::Node node, std::shared_ptr<const ConfigSource> so
 std::string ConfigBlock::full_key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 YAML::Node ConfigBlock::lookup(const std::string& key, bool* from_defaults) const {
-  const YAML::Node& user = node_;
-  if (user.IsMap()) {
-    YAML::Node v = user[key];
-    if (v.IsDefined()) {
-      if (from_defaults) *from_defaults = false;
-      return v;
-    }
+  YAML::Node v = cget(node_, key);
+  if (v.IsDefined()) {
+    if (from_defaults) *from_defaults = false;
+    return v;
   }
-  const YAML::Node& def = defaults_;
-  if (def.IsMap()) {
-    YAML::Node v = def[key];
-    if (v.IsDefined()) {
-      if (from_defaults) *from_defaults = true;
-      return v;
-    }
-  }
-  return YAML::Node(YAML::NodeType::Undefined);
+  v = cget(defaults_, key);
+  if (v.IsDefined() && from_defaults) *from_defaults = true;
+  return v;
 }
 
 bool ConfigBlock::has(const std::string& key) const { return lookup(key, nullptr).IsDefined(); }
@@ -276,8 +273,8 @@ Eigen::MatrixXd ConfigBlock::get_matrix(const std::string& key, const Eigen::Mat
 
 ConfigBlock ConfigBlock::child(const std::string& key) {
   read_.insert(key);
-  YAML::Node user = node_.IsMap() ? cget(node_, key) : YAML::Node();
-  YAML::Node def = defaults_.IsMap() ? cget(defaults_, key) : YAML::Node();
+  YAML::Node user = cget(node_, key);
+  YAML::Node def = cget(defaults_, key);
   const YAML::Node& cu = user;
   if (cu.IsDefined() && !cu.IsNull() && !cu.IsMap()) fail(key, "a mapping of keys");
   return ConfigBlock(user, source_, full_key(key), def, defaults_source_);
@@ -307,7 +304,7 @@ YAML::Node ConfigBlock::raw(const std::string& key) {
 
 void ConfigBlock::finish() const {
   const YAML::Node& user = node_;
-  if (!user.IsMap()) return;
+  if (!user.IsDefined() || !user.IsMap()) return;
   std::vector<std::string> known(read_.begin(), read_.end());
   for (const auto& kv : user) {
     const std::string key = kv.first.as<std::string>();

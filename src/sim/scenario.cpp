@@ -126,7 +126,7 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
 
   ConfigBlock metric_block = top.child("metrics");
   s.metrics.band_fraction = metric_block.get_double("band_fraction", 0.02, Range{0.0, 1.0, true});
-  s.metrics.band_floor_rad = metric_block.get_double("band_floor_rad", 1e-3, Range::non_negative());
+  s.metrics.band_floor_rad = metric_block.get_double("band_floor_rad", 2e-3, Range::non_negative());
   s.metrics.steady_window_s = metric_block.get_double("steady_window_s", 1.0, Range::positive());
   if (s.metrics.steady_window_s > s.duration_s) metric_block.fail("steady_window_s", "at most duration_s");
   metric_block.finish();

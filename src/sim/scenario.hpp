@@ -23,7 +23,7 @@ struct FailureLimits {
 /// Options of the response metrics (definitions in docs/metrics.md).
 struct MetricOptions {
   double band_fraction = 0.02;    ///< settling band as a fraction of the peak |theta|
-  double band_floor_rad = 1e-3;   ///< absolute floor of the settling band
+  double band_floor_rad = 2e-3;   ///< absolute floor of the settling band (0.11 deg)
   double steady_window_s = 1.0;   ///< steady-state error: mean over the last this many seconds
 };
 
