@@ -68,9 +68,10 @@ class CartPoleModel {
   /// b = slide dof damping, g = |gravity|. Exact for the built-in model; for other MJCFs an approximation.
   control::CartPoleParameters parameters() const;
 
-  /// Numeric linearization about the upright equilibrium (all qpos, qvel zero): mjd_transitionFD on a
-  /// scratch copy (RK4, small step, centred differences), converted to continuous time by the matrix
-  /// logarithm; B from the response of qacc to a generalized force on the slide dof. State order
+  /// Numeric linearization about the upright equilibrium (all qpos, qvel zero): the one-step transition of a
+  /// scratch copy (RK4, small step) by centred differences of mj_step (what mjd_transitionFD computes; its
+  /// MuJoCo 2.2.2 version is wrong under RK4), converted to continuous time by the matrix logarithm; B from
+  /// the response of qacc to a generalized force on the slide dof. State order
   /// x, x_dot, theta, theta_dot with the hinge sign applied; C = I4, D = 0.
   control::StateSpace linearize() const;
 
@@ -110,6 +111,8 @@ class CartPoleData {
  private:
   const CartPoleModel* model_;
   mjData* data_ = nullptr;
+  // Right-hand side and solution of the impulse solve M dv = e_slide J (the plant has exactly nv = 2).
+  std::array<mjtNum, 2> impulse_rhs_{}, impulse_dv_{};
 };
 
 }  // namespace ipbench::plant
