@@ -559,11 +559,19 @@ TEST(Simulation, PerStepPathDoesNotAllocate) {
     sum += s[2] + (ok ? 0.0 : 1.0);
   }
   g_count_allocations = false;
+  const long cxx = g_allocations.load(), mj = g_mj_allocations.load();
+  // The counters do count: a new mjData and a std::vector register.
+  g_count_allocations = true;
+  CartPoleData probe(model);
+  std::vector<double> v(10);
+  g_count_allocations = false;
   mju_user_malloc = saved_malloc;
   mju_user_free = saved_free;
-  EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_EQ(g_mj_allocations.load(), 0);
-  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(cxx, 0);
+  EXPECT_EQ(mj, 0);
+  EXPECT_GT(g_mj_allocations.load(), 0);
+  EXPECT_GT(g_allocations.load(), 0);
+  EXPECT_TRUE(std::isfinite(sum + v[0]));
 }
 
 TEST(Simulation, DataIsMovable) {
