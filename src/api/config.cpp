@@ -277,7 +277,10 @@ ConfigBlock ConfigBlock::child(const std::string& key) {
   YAML::Node def = cget(defaults_, key);
   const YAML::Node& cu = user;
   if (cu.IsDefined() && !cu.IsNull() && !cu.IsMap()) fail(key, "a mapping of keys");
-  return ConfigBlock(user, source_, full_key(key), def, defaults_source_);
+  ConfigBlock sub(user, source_, full_key(key), def, defaults_source_);
+  // Share the child's resolved node so what it reads appears under this block's resolved().
+  resolved_[key] = sub.resolved_;
+  return sub;
 }
 
 std::vector<ConfigBlock> ConfigBlock::child_list(const std::string& key) {
@@ -286,6 +289,8 @@ std::vector<ConfigBlock> ConfigBlock::child_list(const std::string& key) {
   std::vector<ConfigBlock> out;
   if (!n.IsDefined() || n.IsNull()) return out;
   if (!n.IsSequence()) fail(key, "a list of mappings");
+  YAML::Node list(YAML::NodeType::Sequence);
+  resolved_[key] = list;
   for (size_t i = 0; i < n.size(); ++i) {
     if (!n[i].IsMap()) {
       const auto mark = n[i].Mark();
@@ -293,6 +298,7 @@ std::vector<ConfigBlock> ConfigBlock::child_list(const std::string& key) {
                         std::to_string(i) + "]: expected a mapping of keys");
     }
     out.emplace_back(n[i], source_, full_key(key) + "[" + std::to_string(i) + "]");
+    list.push_back(out.back().resolved_);
   }
   return out;
 }

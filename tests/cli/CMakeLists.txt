@@ -23,7 +23,7 @@ target_compile_definitions(test_cli PRIVATE
   IPBENCH_BIN="$<TARGET_FILE:ipbench>"
   IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IPBENCH_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-  EXAMPLE_PLUGIN="${IPBENCH_EXAMPLE_BUILD}/pole_placement_plugin.so"
+  EXAMPLE_PLUGIN="${IPBENCH_EXAMPLE_BUILD}/libpole_placement_plugin.so"
   BROKEN_NO_ENTRY="$<TARGET_FILE:broken_plugin_no_entry>"
   BROKEN_WRONG_ABI="$<TARGET_FILE:broken_plugin_wrong_abi>")
 gtest_discover_tests(test_cli PROPERTIES FIXTURES_REQUIRED example_plugin)
