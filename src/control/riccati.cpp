@@ -71,10 +71,11 @@ const char* sb02md_info_text(int info) {
     case 3:
       return "the real Schur form of the Hamiltonian could not be reordered";
     case 4:
-      return "the Hamiltonian has fewer than n stable eigenvalues: (Q, A) has unobservable modes on or near "
-             "the imaginary axis";
+      return "the Hamiltonian has fewer than n stable eigenvalues: a mode on or near the imaginary axis is "
+             "uncontrollable from B or unobservable from Q";
     case 5:
-      return "U11 of the stable invariant subspace is singular to working precision: (A, B) is not stabilizable";
+      return "U11 of the stable invariant subspace is singular to working precision: (A, B) is probably not "
+             "stabilizable";
     default:
       return "illegal argument";
   }
@@ -160,7 +161,7 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, cons
           &N2, U.data(), &N2, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1);
   if (info != 0)
     throw DesignError("solve_care: SLICOT SB02MD failed with INFO = " + std::to_string(info) + " (" +
-                      sb02md_info_text(info) + ", rcond = " + std::to_string(rcond) + "): " + care_data(A, B, Q, R));
+                      sb02md_info_text(info) + "): " + care_data(A, B, Q, R));
   if (!x.allFinite())
     throw DesignError("solve_care: SB02MD returned a non-finite X = " + str(x) + " for " + care_data(A, B, Q, R));
 
