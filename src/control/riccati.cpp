@@ -11,11 +11,10 @@
 // SLICOT SB02MD (Fortran 77). gfortran appends one hidden size_t length per CHARACTER argument, in order,
 // after the explicit arguments; LOGICAL is a 4-byte int. Column-major storage matches Eigen's default.
 extern "C" void sb02md_(const char* dico, const char* hinv, const char* uplo, const char* scal, const char* sort,
-                        const int* n, double* a, const int* lda, double* g, const int* ldg, double* q,
-                        const int* ldq, double* rcond, double* wr, double* wi, double* s, const int* lds,
-                        double* u, const int* ldu, int* iwork, double* dwork, const int* ldwork, int* bwork,
-                        int* info, std::size_t dico_len, std::size_t hinv_len, std::size_t uplo_len,
-                        std::size_t scal_len, std::size_t sort_len);
+                        const int* n, double* a, const int* lda, double* g, const int* ldg, double* q, const int* ldq,
+                        double* rcond, double* wr, double* wi, double* s, const int* lds, double* u, const int* ldu,
+                        int* iwork, double* dwork, const int* ldwork, int* bwork, int* info, std::size_t dico_len,
+                        std::size_t hinv_len, std::size_t uplo_len, std::size_t scal_len, std::size_t sort_len);
 
 namespace ipbench::control {
 namespace {
@@ -33,8 +32,8 @@ std::string str(const Eigen::MatrixXd& M) {
 std::string str(const Eigen::VectorXcd& v) {
   std::ostringstream os;
   os << "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v(i).real() << (v(i).imag() < 0 ? "-" : "+")
-                                                 << std::abs(v(i).imag()) << "i";
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    os << (i ? ", " : "") << v(i).real() << (v(i).imag() < 0 ? " - " : " + ") << std::abs(v(i).imag()) << "i";
   os << "]";
   return os.str();
 }
@@ -56,23 +55,29 @@ Eigen::LLT<Eigen::MatrixXd> spd_factor(const Eigen::MatrixXd& R, const std::stri
     throw DesignError(who + ": " + what + " must be symmetric positive definite but is not symmetric: " + str(R));
   Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (R + R.transpose()));
   if (llt.info() != Eigen::Success)
-    throw DesignError(who + ": " + what + " must be symmetric positive definite but is not positive definite: " +
-                      str(R) + ", eigenvalues " +
-                      str(Eigen::VectorXcd(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R).eigenvalues())));
+    throw DesignError(
+        who + ": " + what + " must be symmetric positive definite but is not positive definite: " + str(R) +
+        ", eigenvalues " +
+        str(Eigen::MatrixXd(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R).eigenvalues().transpose())));
   return llt;
 }
 
 const char* sb02md_info_text(int info) {
   switch (info) {
-    case 1: return "A is singular (discrete case only)";
-    case 2: return "the Hamiltonian could not be reduced to real Schur form (QR iteration failed)";
-    case 3: return "the real Schur form of the Hamiltonian could not be reordered";
+    case 1:
+      return "A is singular (discrete case only)";
+    case 2:
+      return "the Hamiltonian could not be reduced to real Schur form (QR iteration failed)";
+    case 3:
+      return "the real Schur form of the Hamiltonian could not be reordered";
     case 4:
-      return "the Hamiltonian has fewer than n stable eigenvalues: (Q, A) has unobservable modes on or near "
-             "the imaginary axis";
+      return "the Hamiltonian has fewer than n stable eigenvalues: a mode on or near the imaginary axis is "
+             "uncontrollable from B or unobservable from Q";
     case 5:
-      return "U11 of the stable invariant subspace is singular to working precision: (A, B) is not stabilizable";
-    default: return "illegal argument";
+      return "U11 of the stable invariant subspace is singular to working precision: (A, B) is probably not "
+             "stabilizable";
+    default:
+      return "illegal argument";
   }
 }
 
@@ -152,11 +157,11 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, cons
   double rcond = 0.0;
   int info = 0;
   // The sizes were validated above: an illegal argument would reach LAPACK's XERBLA, which stops the process.
-  sb02md_("C", "D", "U", "G", "S", &N, a.data(), &N, G.data(), &N, x.data(), &N, &rcond, wr.data(), wi.data(),
-          S.data(), &N2, U.data(), &N2, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1);
+  sb02md_("C", "D", "U", "G", "S", &N, a.data(), &N, G.data(), &N, x.data(), &N, &rcond, wr.data(), wi.data(), S.data(),
+          &N2, U.data(), &N2, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1);
   if (info != 0)
     throw DesignError("solve_care: SLICOT SB02MD failed with INFO = " + std::to_string(info) + " (" +
-                      sb02md_info_text(info) + ", rcond = " + std::to_string(rcond) + "): " + care_data(A, B, Q, R));
+                      sb02md_info_text(info) + "): " + care_data(A, B, Q, R));
   if (!x.allFinite())
     throw DesignError("solve_care: SB02MD returned a non-finite X = " + str(x) + " for " + care_data(A, B, Q, R));
 
@@ -187,8 +192,8 @@ KalmanDesign design_kalman(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, c
   const Eigen::Index n = A.rows();
   if (n == 0 || A.cols() != n || G.rows() != n || G.cols() == 0 || C.cols() != n || C.rows() == 0 ||
       Qw.rows() != G.cols() || Qw.cols() != G.cols() || Rv.rows() != C.rows() || Rv.cols() != C.rows())
-    throw DesignError("design_kalman: inconsistent sizes A " + dims(A) + ", G " + dims(G) + ", C " + dims(C) +
-                      ", Qw " + dims(Qw) + ", Rv " + dims(Rv) +
+    throw DesignError("design_kalman: inconsistent sizes A " + dims(A) + ", G " + dims(G) + ", C " + dims(C) + ", Qw " +
+                      dims(Qw) + ", Rv " + dims(Rv) +
                       "; need A n x n, G n x p, C q x n, Qw p x p, Rv q x q with n, p, q >= 1");
   if (!Qw.allFinite() || !is_symmetric(Qw)) throw DesignError("design_kalman: Qw is not symmetric: " + str(Qw));
   const auto llt = spd_factor(Rv, "design_kalman", "Rv");
