@@ -23,14 +23,18 @@ void BM_RawMjStep(benchmark::State& state) {
   const sim::Scenario s = bench_scenario(0.001);
   const plant::CartPoleModel model = sim::load_plant(s);
   plant::CartPoleData data(model);
-  const std::size_t steps = static_cast<std::size_t>(s.duration_s / model.timestep_s());
-  data.reset(s.initial_state);
+  // Start off the equilibrium: at exactly zero MuJoCo takes fast paths (unit quaternions need no
+  // normalization), which would make the raw step unrepresentatively cheap. The uncontrolled pole falls for
+  // 1 s from 0.05 rad, so every step sees a generic state, as in the closed loop.
+  const std::array<double, 4> start{0.0, 0.0, 0.05, 0.0};
+  const std::size_t steps = static_cast<std::size_t>(1.0 / model.timestep_s());
+  data.reset(start);
   std::size_t k = 0;
   for (auto _ : state) {
     data.set_cart_force(0.0);
     benchmark::DoNotOptimize(data.step());
-    if (++k == steps) {  // same reset cadence as the closed loop
-      data.reset(s.initial_state);
+    if (++k == steps) {
+      data.reset(start);
       k = 0;
     }
   }
