@@ -46,7 +46,36 @@ std::vector<ControllerFactory> scenario_catalog(const Scenario& s, const std::ve
   return catalog;
 }
 
+// Recursively overlays `over` onto `base` (maps merge key by key, anything else replaces).
+void deep_merge(YAML::Node base, const YAML::Node& over) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& cbase = base;
+    if (kv.second.IsMap() && cbase[key] && cbase[key].IsMap())
+      deep_merge(base[key], kv.second);
+    else
+      base[key] = YAML::Clone(kv.second);
+  }
+}
+
 }  // namespace
+
+YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset) {
+  YAML::Node defaults = YAML::Clone(load_yaml_string(factory.default_yaml, factory.default_source));
+  if (!defaults.IsDefined() || defaults.IsNull()) return YAML::Node(YAML::NodeType::Map);
+  if (!defaults.IsMap()) throw ConfigError(factory.default_source + ":1: expected a mapping of default keys");
+  const YAML::Node& cdef = defaults;
+  if (cdef["by_preset"]) {
+    const YAML::Node by_preset = YAML::Clone(cdef["by_preset"]);
+    defaults.remove("by_preset");
+    if (!by_preset.IsMap())
+      throw ConfigError(factory.default_source + ":" + std::to_string(by_preset.Mark().line + 1) +
+                        ": by_preset: expected a mapping of preset names to default overrides");
+    const YAML::Node& cbp = by_preset;
+    if (!preset.empty() && cbp[preset]) deep_merge(defaults, cbp[preset]);
+  }
+  return defaults;
+}
 
 ControllerContext make_context(const Scenario& s, const plant::CartPoleModel& model) {
   ControllerContext c;
@@ -74,7 +103,7 @@ ConfiguredController configure_controller(const Scenario& s, const ControllerEnt
                       "'; registered: " + controller_names(catalog));
   auto defaults_source = std::make_shared<ConfigSource>();
   defaults_source->file = it->default_source;
-  const YAML::Node defaults = load_yaml_string(it->default_yaml, it->default_source);
+  const YAML::Node defaults = controller_defaults(*it, context.preset);
   ConfigBlock block(entry.block, s.source, "controllers." + entry.name, defaults, defaults_source);
   block.get_string("type", entry.type);
   ConfiguredController cc{entry, it->create(), context, {}};

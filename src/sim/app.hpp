@@ -22,6 +22,9 @@ struct ConfiguredController {
   YAML::Node resolved_block;
 };
 
+/// A controller's default YAML with its `by_preset: {PRESET: {...}}` section merged in for this preset.
+YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset);
+
 /// The linear design model of a scenario's plant (analytic or MuJoCo, as the scenario says).
 ControllerContext make_context(const Scenario& scenario, const plant::CartPoleModel& model);
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "api/config.hpp"
@@ -99,6 +100,17 @@ std::string run_capture(const std::string& cmd) {
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
 }
+// Versions of the runtime libraries as Debian installed them (dpkg-query), e.g. {"libslicot0": "5.0+20101122-4"}.
+nlohmann::json debian_versions() {
+  nlohmann::json out = nlohmann::json::object();
+  const std::string listing = run_capture(
+      "dpkg-query -W -f='${Package} ${Version}\\n' libmujoco2.2.2 libslicot0 libyaml-cpp0.7 liblapack3 2>/dev/null");
+  std::istringstream lines(listing);
+  std::string name, version;
+  while (lines >> name >> version) out[name] = version;
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json provenance_json() {
@@ -114,8 +126,7 @@ nlohmann::json provenance_json() {
           {"mujoco_version", fmt::format("{}.{}.{}", mj_version() / 100, (mj_version() / 10) % 10, mj_version() % 10)},
           {"eigen_version", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
           {"compiler", fmt::format("gcc {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__)},
-          {"slicot", "Debian libslicot0 (SB02MD)"},
-          {"yaml_cpp", "Debian libyaml-cpp0.7"},
+          {"debian_packages", debian_versions()},
           {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
                                         NLOHMANN_JSON_VERSION_PATCH)}};
 }
