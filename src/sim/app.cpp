@@ -191,7 +191,7 @@ int command_run(const RunOptions& o, std::ostream& log) {
       log << fmt::format("{}: FAILED at t = {:.3f} s: {}\n", cc.entry.name, r.failure_time_s,
                          failure_reason_name(r.failure));
     } else {
-      log << fmt::format("{}: max |theta| = {:.4f} rad, settling {} , max |u| = {:.3f} N\n", cc.entry.name,
+      log << fmt::format("{}: max |theta| = {:.4f} rad, settling {}, max |u| = {:.3f} N\n", cc.entry.name,
                          r.metrics.max_abs_theta_rad,
                          r.metrics.settled ? fmt::format("{:.3f} s", r.metrics.settling_time_s) : "not settled",
                          r.metrics.max_abs_u_N);
