@@ -46,7 +46,9 @@ endfunction()
 add_library(ipbench_control SHARED
   src/control/linear_model.cpp
   src/control/riccati.cpp
-  src/control/lti.cpp)
+  src/control/lti.cpp
+  src/control/laguerre.cpp
+  src/control/kfmpc.cpp)
 target_include_directories(ipbench_control PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipbench>)
 target_link_libraries(ipbench_control PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)
@@ -63,10 +65,12 @@ target_compile_definitions(ipbench_api PUBLIC IPBENCH_VERSION_STRING="${PROJECT_
 # Built-in controllers: one folder each under controllers/.
 add_library(ipbench_controllers STATIC
   controllers/lqr/lqr.cpp
+  controllers/kfmpc/kfmpc.cpp
   controllers/registry.cpp)
 target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ipbench_controllers PUBLIC ipbench_api)
 ipbench_embed_text(ipbench_controllers lqr_default_yaml ${PROJECT_SOURCE_DIR}/controllers/lqr/default.yaml)
+ipbench_embed_text(ipbench_controllers kfmpc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/kfmpc/default.yaml)
 
 # Layer 2: the MuJoCo plant.
 add_library(ipbench_plant STATIC
@@ -113,3 +117,4 @@ endif()
 if(IPBENCH_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(tools)

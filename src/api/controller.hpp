@@ -49,6 +49,11 @@ struct DesignReport {
   std::optional<control::StateSpace> state_space;
   bool reads_true_state = false;
   std::vector<std::string> warnings;
+  /// Structured, controller-specific report (e.g. `parameters`, a rank report), as YAML so the API stays free of
+  /// JSON; each top-level key becomes a key of `ipbench design --json`. Null when a controller has none.
+  YAML::Node details;
+  /// Counters of the runs since the last reset() (e.g. QP iterations), written into metrics.json by `ipbench run`.
+  std::vector<std::pair<std::string, double>> run_statistics;
 };
 
 /// A cart-pole controller. configure() may throw ConfigError (bad YAML) or control::DesignError;

@@ -147,6 +147,12 @@ nlohmann::json design_json(const ConfiguredController& cc) {
     j["closed_loop_poles"] = nullptr;
   }
   j["warnings"] = r.warnings;
+  // Controller-specific sections (kfmpc: parameters, rank_report, quadrature, ...), never replacing the above.
+  if (r.details.IsMap())
+    for (const auto& kv : r.details) {
+      const std::string key = kv.first.as<std::string>();
+      if (!j.contains(key)) j[key] = yaml_json(kv.second);
+    }
   return j;
 }
 
@@ -172,6 +178,7 @@ int command_run(const RunOptions& o, std::ostream& log) {
                             {"preset", s.preset},
                             {"seed", s.seed},
                             {"disturbance", s.disturbances.describe()},
+                            {"reference", s.reference.describe()},
                             {"design_model", s.design_model},
                             {"controllers", nlohmann::json::object()}};
   std::vector<std::pair<std::string, std::string>> files;
@@ -184,6 +191,12 @@ int command_run(const RunOptions& o, std::ostream& log) {
     const RunResult r = loop.run();
     nlohmann::json m = metrics_json(r);
     m["type"] = cc.entry.type;
+    const DesignReport after = cc.controller->design_report();
+    if (!after.run_statistics.empty()) {
+      nlohmann::json stats = nlohmann::json::object();
+      for (const auto& [name, v] : after.run_statistics) stats[name] = v;
+      m["controller_statistics"] = stats;
+    }
     metrics["controllers"][cc.entry.name] = m;
     files.emplace_back((fs::path(out_dir) / cc.entry.name / "trace.csv").string(), trace_csv(r, every));
     if (r.failure != FailureReason::none) {

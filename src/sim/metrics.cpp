@@ -55,7 +55,7 @@ Metrics compute_metrics(const TraceView& tr, double onset_s, double x_ref_m, con
   for (size_t k = 0; k < tr.n; ++k)
     if (tr.t[k] >= t_end - opt.steady_window_s - 1e-12) {
       sum_theta += std::abs(tr.theta[k]);
-      sum_x += std::abs(tr.x[k] - x_ref_m);
+      sum_x += std::abs(tr.x[k] - (tr.x_ref ? tr.x_ref[k] : x_ref_m));
       ++count;
     }
   if (count > 0) {

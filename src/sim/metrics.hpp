@@ -15,7 +15,7 @@ struct Metrics {
   double overshoot_rad = 0.0;          ///< largest |theta| on the side of the first excursion after the onset
   double undershoot_rad = 0.0;         ///< largest |theta| on the other side
   double steady_state_error_rad = 0.0; ///< mean |theta| over the last steady window
-  double steady_state_error_x_m = 0.0; ///< mean |x - x_ref| over the last steady window
+  double steady_state_error_x_m = 0.0; ///< mean |x - r(t)| over the last steady window
   double max_abs_theta_rad = 0.0;
   double max_abs_x_m = 0.0;
   double max_abs_u_N = 0.0;
@@ -33,6 +33,7 @@ struct TraceView {
   const double* u;
   std::size_t n;
   double dt_s;
+  const double* x_ref = nullptr;  ///< r(t[k]) per sample; null: the constant x_ref_m of compute_metrics
 };
 
 /// Computes the metrics of a trace (step_cost_ns is left at 0; the runner fills it).

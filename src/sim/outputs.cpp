@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -49,6 +50,41 @@ nlohmann::json complex_json(const Eigen::VectorXcd& v) {
   nlohmann::json out = nlohmann::json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back({v(i).real(), v(i).imag()});
   return out;
+}
+
+nlohmann::json yaml_json(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Sequence: {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& item : node) a.push_back(yaml_json(item));
+      return a;
+    }
+    case YAML::NodeType::Map: {
+      nlohmann::json o = nlohmann::json::object();
+      for (const auto& kv : node) o[kv.first.as<std::string>()] = yaml_json(kv.second);
+      return o;
+    }
+    case YAML::NodeType::Scalar: {
+      const std::string& s = node.Scalar();
+      if (s == "true") return true;
+      if (s == "false") return false;
+      if (!s.empty() && s.find_first_not_of("+-0123456789") == std::string::npos) {
+        try {
+          size_t used = 0;
+          const long long v = std::stoll(s, &used);
+          if (used == s.size()) return v;
+        } catch (const std::exception&) {
+        }
+      }
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      // JSON has no infinities: non-finite numbers stay YAML's text (.inf, -.inf, .nan).
+      if (!s.empty() && end == s.c_str() + s.size() && std::isfinite(v)) return v;
+      return s;
+    }
+    default:
+      return nullptr;
+  }
 }
 
 std::string trace_csv(const RunResult& r, std::size_t every) {

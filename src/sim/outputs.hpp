@@ -2,6 +2,8 @@
 // Result files: written to a temporary name and renamed, so a reader never sees half a file.
 #include <nlohmann/json.hpp>
 
+#include <yaml-cpp/yaml.h>
+
 #include <Eigen/Dense>
 #include <string>
 
@@ -16,6 +18,9 @@ void write_file_atomic(const std::string& path, const std::string& content);
 nlohmann::json matrix_json(const Eigen::MatrixXd& m);
 /// Complex vector as [[re, im], ...].
 nlohmann::json complex_json(const Eigen::VectorXcd& v);
+
+/// A YAML tree as JSON: maps, lists, true/false, integers and finite numbers typed; other scalars (.inf too) as text.
+nlohmann::json yaml_json(const YAML::Node& node);
 
 /// CSV of the trace, one row every `every` physics steps, numbers with 9 significant digits.
 std::string trace_csv(const RunResult& result, std::size_t every);

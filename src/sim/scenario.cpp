@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 
 #include "control/linear_model.hpp"
 
@@ -90,7 +91,69 @@ void parse_sensors(ConfigBlock b, Scenario& s) {
   b.finish();
 }
 
+void parse_reference(ConfigBlock b, Reference& r) {
+  const std::string type = b.get_string("type", "constant", {"constant", "step", "sine", "square"});
+  r = Reference{};
+  if (type == "constant") {
+    r.type = Reference::Type::constant;
+    r.x_m = b.get_double("x_m", 0.0);
+  } else if (type == "step") {
+    r.type = Reference::Type::step;
+    r.x_m = b.get_double("x_m");
+    r.initial_m = b.get_double("initial_m", 0.0);
+    r.start_s = b.get_double("start_s", 0.0, Range::non_negative());
+  } else {
+    r.type = type == "sine" ? Reference::Type::sine : Reference::Type::square;
+    r.amplitude_m = b.get_double("amplitude_m", Range::non_negative());
+    r.frequency_Hz = b.get_double("frequency_Hz", Range::positive());
+    r.offset_m = b.get_double("offset_m", 0.0);
+    r.phase_rad = b.get_double("phase_rad", 0.0);
+    r.start_s = b.get_double("start_s", 0.0, Range::non_negative());
+  }
+  b.finish();
+}
+
 }  // namespace
+
+double Reference::at(double t) const {
+  switch (type) {
+    case Type::constant:
+      return x_m;
+    case Type::step:
+      return t < start_s ? initial_m : x_m;
+    case Type::sine:
+      return t < start_s ? offset_m : offset_m + amplitude_m * std::sin(2.0 * M_PI * frequency_Hz * (t - start_s) + phase_rad);
+    case Type::square: {
+      if (t < start_s) return offset_m;
+      // Sign of the sine, +amplitude on the first half period; the phase of the cycle from the elapsed cycles.
+      const double cycles = frequency_Hz * (t - start_s) + phase_rad / (2.0 * M_PI);
+      const double frac = cycles - std::floor(cycles);
+      return offset_m + (frac < 0.5 ? amplitude_m : -amplitude_m);
+    }
+  }
+  return 0.0;
+}
+
+std::string Reference::describe() const {
+  auto n = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  switch (type) {
+    case Type::constant:
+      return "constant x_ref = " + n(x_m) + " m";
+    case Type::step:
+      return "step from " + n(initial_m) + " m to " + n(x_m) + " m at t = " + n(start_s) + " s";
+    case Type::sine:
+      return "sine " + n(offset_m) + " + " + n(amplitude_m) + " sin(2 pi " + n(frequency_Hz) + " (t - " + n(start_s) +
+             ") + " + n(phase_rad) + ") m";
+    case Type::square:
+      return "square wave " + n(offset_m) + " +/- " + n(amplitude_m) + " m at " + n(frequency_Hz) + " Hz from t = " +
+             n(start_s) + " s";
+  }
+  return "";
+}
 
 Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, const ScenarioOverrides& overrides) {
   for (const auto& a : overrides.set) apply_override(root, a, *source);
@@ -131,9 +194,7 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
   if (s.metrics.steady_window_s > s.duration_s) metric_block.fail("steady_window_s", "at most duration_s");
   metric_block.finish();
 
-  ConfigBlock ref_block = top.child("reference");
-  s.x_ref_m = ref_block.get_double("x_m", 0.0);
-  ref_block.finish();
+  parse_reference(top.child("reference"), s.reference);
 
   ConfigBlock out_block = top.child("output");
   s.trace_period_s = out_block.get_double("trace_period_s", s.control_period_s, Range::positive());

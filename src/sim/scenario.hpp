@@ -42,6 +42,25 @@ struct SensorOptions {
   std::vector<double> full_scale;  ///< per output, the scale that noise_percent refers to
 };
 
+/// Cart position reference r(t) [m] (`reference:` in a scenario). constant: r = x_m; step: initial_m before
+/// start_s, x_m from then on; sine: offset_m + amplitude_m sin(2 pi frequency_Hz (t - start_s) + phase_rad) from
+/// start_s (offset_m before); square: offset_m + amplitude_m sign(sin(...)) from start_s, +amplitude first.
+struct Reference {
+  enum class Type { constant, step, sine, square };
+  Type type = Type::constant;
+  double x_m = 0.0;
+  double initial_m = 0.0;
+  double start_s = 0.0;
+  double amplitude_m = 0.0;
+  double offset_m = 0.0;
+  double frequency_Hz = 0.0;
+  double phase_rad = 0.0;
+  /// r(t) [m]; no allocation (called every control tick).
+  double at(double t_s) const;
+  /// One line for metrics.json, e.g. "step from 0 m to 0.2 m at t = 1 s".
+  std::string describe() const;
+};
+
 struct Scenario {
   std::string file;         ///< path it was read from
   std::string name;
@@ -59,7 +78,7 @@ struct Scenario {
   DisturbanceSet disturbances;
   FailureLimits failure;
   MetricOptions metrics;
-  double x_ref_m = 0.0;
+  Reference reference;       ///< cart position reference r(t)
   double trace_period_s = 0.01;
   std::vector<ControllerEntry> controllers;
   std::vector<std::string> plugins;  ///< shared libraries, paths resolved against the scenario's folder

@@ -26,7 +26,7 @@ ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenar
   if (steps_per_control_ < 1) steps_per_control_ = 1;
   for (const auto& name : scenario.sensors.outputs) output_state_index_.push_back(control::state_index(name));
   y_.assign(output_state_index_.size(), 0.0);
-  columns_ = 7 + y_.size();
+  columns_ = 8 + y_.size();  // ..., y_<output>..., x_ref
   trace_.assign(total_steps_ * columns_, 0.0);
   step_cost_ns_.assign(total_steps_ / steps_per_control_ + 1, 0.0);
 }
@@ -62,7 +62,7 @@ bool ClosedLoop::step() {
     in.t_s = t;
     in.y = y_.data();
     in.num_outputs = static_cast<int>(y_.size());
-    in.x_ref_m = scenario_.x_ref_m;
+    in.x_ref_m = scenario_.reference.at(t);
     in.true_state = s.data();
     double u = 0.0;
     StepStatus status = StepStatus::failed;
@@ -97,6 +97,7 @@ bool ClosedLoop::step() {
   row[5] = u_hold_N_;
   row[6] = F + J / dt_s_;  // an ideal impulse is shown as its mean force over the step
   for (std::size_t i = 0; i < y_.size(); ++i) row[7 + i] = y_[i];
+  row[7 + y_.size()] = scenario_.reference.at(t);
   data_.set_cart_force(u_hold_N_ + F);
   const bool ok = data_.step();
   ++step_;
@@ -125,17 +126,19 @@ RunResult ClosedLoop::finish() {
   RunResult r;
   r.columns = {"t", "x", "x_dot", "theta", "theta_dot", "u", "F"};
   for (const auto& o : scenario_.sensors.outputs) r.columns.push_back("y_" + o);
+  r.columns.push_back("x_ref");
   r.rows = step_;
   r.data.assign(trace_.begin(), trace_.begin() + static_cast<std::ptrdiff_t>(step_ * columns_));
-  std::vector<double> t(step_), x(step_), th(step_), u(step_);
+  std::vector<double> t(step_), x(step_), th(step_), u(step_), ref(step_);
   for (std::size_t k = 0; k < step_; ++k) {
     t[k] = r.data[k * columns_ + 0];
     x[k] = r.data[k * columns_ + 1];
     th[k] = r.data[k * columns_ + 3];
     u[k] = r.data[k * columns_ + 5];
+    ref[k] = r.data[k * columns_ + columns_ - 1];
   }
-  r.metrics = compute_metrics({t.data(), x.data(), th.data(), u.data(), step_, dt_s_},
-                              scenario_.disturbances.onset_s(), scenario_.x_ref_m, scenario_.metrics);
+  r.metrics = compute_metrics({t.data(), x.data(), th.data(), u.data(), step_, dt_s_, ref.data()},
+                              scenario_.disturbances.onset_s(), 0.0, scenario_.metrics);
   std::vector<double> costs(step_cost_ns_.begin(), step_cost_ns_.begin() + static_cast<std::ptrdiff_t>(ticks_));
   r.metrics.step_cost_ns = median_in_place(costs);
   r.failure = failure_;

@@ -22,7 +22,7 @@ const char* failure_reason_name(FailureReason reason);
 
 /// What one run produced: the physics-rate trace and its metrics.
 struct RunResult {
-  std::vector<std::string> columns;  ///< t, x, x_dot, theta, theta_dot, u, F, y_<output>...
+  std::vector<std::string> columns;  ///< t, x, x_dot, theta, theta_dot, u, F, y_<output>..., x_ref
   std::vector<double> data;          ///< row-major, rows() x columns.size()
   std::size_t rows = 0;
   Metrics metrics;
