@@ -236,7 +236,7 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   parameters_["weighting"]["alpha"] = alpha;
   parameters_["weighting"]["beta"] = beta;
   parameters_["weighting"]["correct_Q"] = correct;
-  parameters_["quadrature"]["rule"] = "composite Simpson, step halving";
+  parameters_["quadrature"]["rule"] = "composite Simpson + one Richardson step (composite Boole), step halving";
   parameters_["quadrature"]["tolerance"] = tol;
   parameters_["quadrature"]["max_intervals"] = max_intervals;
   parameters_["quadrature"]["prediction"] = prediction;
@@ -384,13 +384,14 @@ DesignReport KfmpcController::design_report() const {
   rank["plant_directions_lost"] = s.plant_directions_lost;
   det["rank_report"] = rank;
   YAML::Node quad;
-  quad["rule"] = "composite Simpson; error = |S_h - S_2h| / 15 (relative)";
+  quad["rule"] = "composite Simpson + one Richardson step (Boole); error of K = |K(B_h) - K(B_2h)| / 63 (relative)";
   quad["step_s"] = d.mpc.quadrature_step_s;
   quad["intervals"] = d.mpc.quadrature_intervals;
   quad["error_K"] = d.mpc.quadrature_error_K;
   quad["error_Omega"] = d.mpc.quadrature_error_Omega;
   quad["error_Psi"] = d.mpc.quadrature_error_Psi;
   quad["cond_Omega"] = d.mpc.cond_Omega;
+  quad["eq30_recursion_applicable"] = d.mpc.eq30_applicable;
   quad["eq30_recursion_discrepancy"] = d.mpc.eq30_discrepancy;
   quad["eq30_recursion_amplification"] = d.mpc.eq30_amplification;
   det["quadrature"] = quad;

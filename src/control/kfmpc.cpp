@@ -40,7 +40,11 @@ std::string dims(const Eigen::MatrixXd& M) { return std::to_string(M.rows()) + "
 
 Eigen::MatrixXd psd_sqrt(const Eigen::MatrixXd& W) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (W + W.transpose()));
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+  // Rounding leaves eigenvalues of order eps ||W|| where W is singular; their square roots would look like noise
+  // reaching every mode.
+  const double floor = 1e-12 * std::max(es.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+  const Eigen::VectorXd ev = es.eigenvalues().unaryExpr([floor](double v) { return v > floor ? std::sqrt(v) : 0.0; });
+  return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
 }
 
 Eigen::VectorXcd modes_on(const Eigen::MatrixXd& A, const Eigen::MatrixXd& basis) {

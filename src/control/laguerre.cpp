@@ -180,11 +180,24 @@ ReducedCare solve_care_controllable(const Eigen::MatrixXd& A, const Eigen::Matri
   if (rc.V.cols() == 0) throw DesignError("solve_care_controllable: B = " + str(B) + " controls nothing");
   const Eigen::MatrixXd W = orthogonal_complement(rc.V);
   rc.uncontrollable = W.cols() > 0 ? sorted_eigenvalues(W.transpose() * A * W) : Eigen::VectorXcd();
-  const Eigen::MatrixXd Ar = rc.V.transpose() * A * rc.V, Br = rc.V.transpose() * B;
+  Eigen::MatrixXd Ar = rc.V.transpose() * A * rc.V, Br = rc.V.transpose() * B;
   Eigen::MatrixXd Qr = rc.V.transpose() * Q * rc.V;
   Qr = 0.5 * (Qr + Qr.transpose());
-  const CareSolution sol = solve_care(Ar, Br, Qr, R);
-  rc.X = rc.V * sol.X * rc.V.transpose();
+  // Modes the cost does not see (unobservable from Q^1/2, an A-invariant subspace U) cost nothing: the optimal
+  // solution vanishes on U and is the stabilizing solution of the part observable from Q (O = U's complement),
+  // which is autonomous: O^T A U = 0. Without this a cost-free mode on the imaginary axis (y = theta: the coasting
+  // cart) would make the Riccati equation unsolvable.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Qr);
+  const double qfloor = 1e-12 * std::max(es.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+  const Eigen::MatrixXd Qhalf = es.eigenvectors() *
+                                es.eigenvalues().unaryExpr([qfloor](double v) { return v > qfloor ? std::sqrt(v) : 0.0; }).asDiagonal() *
+                                es.eigenvectors().transpose();
+  const Eigen::MatrixXd O = controllable_subspace(Ar.transpose(), Qhalf);
+  if (O.cols() == 0) throw DesignError("solve_care_controllable: Q = " + str(Q) + " weights no controllable mode");
+  Eigen::MatrixXd Qo = O.transpose() * Qr * O;
+  Qo = 0.5 * (Qo + Qo.transpose());
+  const CareSolution sol = solve_care(O.transpose() * Ar * O, O.transpose() * Br, Qo, R);
+  rc.X = rc.V * O * sol.X * O.transpose() * rc.V.transpose();
   rc.X = 0.5 * (rc.X + rc.X.transpose());
   rc.residual = sol.residual;
   return rc;
@@ -271,6 +284,7 @@ LaguerreMpcDesign design_laguerre_mpc(const Eigen::MatrixXd& A, const Eigen::Mat
     d.eq30_amplification = recursion->amplification();
   } catch (const DesignError&) {
     if (o.prediction == PredictionMethod::recursion) throw;
+    d.eq30_applicable = false;
     d.min_rcond_A_plus_pI = 0.0;
     d.eq30_amplification = std::numeric_limits<double>::infinity();
   }

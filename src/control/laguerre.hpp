@@ -100,6 +100,7 @@ struct LaguerreMpcDesign {
   double quadrature_error_Omega = 0.0;  ///< relative error estimate of Omega - R_L
   double quadrature_error_Psi = 0.0;    ///< relative error estimate of Psi
   double min_rcond_A_plus_pI = 0.0;     ///< conditioning of the eq. 30 recursion (0 when A + p I is singular)
+  bool eq30_applicable = true;          ///< false when A - alpha I + p_j I is singular (e.g. p = alpha, A has a pole at 0)
   double eq30_amplification = 0.0;      ///< LaguerrePrediction::amplification() (inf when not applicable)
   double eq30_discrepancy = 0.0;        ///< max relative difference recursion vs block exponential at T_p/4 ... T_p
   Eigen::VectorXcd closed_loop_poles;   ///< eig(A - B K), sorted
@@ -118,9 +119,10 @@ Eigen::MatrixXd controllable_subspace(const Eigen::MatrixXd& A, const Eigen::Mat
 /// Orthonormal basis of the orthogonal complement of the column span of V (V orthonormal, n x r).
 Eigen::MatrixXd orthogonal_complement(const Eigen::MatrixXd& V);
 
-/// Stabilizing Riccati solution of A^T X + X A - X B R^-1 B^T X + Q = 0 restricted to the controllable
-/// subspace: X = V X_r V^T with X_r the CARE solution of (V^T A V, V^T B, V^T Q V, R). Equals the ordinary
-/// solution when (A, B) is controllable. Throws DesignError when the reduced problem has none.
+/// Riccati solution of A^T X + X A - X B R^-1 B^T X + Q = 0 on the controllable subspace V, and within it on the
+/// part the cost sees (observable from Q^1/2): X = V O X_o O^T V^T with X_o the stabilizing CARE solution of the
+/// reduced problem. Equals the ordinary stabilizing solution when (A, B) is controllable and (Q^1/2, A) observable.
+/// Throws DesignError when the reduced problem has none.
 struct ReducedCare {
   Eigen::MatrixXd X;                   ///< n x n
   Eigen::MatrixXd V;                   ///< n x r basis of the controllable subspace
