@@ -1,9 +1,9 @@
-# Tracking a slow sine of the cart position, 0.1 m at 0.2 Hz from t = 1 s; 1 % sensor noise.
+# Tracking a slow sine of the cart position, 0.1 m at 0.05 Hz from t = 1 s; 1 % sensor noise.
 # Integral action gives zero steady-state error only for piecewise-constant references: the error that remains
 # here (a lag) is what the metrics' steady_state_error_x_m (mean |x - r(t)| over the last second) shows.
 name: track_sine
-description: cart reference 0.1 sin(2 pi 0.2 (t - 1)) m from t = 1 s, 1 % sensor noise
-duration_s: 11.0
+description: cart reference 0.1 sin(2 pi 0.05 (t - 1)) m from t = 1 s, 1 % sensor noise
+duration_s: 31.0
 seed: 1
 plant:
   model: builtin
@@ -14,7 +14,7 @@ sensors:
   outputs: [x, theta]
   noise_percent: 1
   full_scale: {x: 0.1, theta: 0.05}
-reference: {type: sine, amplitude_m: 0.1, frequency_Hz: 0.2, offset_m: 0.0, start_s: 1.0}
+reference: {type: sine, amplitude_m: 0.1, frequency_Hz: 0.05, offset_m: 0.0, start_s: 1.0}
 controllers:
   kfmpc: {}
   lqr: {}

@@ -222,7 +222,8 @@ int main(int argc, char** argv) {
         for (const char* Tp : {"1", "2", "3"})
           for (const char* weighted : {"yes", "no"}) {
             Point pt{pr, {{"laguerre.p", p}, {"laguerre.N", N}, {"horizon_s", Tp}}, 0.01};
-            pt.set["weighting.alpha"] = std::string(weighted) == "yes" ? (pr == "ctms" ? "6" : "2") : "0";
+            const char* alpha = std::string(weighted) == "yes" ? (pr == "ctms" ? "6" : "2") : "0";
+            pt.set.emplace("weighting.alpha", alpha);  // (not operator=: GCC 12 warns falsely, PR 105329)
             lag.push_back(pt);
           }
   const auto lag_rows =
@@ -241,7 +242,8 @@ int main(int argc, char** argv) {
       for (const char* Tp : {"1", "2", "3", "4", "6"})
         for (const char* weighted : {"yes", "no"}) {
           Point pt{pr, {{"laguerre.N", N}, {"horizon_s", Tp}}, 0.01};
-          pt.set["weighting.alpha"] = std::string(weighted) == "yes" ? (pr == "ctms" ? "6" : "2") : "0";
+          const char* alpha = std::string(weighted) == "yes" ? (pr == "ctms" ? "6" : "2") : "0";
+            pt.set.emplace("weighting.alpha", alpha);  // (not operator=: GCC 12 warns falsely, PR 105329)
           lim.push_back(pt);
         }
   const auto lim_rows = sweep(dir, "lqr_limit", {"laguerre.N", "horizon_s", "weighting.alpha"}, lim, false);

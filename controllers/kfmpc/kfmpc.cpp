@@ -131,9 +131,11 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   if (constrained_ && !std::isfinite(bound_u_N_) && !std::isfinite(bound_du_Nps_))
     con.fail("enabled", "u_max_N or du_max_Nps finite when constraints are enabled");
   const int rows = (std::isfinite(bound_u_N_) ? 2 : 0) + (std::isfinite(bound_du_Nps_) ? 2 : 0);
-  if (constrained_ && rows * static_cast<int>(points_s_.size()) > kMaxConstraints)
-    con.fail("points_s", "at most " + std::to_string(kMaxConstraints / rows) + " times with these bounds (" +
-                             std::to_string(kMaxConstraints) + " QP rows)");
+  int total_rows = 0;
+  for (double t : points_s_) total_rows += t == 0.0 ? 2 : rows;
+  if (constrained_ && total_rows > kMaxConstraints)
+    con.fail("points_s", "at most " + std::to_string(kMaxConstraints) + " QP rows (2 at t = 0, " + std::to_string(rows) +
+                             " at each later time with these bounds)");
 
   // The design (control layer).
   const Eigen::MatrixXd Cm = control::output_matrix(outputs_);
@@ -185,37 +187,42 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
 
   if (constrained_) {
     const control::LaguerreConstraintRows cr =
-        control::laguerre_constraint_rows(options_.mpc.networks, period_s_, points_s_);
+        control::laguerre_constraint_rows(options_.mpc.networks, period_s_, points_s_, alpha);
     const int Nt = static_cast<int>(design_.mpc.L0_block.cols());
-    const int total = rows * static_cast<int>(points_s_.size());
-    Eigen::MatrixXd M(total, Nt);
-    gamma_base_.resize(total);
-    gamma_uprev_.resize(total);
+    Eigen::MatrixXd M(kMaxConstraints, Nt);
+    gamma_base_.resize(kMaxConstraints);
+    gamma_uprev_.resize(kMaxConstraints);
     int r = 0;
+    auto add = [&](const Eigen::RowVectorXd& row, double base, double uprev) {
+      M.row(r) = row;
+      gamma_base_(r) = base;
+      gamma_uprev_(r++) = uprev;
+    };
+    first_rows_ = false;
     for (size_t k = 0; k < points_s_.size(); ++k) {
       const auto i = static_cast<Eigen::Index>(k);
-      if (std::isfinite(bound_du_Nps_)) {
-        // -du_max <= L(tau)^T eta <= du_max
-        M.row(r) = cr.rate.row(i);
-        gamma_base_(r) = bound_du_Nps_;
-        gamma_uprev_(r++) = 0.0;
-        M.row(r) = -cr.rate.row(i);
-        gamma_base_(r) = bound_du_Nps_;
-        gamma_uprev_(r++) = 0.0;
+      if (points_s_[k] == 0.0) {
+        // At tau = 0 the rate row L0^T and the amplitude row T L0^T are parallel (a degenerate dual that Hildreth
+        // crawls through): one pair of rows on du/dt(t_i) with the tighter bound, rebuilt each sample.
+        add(cr.rate.row(i), 0.0, 0.0);
+        add(-cr.rate.row(i), 0.0, 0.0);
+        first_rows_ = true;
+        continue;
       }
-      if (std::isfinite(bound_u_N_)) {
-        // -u_max <= u_prev + a(tau)^T eta <= u_max
-        M.row(r) = cr.amplitude.row(i);
-        gamma_base_(r) = bound_u_N_;
-        gamma_uprev_(r++) = -1.0;
-        M.row(r) = -cr.amplitude.row(i);
-        gamma_base_(r) = bound_u_N_;
-        gamma_uprev_(r++) = 1.0;
+      if (std::isfinite(bound_du_Nps_)) {  // -du_max <= du/dt(t_i + tau) <= du_max
+        add(cr.rate.row(i), bound_du_Nps_, 0.0);
+        add(-cr.rate.row(i), bound_du_Nps_, 0.0);
+      }
+      if (std::isfinite(bound_u_N_)) {  // -u_max <= u_prev + a(tau)^T eta <= u_max
+        add(cr.amplitude.row(i), bound_u_N_, -1.0);
+        add(-cr.amplitude.row(i), bound_u_N_, 1.0);
       }
     }
     // J = eta^T Omega eta + 2 eta^T Psi e  <=>  1/2 eta^T E eta + eta^T F with E = 2 Omega, F = 2 Psi e.
-    qp_.setup(2.0 * design_.mpc.Omega, M);
-    gamma_.resize(total);
+    qp_.setup(2.0 * design_.mpc.Omega, M.topRows(r));
+    gamma_base_.conservativeResize(r);
+    gamma_uprev_.conservativeResize(r);
+    gamma_.resize(r);
   }
 
   // Everything needed to recompute the design elsewhere.
@@ -284,6 +291,11 @@ StepStatus KfmpcController::compute(const StepInput& input, double& u_N) {
     eta_.noalias() = -H_ * x_hat_;
     eta_ += h_ref_ * r;
     gamma_ = gamma_base_ + gamma_uprev_ * u_prev_;
+    if (first_rows_) {
+      // du/dt(t_i) within the rate bound and within what keeps u = u_prev + T du/dt inside the amplitude bound.
+      gamma_(0) = std::min(bound_du_Nps_, (bound_u_N_ - u_prev_) / period_s_);
+      gamma_(1) = std::min(bound_du_Nps_, (bound_u_N_ + u_prev_) / period_s_);
+    }
     const Qp::Result r = qp_.solve(eta_, gamma_, qp_max_iterations_, qp_tolerance_);
     du = L0_.dot(eta_);
     ++stats_.samples;
@@ -303,8 +315,9 @@ StepStatus KfmpcController::compute(const StepInput& input, double& u_N) {
       hi = std::min(hi, u_prev_ + period_s_ * bound_du_Nps_);
     }
     if (u < lo || u > hi) {
+      // Landing exactly on an active bound leaves rounding-level excursions: only count real misses.
+      if (u < lo - 1e-9 * (1.0 + std::abs(lo)) || u > hi + 1e-9 * (1.0 + std::abs(hi))) ++stats_.clipped;
       u = std::clamp(u, lo, hi);
-      ++stats_.clipped;
     }
   }
   if (!std::isfinite(u)) return StepStatus::failed;

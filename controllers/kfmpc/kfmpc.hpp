@@ -91,6 +91,7 @@ class KfmpcController final : public Controller {
   Qp qp_;
   // Row kinds of the QP, so gamma is rebuilt each sample without allocation: gamma = base + sign * u_prev.
   ConVector gamma_base_, gamma_uprev_;
+  bool first_rows_ = false;  // rows 0 and 1 bound du/dt(t_i) by the tighter of the rate and amplitude bounds
 
   // State.
   StateVector x_hat_, next_;

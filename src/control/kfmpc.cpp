@@ -191,7 +191,7 @@ ObservableKalman design_kalman_observable(const Eigen::MatrixXd& A, const Eigen:
 }
 
 LaguerreConstraintRows laguerre_constraint_rows(const std::vector<LaguerreNetwork>& nets, double period_s,
-                                                const std::vector<double>& points_s) {
+                                                const std::vector<double>& points_s, double alpha) {
   const Eigen::Index m = static_cast<Eigen::Index>(nets.size());
   int total = 0;
   for (const auto& n : nets) total += n.N;
@@ -205,9 +205,15 @@ LaguerreConstraintRows laguerre_constraint_rows(const std::vector<LaguerreNetwor
     for (Eigen::Index j = 0; j < m; ++j) {
       const LaguerreNetwork& net = nets[static_cast<size_t>(j)];
       const Eigen::Index row = static_cast<Eigen::Index>(k) * m + j;
-      const Eigen::VectorXd Lt = laguerre_functions(net, tau);
-      // int_0^tau e^{A_p s} L(0) ds = A_p^-1 (L(tau) - L(0)); A_p is triangular with -p on the diagonal.
-      const Eigen::VectorXd S = net.Ap.triangularView<Eigen::Lower>().solve(Lt - net.L0);
+      // [e^{(A_p + alpha I) tau} L(0); int_0^tau e^{(A_p + alpha I) s} L(0) ds] from one block exponential, which
+      // stays valid when A_p + alpha I is singular (alpha = p).
+      const int N = net.N;
+      Eigen::MatrixXd Zb = Eigen::MatrixXd::Zero(N + 1, N + 1);
+      Zb.topLeftCorner(N, N) = net.Ap + alpha * Eigen::MatrixXd::Identity(N, N);
+      Zb.topRightCorner(N, 1) = net.L0;
+      const Eigen::MatrixXd F = (Zb * tau).exp();
+      const Eigen::VectorXd Lt = F.topLeftCorner(N, N) * net.L0;
+      const Eigen::VectorXd S = F.topRightCorner(N, 1);
       c.rate.block(row, off, 1, net.N) = Lt.transpose();
       c.amplitude.block(row, off, 1, net.N) = (period_s * net.L0 + S).transpose();
       off += net.N;

@@ -109,15 +109,16 @@ struct ObservableKalman {
 ObservableKalman design_kalman_observable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, const Eigen::MatrixXd& W,
                                           const Eigen::MatrixXd& R2);
 
-/// Constraint rows of the Laguerre parameters (Wang 2009, ch. 7): for each time tau in points_s and input j,
-/// rate row L_j(tau)^T (du_j/dt(t_i + tau) = row eta) and amplitude row T L_j(0)^T + int_0^tau L_j(s)^T ds
-/// (u_j(t_i + tau) = u_j(t_{i-1}) + row eta, the first sample held for the period T). Rows ordered by point, then
-/// input.
+/// Constraint rows of the Laguerre parameters (Wang 2009, ch. 7-8): for each time tau in points_s and input j,
+/// rate row e^{alpha tau} L_j(tau)^T (du_j/dt(t_i + tau) = row eta: with exponential weighting the Laguerre
+/// functions describe e^{-alpha tau} du/dt, so the control itself carries e^{alpha tau}) and amplitude row
+/// T L_j(0)^T + int_0^tau e^{alpha s} L_j(s)^T ds (u_j(t_i + tau) = u_j(t_{i-1}) + row eta, the first sample held
+/// for the period T). Rows ordered by point, then input.
 struct LaguerreConstraintRows {
   Eigen::MatrixXd rate;       ///< (points x m) x sum N
   Eigen::MatrixXd amplitude;  ///< (points x m) x sum N
 };
 LaguerreConstraintRows laguerre_constraint_rows(const std::vector<LaguerreNetwork>& nets, double period_s,
-                                                const std::vector<double>& points_s);
+                                                const std::vector<double>& points_s, double alpha = 0.0);
 
 }  // namespace ipbench::control

@@ -440,7 +440,7 @@ TEST(AugmentedModel, StructureOfTheCartPole) {
 
 TEST(Kfmpc, KalmanGainMatchesAnIndependentFareSolution) {
   for (const std::string pr : {"paper", "ctms"})
-    for (const std::vector<std::string> outputs : {std::vector<std::string>{"x"}, std::vector<std::string>{"x", "theta"}}) {
+    for (const std::vector<std::string>& outputs : {std::vector<std::string>{"x"}, std::vector<std::string>{"x", "theta"}}) {
       const StateSpace s = analytic_cartpole(preset(pr));
       const Eigen::MatrixXd Cm = output_matrix(outputs);
       KfmpcOptions o;

@@ -94,3 +94,20 @@ TEST(Metrics, Median) {
   std::vector<double> w{4, 1, 3, 2};
   EXPECT_EQ(median_in_place(w), 2.5);
 }
+
+TEST(Metrics, SteadyStateErrorFollowsATimeVaryingReference) {
+  // x tracks r(t) = 0.1 sin(t) with a constant 2 mm offset: the error is 2 mm whatever r does.
+  Signal s;
+  std::vector<double> r;
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * 1e-3;
+    s.t.push_back(t);
+    r.push_back(0.1 * std::sin(t));
+    s.x.push_back(r.back() + 0.002);
+    s.theta.push_back(0.0);
+    s.u.push_back(0.0);
+  }
+  TraceView v = s.view(1e-3);
+  v.x_ref = r.data();
+  EXPECT_NEAR(compute_metrics(v, 0.0, 0.0, MetricOptions{}).steady_state_error_x_m, 0.002, 1e-12);
+}

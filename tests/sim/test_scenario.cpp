@@ -75,3 +75,34 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("name: t\ncontrollers: {lqr: {}}\n", o).find("--set plant.pole_mass_kg: expected a number"),
             std::string::npos);
 }
+
+TEST(Scenario, ReferenceSignals) {
+  auto ref = [](const std::string& r) { return scenario_from("name: t\ncontrollers: {lqr: {}}\nreference: " + r + "\n").reference; };
+  // A bare x_m is the constant reference of earlier scenarios.
+  const sim::Reference c = ref("{x_m: 0.3}");
+  EXPECT_EQ(c.type, sim::Reference::Type::constant);
+  EXPECT_DOUBLE_EQ(c.at(0.0), 0.3);
+  EXPECT_DOUBLE_EQ(c.at(5.0), 0.3);
+  const sim::Reference s = ref("{type: step, x_m: 0.2, start_s: 1}");
+  EXPECT_DOUBLE_EQ(s.at(0.999), 0.0);
+  EXPECT_DOUBLE_EQ(s.at(1.0), 0.2);
+  const sim::Reference w = ref("{type: sine, amplitude_m: 0.1, frequency_Hz: 0.5, offset_m: 0.05, start_s: 1}");
+  EXPECT_DOUBLE_EQ(w.at(0.5), 0.05);
+  EXPECT_NEAR(w.at(1.5), 0.05 + 0.1, 1e-12);  // a quarter period after the start
+  EXPECT_NEAR(w.at(2.5), 0.05 - 0.1, 1e-12);
+  const sim::Reference q = ref("{type: square, amplitude_m: 0.1, frequency_Hz: 0.25, start_s: 1}");
+  EXPECT_DOUBLE_EQ(q.at(0.9), 0.0);
+  EXPECT_DOUBLE_EQ(q.at(1.0), 0.1);
+  EXPECT_DOUBLE_EQ(q.at(2.9), 0.1);
+  EXPECT_DOUBLE_EQ(q.at(3.1), -0.1);
+  EXPECT_DOUBLE_EQ(q.at(5.1), 0.1);
+  EXPECT_NE(q.describe().find("square"), std::string::npos);
+  EXPECT_NE(error_of("name: t\ncontrollers: {lqr: {}}\nreference: {type: ramp}\n").find("reference.type"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: t\ncontrollers: {lqr: {}}\nreference: {type: sine, amplitude_m: 0.1}\n")
+                .find("reference.frequency_Hz"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: t\ncontrollers: {lqr: {}}\nreference: {type: step, x_m: 0.1, amplitude_m: 1}\n")
+                .find("amplitude_m"),
+            std::string::npos);
+}
