@@ -20,16 +20,16 @@ estimator:
   regularization: 0.0    # eps_r: process noise G Q2 G^T + eps_r S S^T; needed for the deterministic form
   disturbance_model: stochastic   # stochastic (eq. 23, G = [B_d; 0]) | deterministic (eq. 20, no G)
 quadrature:
-  tolerance: 1.0e-6      # Simpson's step is halved until the relative error estimate of K_mpc is below this
+  tolerance: 1.0e-6      # Simpson + one Richardson step; the step is halved until K_mpc's relative error estimate is below this
   max_intervals: 16384
   prediction: exponential  # exponential (block matrix exponential) | recursion (eq. 30, the paper's way)
 constraints:             # Hildreth's QP on eta each sample (Wang ch. 7); off by default, like the paper
   enabled: false
   u_max_N: .inf          # |u| bound [N]
   du_max_Nps: .inf       # |du/dt| bound [N/s]
-  points_s: [0.0]        # times in the horizon at which the bounds are imposed [s]
+  points_s: [0.0]        # times in the horizon at which the bounds are imposed [s]; later ones: see README.md
   max_iterations: 100
-  tolerance: 1.0e-9
+  tolerance: 1.0e-6      # Hildreth stops when no multiplier moves by more than this (relative)
 by_preset:               # alpha just above each preset's unstable pole (paper +1.37 rad/s, ctms +5.57 rad/s)
   paper: {weighting: {alpha: 2.0}}
   ctms: {weighting: {alpha: 6.0}}

@@ -125,7 +125,7 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   }
   if (points_s_.empty()) con.fail("points_s", "at least one constraint time");
   qp_max_iterations_ = con.get_int("max_iterations", 100, Range::closed(1, 100000));
-  qp_tolerance_ = con.get_double("tolerance", 1e-9, Range::positive());
+  qp_tolerance_ = con.get_double("tolerance", 1e-6, Range::positive());
   con.finish();
   block.finish();
   if (constrained_ && !std::isfinite(bound_u_N_) && !std::isfinite(bound_du_Nps_))

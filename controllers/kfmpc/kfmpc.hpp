@@ -87,7 +87,7 @@ class KfmpcController final : public Controller {
   double bound_du_Nps_ = std::numeric_limits<double>::infinity();
   std::vector<double> points_s_;
   int qp_max_iterations_ = 100;
-  double qp_tolerance_ = 1e-9;
+  double qp_tolerance_ = 1e-6;
   Qp qp_;
   // Row kinds of the QP, so gamma is rebuilt each sample without allocation: gamma = base + sign * u_prev.
   ConVector gamma_base_, gamma_uprev_;

@@ -33,6 +33,8 @@ class HildrethQp {
     P_ = M * Eigen::MatrixXd(G_);   // M E^-1 M^T, the dual Hessian
     lambda_ = ConVector::Zero(M.rows());
     d_ = ConVector::Zero(M.rows());
+    inv_diag_ = ConVector::Zero(M.rows());
+    for (Eigen::Index i = 0; i < M.rows(); ++i) inv_diag_(i) = P_(i, i) > 0.0 ? 1.0 / P_(i, i) : 0.0;
   }
 
   int constraints() const { return static_cast<int>(M_.rows()); }
@@ -57,16 +59,23 @@ class HildrethQp {
     // Dual: max_{lambda >= 0} -1/2 lambda^T P lambda - lambda^T d, d = gamma - M eta0.
     d_ = gamma - d_;
     r.converged = false;
+    // Plain loops over contiguous columns: at these sizes Eigen's expression set-up costs more than the arithmetic.
+    const double* P = P_.data();
+    const double* inv = inv_diag_.data();
+    const double* d = d_.data();
+    double* lam = lambda_.data();
     for (int it = 1; it <= max_iterations; ++it) {
       double change = 0.0, size = 0.0;
       for (Eigen::Index i = 0; i < nc; ++i) {
-        const double pii = P_(i, i);
-        if (!(pii > 0.0)) continue;  // a zero row constrains nothing
-        const double w = P_.row(i).dot(lambda_) - pii * lambda_(i) + d_(i);
-        const double li = std::max(0.0, -w / pii);
-        change = std::max(change, std::abs(li - lambda_(i)));
+        if (inv[i] == 0.0) continue;  // a zero row constrains nothing
+        const double* col = P + i * nc;  // P is symmetric: column i is row i
+        double w = d[i];
+        for (Eigen::Index k = 0; k < nc; ++k) w += col[k] * lam[k];
+        w -= col[i] * lam[i];
+        const double li = std::max(0.0, -w * inv[i]);
+        change = std::max(change, std::abs(li - lam[i]));
         size = std::max(size, li);
-        lambda_(i) = li;
+        lam[i] = li;
       }
       r.iterations = it;
       if (change <= tolerance * std::max(1.0, size)) {
@@ -86,7 +95,7 @@ class HildrethQp {
   RowMatrix M_;
   GainMatrix G_;
   ConMatrix P_;
-  ConVector lambda_, d_;
+  ConVector lambda_, d_, inv_diag_;
 };
 
 }  // namespace ipbench::control
