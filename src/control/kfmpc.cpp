@@ -100,7 +100,6 @@ StructureReport analyse_structure(const AugmentedModel& a, const Eigen::MatrixXd
   StructureReport s;
   const Eigen::Index n = a.A.rows(), n1 = Am.rows(), m = Bm.cols(), q = Cm.rows();
   s.states = static_cast<int>(n);
-  const double axis_tol = 1e-8 * std::max(1.0, a.A.norm());
 
   const Eigen::MatrixXd Vc = controllable_subspace(a.A, a.B);
   s.controllability_rank = static_cast<int>(Vc.cols());
@@ -158,10 +157,6 @@ StructureReport analyse_structure(const AugmentedModel& a, const Eigen::MatrixXd
     s.warnings.push_back("augmented model: " + std::to_string(s.plant_directions_lost) +
                          " direction(s) of the plant (x_m, u) do not appear in x_a = [dx_m/dt; y] (with y = theta "
                          "alone: the cart position); the controller cannot regulate them");
-  if (on_imaginary_axis(s.noise_uncontrollable_modes, axis_tol))
-    s.warnings.push_back("estimator: the process noise reaches no mode at s = " + str(s.noise_uncontrollable_modes) +
-                         " (noise controllability rank " + std::to_string(s.noise_controllability_rank) + " of " +
-                         std::to_string(n) + "); on the plant-consistent subspace the FARE may still be solvable (see the estimator poles)");
   return s;
 }
 
@@ -260,6 +255,12 @@ KfmpcDesign design_kfmpc(const Eigen::MatrixXd& Am, const Eigen::MatrixXd& Bm, c
   const Eigen::MatrixXd As = Sb.transpose() * a.A * Sb, Cs = a.C * Sb, Bs = Sb.transpose() * a.B;
   Eigen::MatrixXd Ws = Sb.transpose() * d.process_noise * Sb;
   Ws = 0.5 * (Ws + Ws.transpose());
+  // Modes of S that the process noise never reaches keep their open-loop place in the filter (stable ones) or
+  // are mirrored (unstable ones); on the imaginary axis the FARE has no stabilizing solution (error below).
+  const Eigen::VectorXcd unreached = modes_on(As, orthogonal_complement(controllable_subspace(As, psd_sqrt(Ws))));
+  if (unreached.size() > 0)
+    d.warnings.push_back("estimator: the process noise reaches no mode at s = " + str(unreached) +
+                         " of the plant subspace S; the Kalman filter cannot speed it up");
   Eigen::MatrixXd Ks;
   try {
     const ObservableKalman kf = design_kalman_observable(As, Cs, Ws, o.R2);
@@ -267,10 +268,9 @@ KfmpcDesign design_kfmpc(const Eigen::MatrixXd& Am, const Eigen::MatrixXd& Bm, c
     d.Pi = Sb * kf.Pi * Sb.transpose();
   } catch (const DesignError& e) {
     std::string why = "design_kfmpc: the filter Riccati equation (eq. 36) has no stabilizing solution";
-    const Eigen::VectorXcd reach = modes_on(As, orthogonal_complement(controllable_subspace(As, psd_sqrt(Ws))));
-    if (on_imaginary_axis(reach, 1e-8 * std::max(1.0, a.A.norm())))
+    if (on_imaginary_axis(unreached, 1e-8 * std::max(1.0, a.A.norm())))
       why += ": the process noise G Q2 G^T + eps S S^T (eps = " + num(o.regularization) + ") reaches no mode at s = " +
-             str(reach) + "; give estimator.regularization > 0";
+             str(unreached) + "; give estimator.regularization > 0";
     throw DesignError(why + " (" + e.what() + ")");
   }
   d.Kf = Sb * Ks;

@@ -41,7 +41,7 @@ struct StructureReport {
   double uncontrollable_plant_residual = 0.0;
   Eigen::VectorXcd unobservable_modes;   ///< eigenvalues of A on the unobservable subspace
   Eigen::MatrixXd unobservable_directions;
-  Eigen::VectorXcd noise_uncontrollable_modes;  ///< modes the process noise never reaches
+  Eigen::VectorXcd noise_uncontrollable_modes;  ///< modes of the full augmented model the process noise never reaches
   /// Dimension of the plant states (x_m, u) the augmented state cannot represent (nullity of [[A_m, B_m], [C_m, 0]]);
   /// 1 when y = theta: a shift of the cart position is invisible in x_a.
   int plant_directions_lost = 0;
