@@ -30,6 +30,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(LAPACK REQUIRED)
+find_package(Threads REQUIRED)
 find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
 
 # Embeds a text file (default YAML, model XML) as a C++ string so the binary is self-contained.
@@ -46,7 +47,8 @@ endfunction()
 add_library(ipbench_control SHARED
   src/control/linear_model.cpp
   src/control/riccati.cpp
-  src/control/lti.cpp)
+  src/control/lti.cpp
+  src/control/frequency.cpp)
 target_include_directories(ipbench_control PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipbench>)
 target_link_libraries(ipbench_control PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)
@@ -88,9 +90,17 @@ target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_controllers ipben
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
 target_compile_definitions(ipbench_sim PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Layer 4: command line.
+# Layer 4: outputs (Table 4, figures).
+find_library(MGL_LIBRARY NAMES mgl REQUIRED)
+add_library(ipbench_report STATIC
+  src/report/table4.cpp
+  src/report/figures.cpp)
+target_link_libraries(ipbench_report PUBLIC ipbench_sim ${MGL_LIBRARY} Threads::Threads)
+target_compile_definitions(ipbench_report PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Layer 5: command line.
 add_executable(ipbench src/cli/main.cpp)
-target_link_libraries(ipbench PRIVATE ipbench_sim CLI11::CLI11)
+target_link_libraries(ipbench PRIVATE ipbench_report CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Install and export the SDK so out-of-tree controllers can find_package(ipbench).

@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <sstream>
 
 #include "control/riccati.hpp"
 #include "plant/cartpole_plant.hpp"
+#include "report/table4.hpp"
 #include "sim/app.hpp"
 
 namespace {
@@ -51,6 +53,25 @@ int main(int argc, char** argv) {
   design_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(design_cmd, run.overrides, preset);
 
+  ipbench::report::Table4Options table;
+  std::string table_preset = "all", shard;
+  auto* table_cmd = app.add_subcommand("table4", "regenerate the paper's Table 4 and figures on one plant");
+  table_cmd->add_option("--preset", table_preset, "plant preset")->check(CLI::IsMember({"paper", "ctms", "all"}));
+  table_cmd->add_option("--out", table.out_dir, "output folder (default results/table4)");
+  table_cmd->add_option("--jobs", table.jobs, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  table_cmd->add_option("--shard", shard, "run only slice K of N of the work list and write a partial result (K/N)");
+  table_cmd->add_option("--spec", table.spec_path, "what to measure (default scenarios/table4.yaml)");
+  table_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
+  table_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+
+  std::vector<std::string> merge_dirs;
+  auto* merge_cmd = app.add_subcommand("merge", "combine --shard outputs into the tables of a single run");
+  merge_cmd->add_option("dirs", merge_dirs, "folders holding shard-K-of-N.json files")->required();
+  merge_cmd->add_option("--out", table.out_dir, "output folder (default results/table4)");
+  merge_cmd->add_option("--spec", table.spec_path, "the spec the shards ran (default scenarios/table4.yaml)");
+  merge_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
+  merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with; repeatable");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -67,6 +88,21 @@ int main(int argc, char** argv) {
     if (*list_cmd) return ipbench::sim::command_list(plugins, std::cout);
     if (*lin_cmd) return ipbench::sim::command_linearize(model, lin_overrides, json, std::cout);
     if (*design_cmd) return ipbench::sim::command_design(run, design_controller, json, std::cout);
+    if (*table_cmd || *merge_cmd) {
+      table.plugins = plugins;
+      if (table_preset != "all") table.presets = {table_preset};
+      if (!shard.empty()) {
+        int k = 0, n = 0;
+        char slash = 0;
+        std::istringstream in(shard);
+        if (!(in >> k >> slash >> n) || slash != '/' || n < 1 || k < 1 || k > n || !in.eof())
+          throw ipbench::ConfigError("--shard " + shard + ": expected K/N with 1 <= K <= N, e.g. --shard 2/4");
+        table.shard_index = k;
+        table.shard_count = n;
+      }
+      if (*table_cmd) return ipbench::report::command_table4(table, std::cerr);
+      return ipbench::report::command_merge(merge_dirs, table, std::cerr);
+    }
   } catch (const ipbench::ConfigError& e) {
     std::cerr << "ipbench: error: " << e.what() << "\n";
     return 2;

@@ -120,9 +120,11 @@ nlohmann::json provenance_json() {
   std::string rev = run_capture(git + "log -1 --format=%H -- . ':(exclude)results' 2>/dev/null");
   const std::string dirty = run_capture(git + "status --porcelain --untracked-files=no -- . ':(exclude)results' 2>/dev/null");
   if (rev.empty()) rev = "unknown";
+  const std::string date = run_capture(git + "log -1 --format=%cI -- . ':(exclude)results' 2>/dev/null");
   return {{"ipbench_version", IPBENCH_VERSION_STRING},
           {"git_revision", rev},
           {"git_tree_dirty", !dirty.empty()},
+          {"date", date.empty() ? nlohmann::json(nullptr) : nlohmann::json(date)},
           {"mujoco_version", fmt::format("{}.{}.{}", mj_version() / 100, (mj_version() / 10) % 10, mj_version() % 10)},
           {"eigen_version", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
           {"compiler", fmt::format("gcc {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__)},

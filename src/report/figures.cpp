@@ -1,0 +1,238 @@
+#include "report/figures.hpp"
+
+#include <fmt/format.h>
+#include <mgl2/mgl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "control/frequency.hpp"
+#include "control/lti.hpp"
+
+namespace ipbench::report {
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kColors[] = {"b", "r", "G", "m", "c", "k", "q", "e", "h", "n", "p", "u"};
+const char* color(size_t i) { return kColors[i % (sizeof kColors / sizeof kColors[0])]; }
+
+struct Series {
+  std::vector<double> x, y;
+  std::string label;
+};
+
+// Column c of a trace, every `every` rows.
+Series column(const sim::RunResult& r, size_t c, const std::string& label, size_t every = 5) {
+  Series s;
+  s.label = label;
+  const size_t cols = r.columns.size();
+  for (size_t k = 0; k < r.rows; k += every) {
+    s.x.push_back(r.data[k * cols]);
+    s.y.push_back(r.data[k * cols + c]);
+  }
+  return s;
+}
+
+// MathGL treats '\' and some characters in labels as TeX; keep names plain.
+std::string plain(const std::string& s) {
+  std::string out;
+  for (char ch : s) out += (ch == '_') ? ' ' : ch;
+  return out;
+}
+
+void panel(mglGraph& gr, const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
+           const std::string& ylabel, bool legend, bool logx = false, const char* style_suffix = "") {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const auto& s : series)
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.y[i])) continue;
+      x0 = std::min(x0, s.x[i]);
+      x1 = std::max(x1, s.x[i]);
+      y0 = std::min(y0, s.y[i]);
+      y1 = std::max(y1, s.y[i]);
+    }
+  if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = -1, y1 = 1;
+  const bool scatter = std::string(style_suffix).find(' ') != std::string::npos;
+  if (scatter) {  // pole maps: room around the markers and a symmetric imaginary axis
+    const double ymax = std::max({std::abs(y0), std::abs(y1), 1.0});
+    y0 = -ymax;
+    y1 = ymax;
+    const double xpad = 0.1 * std::max(x1 - x0, 1.0);
+    x0 -= xpad;
+    x1 += xpad;
+  }
+  if (y1 - y0 < 1e-12) y0 -= 1e-3, y1 += 1e-3;
+  const double pad = 0.05 * (y1 - y0);
+  gr.SetRanges(x0, x1, y0 - pad, y1 + pad);
+  gr.SetFunc(logx ? "lg(x)" : "", "");
+  // The quantity and unit go in the title: MathGL's rotated y label collides with exponent tick labels.
+  gr.Title((title + ": " + ylabel).c_str(), "", 4);
+  gr.Axis();
+  gr.Grid("xy", "h:");
+  gr.Label('x', xlabel.c_str(), 0);
+  gr.ClearLegend();
+  for (size_t i = 0; i < series.size(); ++i) {
+    mglData x(static_cast<long>(series[i].x.size())), y(static_cast<long>(series[i].y.size()));
+    for (size_t k = 0; k < series[i].x.size(); ++k) {
+      x.a[k] = series[i].x[k];
+      y.a[k] = series[i].y[k];
+    }
+    const std::string style = std::string(color(i)) + style_suffix;
+    gr.Plot(x, y, style.c_str());
+    if (legend) gr.AddLegend(plain(series[i].label).c_str(), style.c_str());
+  }
+  if (legend) gr.Legend(1, 1, "#", "size 3");
+}
+
+void save(mglGraph& gr, const fs::path& path) {
+  fs::create_directories(path.parent_path());
+  const fs::path tmp = path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
+  gr.WritePNG(tmp.c_str(), "", false);
+  fs::rename(tmp, path);
+}
+
+const size_t kX = 1, kXd = 2, kTh = 3, kThd = 4, kU = 5;
+
+}  // namespace
+
+void write_figures(const FigureInputs& in, std::ostream& log) {
+  const fs::path dir(in.out_dir);
+  const std::string pre = fmt::format(" (preset {})", in.preset);
+
+  {  // Fig. 2: open loop under the 1 N pulse.
+    const sim::RunResult r = in.simulate_open_loop({"sensors.noise_percent=0", "failure.max_abs_theta_rad=1.5"});
+    mglGraph gr(0, 1200, 800);
+    const char* names[4] = {"a: AP, pole angle", "b: AV, angular velocity", "c: CP, cart position", "d: CV, cart velocity"};
+    const char* units[4] = {"theta [rad]", "theta dot [rad/s]", "x [m]", "x dot [m/s]"};
+    const size_t cols[4] = {kTh, kThd, kX, kXd};
+    for (int i = 0; i < 4; ++i) {
+      gr.SubPlot(2, 2, i);
+      panel(gr, {column(r, cols[i], "open loop")}, std::string("Fig. 2") + names[i], "t [s]", units[i], false);
+    }
+    save(gr, dir / "fig2_open_loop.png");
+  }
+
+  std::vector<sim::RunResult> runs;
+  for (const auto& c : in.controllers) runs.push_back(in.simulate(c, {}));
+  {  // Fig. 5: states, all controllers.
+    mglGraph gr(0, 1400, 900);
+    const char* names[4] = {"a: AP", "b: AV", "c: CP", "d: CV"};
+    const char* units[4] = {"theta [rad]", "theta dot [rad/s]", "x [m]", "x dot [m/s]"};
+    const size_t cols[4] = {kTh, kThd, kX, kXd};
+    for (int i = 0; i < 4; ++i) {
+      std::vector<Series> s;
+      for (size_t k = 0; k < runs.size(); ++k) s.push_back(column(runs[k], cols[i], in.controllers[k]));
+      gr.SubPlot(2, 2, i);
+      panel(gr, s, std::string("Fig. 5") + names[i] + pre, "t [s]", units[i], i == 0);
+    }
+    save(gr, dir / "fig5_states.png");
+  }
+  {  // Fig. 6: control signal.
+    mglGraph gr(0, 1200, 600);
+    std::vector<Series> s;
+    for (size_t k = 0; k < runs.size(); ++k) s.push_back(column(runs[k], kU, in.controllers[k]));
+    panel(gr, s, "Fig. 6: control force u(t)" + pre, "t [s]", "u [N]", true);
+    save(gr, dir / "fig6_control.png");
+  }
+  {  // Fig. 7: KFMPC (or the first controller) under a range of pulse amplitudes.
+    const std::string c = std::find(in.controllers.begin(), in.controllers.end(), "kfmpc") != in.controllers.end()
+                              ? "kfmpc"
+                              : in.controllers.front();
+    std::vector<Series> ap, av;
+    for (double f : in.forces_N) {
+      const sim::RunResult r = in.simulate(
+          c, {fmt::format("disturbances=[{{type: pulse, start_s: 1.0, duration_s: 0.1, amplitude_N: {}}}]", f)});
+      const std::string label = fmt::format("F = {:g} N{}", f, r.failure != sim::FailureReason::none ? " (failed)" : "");
+      ap.push_back(column(r, kTh, label));
+      av.push_back(column(r, kThd, label));
+    }
+    mglGraph gr(0, 1400, 600);
+    gr.SubPlot(2, 1, 0);
+    panel(gr, ap, "Fig. 7a: AP, " + c + ", 0.1 s pulses" + pre, "t [s]", "theta [rad]", true);
+    gr.SubPlot(2, 1, 1);
+    panel(gr, av, "Fig. 7b: AV, " + c, "t [s]", "theta dot [rad/s]", false);
+    save(gr, dir / "fig7_forces.png");
+  }
+  {  // Fig. 8: open- and closed-loop poles.
+    mglGraph gr(0, 1400, 600);
+    const Eigen::VectorXcd open = control::sorted_eigenvalues(in.plant.A);
+    Series so;
+    so.label = "open loop";
+    for (Eigen::Index i = 0; i < open.size(); ++i) {
+      so.x.push_back(open(i).real());
+      so.y.push_back(open(i).imag());
+    }
+    gr.SubPlot(2, 1, 0);
+    panel(gr, {so}, "Fig. 8a: open-loop poles" + pre, "Re [1/s]", "Im [1/s]", true, false, " x");
+    std::vector<Series> closed;
+    for (const auto& c : in.controllers) {
+      const DesignReport r = in.design(c);
+      if (!r.state_space) continue;
+      control::StateSpace p = in.plant;
+      p.C = r.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : in.output_matrix;
+      p.D = Eigen::MatrixXd::Zero(p.C.rows(), 1);
+      const Eigen::VectorXcd cl = control::sorted_eigenvalues(control::closed_loop_matrix(p, *r.state_space));
+      Series s;
+      s.label = c;
+      for (Eigen::Index i = 0; i < cl.size(); ++i) {
+        s.x.push_back(cl(i).real());
+        s.y.push_back(cl(i).imag());
+      }
+      closed.push_back(s);
+    }
+    gr.SubPlot(2, 1, 1);
+    panel(gr, closed, "Fig. 8b: closed-loop poles (linear controllers)", "Re [1/s]", "Im [1/s]", true, false, " x");
+    save(gr, dir / "fig8_poles.png");
+  }
+  {  // Fig. 9: Bode magnitude and phase from F to theta, open loop and closed loop with KFMPC (or each linear one).
+    const std::vector<double> w = control::log_frequencies(1e-2, 1e3, 400);
+    const Eigen::MatrixXd Bw = in.plant.B;
+    const Eigen::MatrixXd Cz = Eigen::RowVector4d(0, 0, 1, 0);
+    std::vector<std::pair<std::string, control::StateSpace>> systems;
+    control::StateSpace open = in.plant;
+    open.C = Cz;
+    open.D = Eigen::MatrixXd::Zero(1, 1);
+    systems.emplace_back("open loop", open);
+    for (const auto& c : in.controllers) {
+      const DesignReport r = in.design(c);
+      if (!r.state_space) continue;
+      control::StateSpace p = in.plant;
+      p.C = r.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : in.output_matrix;
+      p.D = Eigen::MatrixXd::Zero(p.C.rows(), 1);
+      systems.emplace_back("with " + c, control::closed_loop_system(p, *r.state_space, Bw, Cz));
+    }
+    std::vector<Series> mag, phase;
+    for (const auto& [label, sys] : systems) {
+      Series m, ph;
+      m.label = ph.label = label;
+      double unwrap = 0, last = 0;
+      for (size_t i = 0; i < w.size(); ++i) {
+        const std::complex<double> g = control::frequency_response(sys, w[i])(0, 0);
+        double a = std::arg(g) * 180 / M_PI;
+        if (i > 0) {
+          while (a + unwrap - last > 180) unwrap -= 360;
+          while (a + unwrap - last < -180) unwrap += 360;
+        }
+        last = a + unwrap;
+        m.x.push_back(w[i]);
+        m.y.push_back(20 * std::log10(std::abs(g)));
+        ph.x.push_back(w[i]);
+        ph.y.push_back(last);
+      }
+      mag.push_back(m);
+      phase.push_back(ph);
+    }
+    mglGraph gr(0, 1400, 600);
+    gr.SubPlot(2, 1, 0);
+    panel(gr, mag, "Fig. 9: |theta / F|" + pre, "omega [rad/s]", "magnitude [dB]", true, true);
+    gr.SubPlot(2, 1, 1);
+    panel(gr, phase, "Fig. 9: phase of theta / F", "omega [rad/s]", "phase [deg]", false, true);
+    save(gr, dir / "fig9_bode.png");
+  }
+  log << "wrote figures to " << dir.string() << "\n";
+}
+
+}  // namespace ipbench::report

@@ -1,0 +1,31 @@
+#pragma once
+// The paper's figures (2, 5, 6, 7, 8, 9) as PNG, drawn with MathGL from runs of the same code as the tables.
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "api/controller.hpp"
+#include "sim/simulation.hpp"
+
+namespace ipbench::report {
+
+struct FigureInputs {
+  std::string preset;
+  std::vector<std::string> controllers;
+  std::vector<double> forces_N;   ///< Fig. 7 pulse amplitudes
+  std::string out_dir;
+  /// Runs controller c on the base scenario with --set style overrides.
+  std::function<sim::RunResult(const std::string& c, const std::vector<std::string>& sets)> simulate;
+  /// Runs the uncontrolled plant (u = 0) on the base scenario with overrides.
+  std::function<sim::RunResult(const std::vector<std::string>& sets)> simulate_open_loop;
+  control::StateSpace plant;      ///< linear design model (A, B; C = I4)
+  Eigen::MatrixXd output_matrix;  ///< measured outputs
+  std::function<DesignReport(const std::string& c)> design;
+};
+
+/// Writes fig2_open_loop.png, fig5_states.png, fig6_control.png, fig7_forces.png, fig8_poles.png,
+/// fig9_bode.png into out_dir (atomically, via a temporary name).
+void write_figures(const FigureInputs& in, std::ostream& log);
+
+}  // namespace ipbench::report

@@ -1,0 +1,30 @@
+#pragma once
+// `ipbench table4`: every registered controller on the same plant, forces, noise and seeds, with the paper's
+// Table 4 values beside ours, and the paper's figures. Work is a deterministic list of items run by a worker
+// pool; results depend only on the items, so --jobs and --shard change nothing in the outputs.
+#include <nlohmann/json.hpp>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace ipbench::report {
+
+struct Table4Options {
+  std::string spec_path = "scenarios/table4.yaml";
+  std::vector<std::string> presets{"paper", "ctms"};
+  std::string out_dir = "results/table4";
+  int jobs = 0;             ///< 0: all cores
+  int shard_index = 0;      ///< 1-based K of --shard K/N; 0 = no sharding
+  int shard_count = 0;
+  std::vector<std::string> plugins;
+  bool figures = true;
+};
+
+/// Runs the table (or one shard of its work list). Returns the exit code.
+int command_table4(const Table4Options& options, std::ostream& log);
+
+/// Combines shard outputs (folders written by --shard) into the tables of a single run. Returns the exit code.
+int command_merge(const std::vector<std::string>& shard_dirs, const Table4Options& options, std::ostream& log);
+
+}  // namespace ipbench::report

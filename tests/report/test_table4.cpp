@@ -1,0 +1,130 @@
+// `ipbench table4` and `merge` through the real binary, on a small work list: determinism across workers and
+// shards, every controller (and a plugin) gets a column, numbers agree with `ipbench run`, figures are written.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& args, std::string* output = nullptr) {
+  const std::string cmd = std::string(IPBENCH_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kSpec = std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/small_spec.yaml";
+const std::string kCommon = " --spec " + kSpec + " --preset ctms --no-figures --plugin " + EXAMPLE_PLUGIN;
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::path(IPBENCH_TEST_TMP) / name;
+  fs::remove_all(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(Table4, SameBytesForOneTwoWorkersAndFourMergedShards) {
+  const fs::path a = fresh("jobs1"), b = fresh("jobs2"), shards = fresh("shards"), merged = fresh("merged");
+  std::string out;
+  ASSERT_EQ(run("table4" + kCommon + " --jobs 1 --out " + a.string(), &out), 0) << out;
+  ASSERT_EQ(run("table4" + kCommon + " --jobs 2 --out " + b.string(), &out), 0) << out;
+  for (int k = 1; k <= 4; ++k)
+    ASSERT_EQ(run("table4" + kCommon + " --jobs 1 --shard " + std::to_string(k) + "/4 --out " + shards.string(), &out), 0)
+        << out;
+  ASSERT_EQ(run("merge " + shards.string() + " --spec " + kSpec + " --no-figures --plugin " + EXAMPLE_PLUGIN +
+                    " --out " + merged.string(),
+                &out),
+            0)
+      << out;
+  const std::string csv = slurp(a / "ctms" / "table4.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv, slurp(b / "ctms" / "table4.csv"));
+  EXPECT_EQ(csv, slurp(merged / "ctms" / "table4.csv"));
+  EXPECT_EQ(slurp(a / "ctms" / "table4.md"), slurp(merged / "ctms" / "table4.md"));
+  EXPECT_EQ(slurp(a / "ctms" / "table4.json"), slurp(b / "ctms" / "table4.json"));
+  // A missing shard is an error, not a silently partial table.
+  fs::remove(shards / "shard-3-of-4.json");
+  EXPECT_EQ(run("merge " + shards.string() + " --spec " + kSpec + " --no-figures --plugin " + EXAMPLE_PLUGIN +
+                    " --out " + fresh("partial").string(),
+                &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("missing result"), std::string::npos) << out;
+}
+
+TEST(Table4, EveryControllerAndThePluginHaveAColumnAndNumbersMatchIpbenchRun) {
+  const fs::path dir = fresh("columns");
+  std::string out;
+  ASSERT_EQ(run("table4" + kCommon + " --out " + dir.string(), &out), 0) << out;
+  const nlohmann::json table = nlohmann::json::parse(slurp(dir / "ctms" / "table4.json"));
+  std::string names;
+  ASSERT_EQ(run("list --plugin " + std::string(EXAMPLE_PLUGIN), &names), 0);
+  std::istringstream listed(names);
+  std::string name;
+  int count = 0;
+  const auto controllers = table["controllers"].get<std::vector<std::string>>();
+  while (listed >> name) {
+    ++count;
+    EXPECT_NE(std::find(controllers.begin(), controllers.end(), name), controllers.end()) << name;
+  }
+  EXPECT_EQ(static_cast<int>(controllers.size()), count);
+  EXPECT_NE(std::find(controllers.begin(), controllers.end(), "pole_placement"), controllers.end());
+  // The nominal row equals a separate `ipbench run` of the same scenario.
+  const fs::path single = fresh("single");
+  ASSERT_EQ(run("run " + std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/small_base.yaml --preset ctms --plugin " +
+                    EXAMPLE_PLUGIN + " --controller lqr --controller pole_placement --out " + single.string(),
+                &out),
+            0)
+      << out;
+  const nlohmann::json metrics = nlohmann::json::parse(slurp(single / "metrics.json"));
+  for (const auto& row : table["rows"]) {
+    const std::string metric = row["metric"];
+    const char* key = metric == "overshoot_peak_rad"    ? "overshoot_rad"
+                      : metric == "undershoot_peak_rad" ? "undershoot_rad"
+                      : metric == "settling_time_s"     ? "settling_time_s"
+                      : metric == "control_energy_N2s"  ? "control_energy_N2s"
+                                                        : nullptr;
+    if (!key) continue;
+    for (const std::string c : {"lqr", "pole_placement"})
+      EXPECT_EQ(row["values"][c]["ours"], metrics["controllers"][c][key]) << metric << " " << c;
+  }
+}
+
+TEST(Table4, FiguresAreWrittenAsPng) {
+  const fs::path dir = fresh("figures");
+  std::string out;
+  ASSERT_EQ(run("table4 --spec " + kSpec + " --preset paper --out " + dir.string(), &out), 0) << out;
+  for (const char* f : {"fig2_open_loop.png", "fig5_states.png", "fig6_control.png", "fig7_forces.png",
+                        "fig8_poles.png", "fig9_bode.png"}) {
+    const std::string png = slurp(dir / "paper" / "figures" / f);
+    ASSERT_GT(png.size(), 10000u) << f;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << f;
+  }
+}
+
+TEST(Table4, BadShardAndSpecAreBadInput) {
+  std::string out;
+  EXPECT_EQ(run("table4 --spec " + kSpec + " --shard 5/4 --out " + fresh("bad").string(), &out), 2) << out;
+  EXPECT_EQ(run("table4 --spec /nonexistent.yaml --out " + fresh("bad2").string(), &out), 2) << out;
+  EXPECT_FALSE(fs::exists(fs::path(IPBENCH_TEST_TMP) / "bad2"));
+}
