@@ -2,3 +2,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_step bench_step.cpp)
 target_link_libraries(bench_step PRIVATE ipbench_sim benchmark::benchmark)
 target_compile_definitions(bench_step PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_table4 bench_table4.cpp)
+target_link_libraries(bench_table4 PRIVATE ipbench_report benchmark::benchmark)
+target_compile_definitions(bench_table4 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,13 @@
 #!/usr/bin/env bash
-# Builds (scripts/setup.sh) and runs the closed-loop benchmark; prints closed-loop / raw mj_step ratios.
+# Builds (scripts/setup.sh) and runs the benchmarks; each prints the ratios measured in its own run:
+#   bench_step    closed-loop step / raw mj_step
+#   bench_table4  wall time of the Table 4 regeneration per preset, speed-up from 1 to 2 workers
+#   bench_*       per-controller step costs (when present)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh >/dev/null
-build/bench/bench_step --benchmark_min_time=1 --benchmark_repetitions=1 "$@"
+for b in build/bench_*; do
+  [ -x "$b" ] || continue
+  echo "== $b"
+  if [ "$(basename "$b")" = bench_table4 ]; then "$b" "$@"; else "$b" --benchmark_min_time=1 "$@"; fi
+done
