@@ -61,6 +61,12 @@ add_library(ipbench_api SHARED
 target_link_libraries(ipbench_api PUBLIC ipbench_control yaml-cpp)
 set_target_properties(ipbench_api PROPERTIES EXPORT_NAME api)
 target_compile_definitions(ipbench_api PUBLIC IPBENCH_VERSION_STRING="${PROJECT_VERSION}")
+if(IPBENCH_SANITIZE)
+  # A sanitized SDK needs sanitized plugins: Eigen's allocations cross the boundary, and mixing instrumented
+  # and plain code makes ASan see frees of memory it did not allocate.
+  target_compile_options(ipbench_api INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined -fno-omit-frame-pointer>)
+  target_link_options(ipbench_api INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+endif()
 
 # Built-in controllers: one folder each under controllers/.
 add_library(ipbench_controllers STATIC
