@@ -8,3 +8,4 @@ build/ipbench table4 --preset all --out results/table4
 for preset in paper ctms; do
   build/ipbench run scenarios/impulse_1N.yaml --preset "$preset" --out "results/impulse_1N/$preset"
 done
+scripts/update_readme_tables.sh
