@@ -10,6 +10,7 @@
 
 #include "control/frequency.hpp"
 #include "control/lti.hpp"
+#include "sim/app.hpp"
 
 namespace ipbench::report {
 namespace fs = std::filesystem;
@@ -158,7 +159,7 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
   }
   {  // Fig. 8: open- and closed-loop poles.
     mglGraph gr(0, 1400, 600);
-    const Eigen::VectorXcd open = control::sorted_eigenvalues(in.plant.A);
+    const Eigen::VectorXcd open = control::sorted_eigenvalues(in.context.plant.A);
     Series so;
     so.label = "open loop";
     for (Eigen::Index i = 0; i < open.size(); ++i) {
@@ -171,9 +172,7 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     for (const auto& c : in.controllers) {
       const DesignReport r = in.design(c);
       if (!r.state_space) continue;
-      control::StateSpace p = in.plant;
-      p.C = r.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : in.output_matrix;
-      p.D = Eigen::MatrixXd::Zero(p.C.rows(), 1);
+      const control::StateSpace p = sim::plant_seen_by(in.context, r);
       const Eigen::VectorXcd cl = control::sorted_eigenvalues(control::closed_loop_matrix(p, *r.state_space));
       Series s;
       s.label = c;
@@ -189,19 +188,17 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
   }
   {  // Fig. 9: Bode magnitude and phase from F to theta, open loop and closed loop with KFMPC (or each linear one).
     const std::vector<double> w = control::log_frequencies(1e-2, 1e3, 400);
-    const Eigen::MatrixXd Bw = in.plant.B;
+    const Eigen::MatrixXd Bw = in.context.plant.B;
     const Eigen::MatrixXd Cz = Eigen::RowVector4d(0, 0, 1, 0);
     std::vector<std::pair<std::string, control::StateSpace>> systems;
-    control::StateSpace open = in.plant;
+    control::StateSpace open = in.context.plant;
     open.C = Cz;
     open.D = Eigen::MatrixXd::Zero(1, 1);
     systems.emplace_back("open loop", open);
     for (const auto& c : in.controllers) {
       const DesignReport r = in.design(c);
       if (!r.state_space) continue;
-      control::StateSpace p = in.plant;
-      p.C = r.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : in.output_matrix;
-      p.D = Eigen::MatrixXd::Zero(p.C.rows(), 1);
+      const control::StateSpace p = sim::plant_seen_by(in.context, r);
       systems.emplace_back("with " + c, control::closed_loop_system(p, *r.state_space, Bw, Cz));
     }
     std::vector<Series> mag, phase;

@@ -19,8 +19,7 @@ struct FigureInputs {
   std::function<sim::RunResult(const std::string& c, const std::vector<std::string>& sets)> simulate;
   /// Runs the uncontrolled plant (u = 0) on the base scenario with overrides.
   std::function<sim::RunResult(const std::vector<std::string>& sets)> simulate_open_loop;
-  control::StateSpace plant;      ///< linear design model (A, B; C = I4)
-  Eigen::MatrixXd output_matrix;  ///< measured outputs
+  ControllerContext context;      ///< the design model and measured outputs
   std::function<DesignReport(const std::string& c)> design;
 };
 

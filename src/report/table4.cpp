@@ -199,9 +199,7 @@ struct Runner {
     sim::ConfiguredController cc = make(pc, name);
     const DesignReport r = cc.controller->design_report();
     if (!r.state_space) return {{"linear", false}};
-    control::StateSpace plant = pc.design_context.plant;
-    plant.C = r.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : pc.design_context.output_matrix;
-    plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
+    const control::StateSpace plant = sim::plant_seen_by(pc.design_context, r);
     const Eigen::VectorXcd poles = control::sorted_eigenvalues(control::closed_loop_matrix(plant, *r.state_space));
     double max_re = -std::numeric_limits<double>::infinity();
     for (Eigen::Index i = 0; i < poles.size(); ++i) max_re = std::max(max_re, poles(i).real());
@@ -500,8 +498,7 @@ void write_preset(const Spec& spec, const PresetContext& pc, const std::vector<s
       sim::ClosedLoop loop(*pc.model, s, zero);
       return loop.run();
     };
-    in.plant = pc.design_context.plant;
-    in.output_matrix = pc.design_context.output_matrix;
+    in.context = pc.design_context;
     in.design = [&](const std::string& c) { return runner.make(pc, c).controller->design_report(); };
     write_figures(in, log);
   }

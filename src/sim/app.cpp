@@ -259,4 +259,11 @@ int command_design(const RunOptions& o, const std::string& controller, bool json
   return 0;
 }
 
+control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report) {
+  control::StateSpace plant = context.plant;
+  plant.C = report.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : context.output_matrix;
+  plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
+  return plant;
+}
+
 }  // namespace ipbench::sim

@@ -49,6 +49,10 @@ int command_linearize(const std::string& model, const ScenarioOverrides& overrid
 /// `ipbench design`: gains, closed-loop poles, state space of one controller.
 int command_design(const RunOptions& options, const std::string& controller, bool json, std::ostream& out);
 
+/// The design model as the controller sees it: outputs are the measured ones, or the full state when the
+/// controller reads the true state; D = 0. Pair it with the report's state_space for closed-loop analysis.
+control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report);
+
 /// The design report of a configured controller as JSON (gains, poles, state_space, warnings).
 nlohmann::json design_json(const ConfiguredController& configured);
 
