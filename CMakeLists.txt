@@ -46,6 +46,7 @@ endfunction()
 add_library(ipbench_control SHARED
   src/control/linear_model.cpp
   src/control/riccati.cpp
+  src/control/hinf.cpp
   src/control/lti.cpp)
 target_include_directories(ipbench_control PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipbench>)
@@ -63,10 +64,13 @@ target_compile_definitions(ipbench_api PUBLIC IPBENCH_VERSION_STRING="${PROJECT_
 # Built-in controllers: one folder each under controllers/.
 add_library(ipbench_controllers STATIC
   controllers/lqr/lqr.cpp
+  controllers/common/kalman_estimator.cpp
+  controllers/hinf/hinf.cpp
   controllers/registry.cpp)
 target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ipbench_controllers PUBLIC ipbench_api)
 ipbench_embed_text(ipbench_controllers lqr_default_yaml ${PROJECT_SOURCE_DIR}/controllers/lqr/default.yaml)
+ipbench_embed_text(ipbench_controllers hinf_default_yaml ${PROJECT_SOURCE_DIR}/controllers/hinf/default.yaml)
 
 # Layer 2: the MuJoCo plant.
 add_library(ipbench_plant STATIC

@@ -42,6 +42,27 @@ Eigen::MatrixXd closed_loop_matrix(const StateSpace& plant, const StateSpace& co
   return Acl;
 }
 
+Eigen::MatrixXd sampled_closed_loop_matrix(const StateSpace& plant, const StateSpace& controller, double dt_s) {
+  // Sizes are checked by closed_loop_matrix.
+  (void)closed_loop_matrix(plant, controller);
+  const Eigen::Index n = plant.A.rows(), nc = controller.A.rows();
+  const DiscreteSystem p = zoh_discretize(plant.A, plant.B, dt_s);
+  Eigen::MatrixXd M(n + nc, n + nc);
+  M.topLeftCorner(n, n) = p.Ad + p.Bd * controller.D * plant.C;
+  if (nc > 0) {
+    const DiscreteSystem c = zoh_discretize(controller.A, controller.B, dt_s);
+    M.topRightCorner(n, nc) = p.Bd * controller.C;
+    M.bottomLeftCorner(nc, n) = c.Bd * plant.C;
+    M.bottomRightCorner(nc, nc) = c.Ad;
+  }
+  return M;
+}
+
+double spectral_radius(const Eigen::MatrixXd& M) {
+  if (M.size() == 0) return 0.0;
+  return Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues().cwiseAbs().maxCoeff();
+}
+
 Eigen::VectorXcd sorted_eigenvalues(const Eigen::MatrixXd& M) {
   Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
   std::sort(ev.data(), ev.data() + ev.size(), [](const std::complex<double>& a, const std::complex<double>& b) {

@@ -20,6 +20,14 @@ Eigen::MatrixXd continuous_from_discrete(const Eigen::MatrixXd& Ad, double dt_s)
 /// xc' = Ac xc + Bc y: returns the closed-loop A over [x; xc].
 Eigen::MatrixXd closed_loop_matrix(const StateSpace& plant, const StateSpace& controller);
 
+/// The same loop run digitally: the plant under a zero-order hold of period dt_s and the controller discretized
+/// with y held over each period (xc[k+1] = Acd xc[k] + Bcd y[k], u[k] = Cc xc[k] + Dc y[k]); returns the discrete
+/// closed-loop matrix over [x; xc]. Its spectral radius < 1 means the sampled loop is stable.
+Eigen::MatrixXd sampled_closed_loop_matrix(const StateSpace& plant, const StateSpace& controller, double dt_s);
+
+/// Largest eigenvalue modulus.
+double spectral_radius(const Eigen::MatrixXd& M);
+
 /// Eigenvalues of a real square matrix, sorted by real part then imaginary part.
 Eigen::VectorXcd sorted_eigenvalues(const Eigen::MatrixXd& M);
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "control/hinf.hpp"
 #include "control/lti.hpp"
 #include "control/riccati.hpp"
 #include "sim/outputs.hpp"
@@ -142,9 +143,15 @@ nlohmann::json design_json(const ConfiguredController& cc) {
     plant.C = r.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : cc.context.output_matrix;
     plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
     j["closed_loop_poles"] = complex_json(control::sorted_eigenvalues(control::closed_loop_matrix(plant, k)));
+    // H-infinity norm from the cart force F (entering like u) to theta of that loop; null when it is unstable.
+    const control::HinfNorm h = control::hinf_norm(control::disturbance_to_state(plant, k, 2));
+    j["hinf_norm_F_to_theta"] = h.stable ? nlohmann::json(h.value) : nlohmann::json(nullptr);
+    j["hinf_norm_F_to_theta_peak_rad_s"] = h.stable ? nlohmann::json(h.peak_frequency_rad_s) : nlohmann::json(nullptr);
   } else {
     j["state_space"] = nullptr;
     j["closed_loop_poles"] = nullptr;
+    j["hinf_norm_F_to_theta"] = nullptr;
+    j["hinf_norm_F_to_theta_peak_rad_s"] = nullptr;
   }
   j["warnings"] = r.warnings;
   return j;

@@ -1,0 +1,56 @@
+#pragma once
+// Steady-state Kalman filter on the measured outputs, run exactly discretized at the control period: the
+// estimator that controllers/lqr uses, shared by the controllers that need velocities (smc, blqg).
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "api/controller.hpp"
+
+namespace ipbench::controllers {
+
+/// x_hat' = A x_hat + B u + L (y - C x_hat), L from control::design_kalman for x' = A x + B (u + w), y = C x + v,
+/// E[w w^T] = process_noise, E[v v^T] = measurement_noise; run as x_hat[k+1] = Phi x_hat[k] + Gu u[k] + Gy y[k]
+/// (zero-order hold of u and y over the control period). x_hat[k] is the one-step prediction from y[0..k-1].
+class KalmanEstimator {
+ public:
+  /// Reads `process_noise` (a positive number) and `measurement_noise` (a positive number or one per output)
+  /// from block, then designs and discretizes the filter. Throws ConfigError on bad keys, DesignError if the
+  /// filter Riccati equation has no stabilizing solution.
+  void configure(ConfigBlock& block, const ControllerContext& context);
+  void reset() { x_hat_.setZero(); }
+  const Eigen::Vector4d& estimate() const { return x_hat_; }
+  /// Advances the estimate with this period's measurement y (num_outputs() values) and applied force; no allocation.
+  void update(const double* y, double u_applied_N);
+  int num_outputs() const { return num_outputs_; }
+
+  const Eigen::MatrixXd& L() const { return L_; }                   ///< continuous gain, 4 x q
+  const Eigen::VectorXcd& poles() const { return poles_; }          ///< eig(A - L C)
+  double process_noise() const { return process_noise_; }
+  const Eigen::MatrixXd& measurement_noise() const { return measurement_noise_; }
+  /// The estimator as an LTI system from [u; y] to x_hat: (A - L C, [B, L], I, 0).
+  control::StateSpace state_space() const;
+  /// Steady-state covariance of the estimation error the sensor noise alone causes (white, per-sample std
+  /// `noise_std` per output): P = Phi P Phi^T + Gy diag(noise_std^2) Gy^T.
+  Eigen::Matrix4d noise_covariance(const std::vector<double>& noise_std) const;
+  /// Gains and weights for a DesignReport, named L, process_noise, measurement_noise.
+  void report(DesignReport& r) const;
+
+ private:
+  using MeasVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+  using GainY = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 4>;
+  control::StateSpace plant_;
+  Eigen::MatrixXd C_;
+  int num_outputs_ = 0;
+  double process_noise_ = 0.0;
+  Eigen::MatrixXd measurement_noise_;
+  Eigen::MatrixXd L_;
+  Eigen::VectorXcd poles_;
+  Eigen::Matrix4d Phi_ = Eigen::Matrix4d::Identity();
+  Eigen::Vector4d Gamma_u_ = Eigen::Vector4d::Zero();
+  GainY Gamma_y_;
+  Eigen::Vector4d x_hat_ = Eigen::Vector4d::Zero();
+  Eigen::Vector4d x_next_ = Eigen::Vector4d::Zero();
+};
+
+}  // namespace ipbench::controllers
