@@ -66,11 +66,15 @@ add_library(ipbench_controllers STATIC
   controllers/lqr/lqr.cpp
   controllers/common/kalman_estimator.cpp
   controllers/hinf/hinf.cpp
+  controllers/smc/smc.cpp
+  controllers/blqg/blqg.cpp
   controllers/registry.cpp)
 target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ipbench_controllers PUBLIC ipbench_api)
 ipbench_embed_text(ipbench_controllers lqr_default_yaml ${PROJECT_SOURCE_DIR}/controllers/lqr/default.yaml)
 ipbench_embed_text(ipbench_controllers hinf_default_yaml ${PROJECT_SOURCE_DIR}/controllers/hinf/default.yaml)
+ipbench_embed_text(ipbench_controllers smc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/smc/default.yaml)
+ipbench_embed_text(ipbench_controllers blqg_default_yaml ${PROJECT_SOURCE_DIR}/controllers/blqg/default.yaml)
 
 # Layer 2: the MuJoCo plant.
 add_library(ipbench_plant STATIC

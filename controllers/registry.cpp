@@ -1,9 +1,13 @@
 #include "controllers/registry.hpp"
 
+#include "blqg_default_yaml.hpp"
+#include "controllers/blqg/blqg.hpp"
 #include "controllers/hinf/hinf.hpp"
 #include "controllers/lqr/lqr.hpp"
+#include "controllers/smc/smc.hpp"
 #include "hinf_default_yaml.hpp"
 #include "lqr_default_yaml.hpp"
+#include "smc_default_yaml.hpp"
 
 namespace ipbench {
 
@@ -15,6 +19,14 @@ std::vector<ControllerFactory> builtin_controllers() {
       {"hinf", "H-infinity output feedback (SLICOT SB10FD, gamma iteration) [Lambrechts et al. 1993]",
        hinf_default_yaml, "controllers/hinf/default.yaml",
        [] { return ControllerPtr(new controllers::HinfController()); }},
+      {"smc", "Sliding mode on (x, x_dot, theta, theta_dot): equivalent control, reaching law, boundary layer "
+       "[Wai & Chang 2006; Irfan et al. 2018]",
+       smc_default_yaml, "controllers/smc/default.yaml",
+       [] { return ControllerPtr(new controllers::SmcController()); }},
+      {"blqg", "Backstepping LQG: Kalman filter, LQR outer loop, integrator backstepping through the pendulum "
+       "[Patra et al. 2019]",
+       blqg_default_yaml, "controllers/blqg/default.yaml",
+       [] { return ControllerPtr(new controllers::BlqgController()); }},
   };
 }
 

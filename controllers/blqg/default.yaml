@@ -1,0 +1,14 @@
+# Defaults of the blqg controller (the one place they live; each run echoes them into resolved_scenario.yaml).
+# State order: x [m], x_dot [m/s], theta [rad], theta_dot [rad/s]; u is the cart force [N]. See README.md for the
+# coordinates zeta = x - lambda theta, eta = x_dot - lambda theta_dot and the three design steps.
+outer_lqr:                        # LQR on (zeta, eta) with theta as its input
+  Q: {diag: [1000.0, 0.0]}        # Table 3's weight 1000 on x, put on zeta (x corrected by the pendulum)
+  R: 1000.0                       # Table 3's weight 1000 on theta, which is the outer loop's input
+backstepping:                     # c3 = c4 = c with b4 * disturbance_bound_N / (1 + c^2) = theta_per_newton_rad
+  theta_per_newton_rad: 0.01      # quasi-static angle a sustained disturbance_bound_N force may cause (stable range / 5)
+  disturbance_bound_N: 1.0        # impulse_1N's pulse amplitude
+  min_gain_per_s: 1.0             # floor for c when the budget is met without feedback
+  last_step: nonlinear            # nonlinear: cancel the cart-pole's theta'' exactly; linear: an LTI controller
+estimator:                        # Kalman filter as lqr's (same defaults): the "G" of LQG
+  process_noise: 1.0
+  measurement_noise: 1.0e-4

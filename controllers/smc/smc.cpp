@@ -1,0 +1,158 @@
+#include "controllers/smc/smc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+#include "control/lti.hpp"
+#include "control/riccati.hpp"
+
+namespace ipbench::controllers {
+
+Eigen::RowVectorXd SmcController::ackermann_surface(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                                    const Eigen::VectorXcd& poles) {
+  const Eigen::Index n = A.rows();
+  if (B.cols() != 1 || B.rows() != n || poles.size() != n - 1)
+    throw control::DesignError("ackermann_surface: need one input and n - 1 = " + std::to_string(n - 1) + " poles");
+  if (control::controllability_rank(A, B) < n)
+    throw control::DesignError("ackermann_surface: (A, B) is not controllable");
+  Eigen::MatrixXd Wc(n, n);
+  Eigen::MatrixXd col = B;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    Wc.col(k) = col;
+    col = A * col;
+  }
+  // P(A) = prod (A - p_i I); real because the poles come in conjugate pairs.
+  Eigen::MatrixXcd P = Eigen::MatrixXcd::Identity(n, n);
+  for (Eigen::Index i = 0; i < poles.size(); ++i)
+    P = P * (A.cast<std::complex<double>>() - poles(i) * Eigen::MatrixXcd::Identity(n, n));
+  if (P.imag().norm() > 1e-9 * std::max(1.0, P.real().norm()))
+    throw control::DesignError("ackermann_surface: the sliding poles are not closed under conjugation");
+  Eigen::RowVectorXd en = Eigen::RowVectorXd::Zero(n);
+  en(n - 1) = 1.0;
+  const Eigen::RowVectorXd S = en * Wc.inverse() * P.real();
+  return S;
+}
+
+void SmcController::configure(ConfigBlock& block, const ControllerContext& context) {
+  plant_ = context.plant;
+  u_max_N_ = context.u_max_N;
+  ConfigBlock surf = block.child("surface");
+  Q_ = surf.get_matrix("Q", 4, 4);
+  if (!Q_.isApprox(Q_.transpose()) ||
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(Q_).eigenvalues().minCoeff() < -1e-12 * Q_.norm())
+    surf.fail("Q", "a symmetric positive semi-definite 4x4 matrix");
+  R_ = surf.get_double("R", Range::positive());
+  surf.finish();
+  ConfigBlock reach = block.child("reaching");
+  disturbance_bound_ = reach.get_double("disturbance_bound_N", Range::non_negative());
+  switching_margin_ = reach.get_double("switching_margin", Range::non_negative());
+  const double rate = reach.get_double("rate_per_s", 0.0, Range::non_negative());
+  reach.finish();
+  ConfigBlock layer = block.child("boundary_layer");
+  noise_sigmas_ = layer.get_double("noise_sigmas", Range::non_negative());
+  sample_factor_ = layer.get_double("sample_factor", Range::non_negative());
+  const double phi_min = layer.get_double("min_width", Range::positive());
+  layer.finish();
+  ConfigBlock est = block.child("estimator");
+  estimator_.configure(est, context);
+  est.finish();
+  block.finish();
+
+  // Sliding poles from the LQR design on (Q, R): its slow (dominant) pair stays, its fast pair is replaced by one
+  // real pole at minus its modulus; the reaching rate q defaults to the same modulus (the fourth pole).
+  const control::LqrDesign lqr = control::design_lqr(plant_.A, plant_.B, Q_, Eigen::MatrixXd::Constant(1, 1, R_));
+  const Eigen::VectorXcd& p = lqr.care.closed_loop_poles;  // sorted by real part: fastest first
+  Eigen::Index slow = 0;
+  for (Eigen::Index i = 1; i < p.size(); ++i)
+    if (std::abs(p(i)) < std::abs(p(slow))) slow = i;
+  Eigen::VectorXcd sp(3);
+  Eigen::Index fastest = 0;
+  for (Eigen::Index i = 1; i < p.size(); ++i)
+    if (std::abs(p(i)) > std::abs(p(fastest))) fastest = i;
+  if (std::abs(p(slow).imag()) > 0.0) {
+    sp(0) = p(slow);
+    sp(1) = std::conj(p(slow));
+  } else {
+    // Real slow pole: keep the two slowest real poles if they exist, else the slow one and the next.
+    Eigen::VectorXd mags = p.cwiseAbs();
+    std::vector<Eigen::Index> order(p.size());
+    for (Eigen::Index i = 0; i < p.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return mags(a) < mags(b); });
+    if (std::abs(p(order[1]).imag()) > 0.0)
+      throw control::DesignError("smc: cannot take the two slowest LQR poles without splitting a complex pair");
+    sp(0) = p(order[0]);
+    sp(1) = p(order[1]);
+  }
+  const double fast = std::abs(p(fastest));
+  sp(2) = std::complex<double>(-fast, 0.0);
+  sliding_poles_ = sp;
+  S_ = ackermann_surface(plant_.A, plant_.B, sliding_poles_);
+  SA_ = S_ * plant_.A;
+  q_ = rate > 0.0 ? rate : fast;
+  k_ = (1.0 + switching_margin_) * disturbance_bound_ * std::abs((S_ * plant_.B)(0, 0));
+  // Boundary layer: wide enough that the sensor noise seen through the estimator (sigma_s) does not switch u, and
+  // that one control period of the full switching rate (k dt) stays inside it.
+  const Eigen::Matrix4d P = estimator_.noise_covariance(context.noise_std);
+  sigma_s_ = std::sqrt(std::max(0.0, (S_ * P * S_.transpose())(0, 0)));
+  phi_ = std::max({noise_sigmas_ * sigma_s_, sample_factor_ * k_ * context.control_period_s, phi_min});
+
+  // Inside the layer the law is linear: u = -(S A + (q + k / phi) S) x_hat. Check that loop, sampled.
+  warnings_.clear();
+  control::StateSpace ctrl = estimator_.state_space();
+  const Eigen::RowVector4d F = SA_ + (q_ + k_ / phi_) * S_;
+  control::StateSpace lin;
+  const Eigen::MatrixXd& C = context.output_matrix;
+  lin.A = plant_.A - plant_.B * F - estimator_.L() * C;
+  lin.B = estimator_.L();
+  lin.C = -F;
+  lin.D = Eigen::MatrixXd::Zero(1, C.rows());
+  control::StateSpace pl = plant_;
+  pl.C = C;
+  pl.D = Eigen::MatrixXd::Zero(C.rows(), 1);
+  layer_spectral_radius_ =
+      control::spectral_radius(control::sampled_closed_loop_matrix(pl, lin, context.control_period_s));
+  if (!(layer_spectral_radius_ < 1.0))
+    warnings_.push_back("inside the boundary layer the sampled loop is unstable (spectral radius " +
+                        std::to_string(layer_spectral_radius_) + "): widen the layer (sample_factor)");
+  reset();
+}
+
+void SmcController::reset() { estimator_.reset(); }
+
+double SmcController::law(const Eigen::Vector4d& e) const {
+  const double s = S_.dot(e);
+  return -SA_.dot(e) - q_ * s - k_ * std::clamp(s / phi_, -1.0, 1.0);
+}
+
+StepStatus SmcController::compute(const StepInput& input, double& u_N) {
+  if (input.num_outputs != estimator_.num_outputs()) return StepStatus::failed;
+  Eigen::Vector4d e = estimator_.estimate();
+  e(0) -= input.x_ref_m;
+  const double u = law(e);
+  if (!std::isfinite(u)) return StepStatus::failed;
+  u_N = u;
+  estimator_.update(input.y, std::clamp(u, -u_max_N_, u_max_N_));
+  return StepStatus::ok;
+}
+
+DesignReport SmcController::design_report() const {
+  DesignReport r;
+  r.gains.emplace_back("S", Eigen::MatrixXd(S_));
+  r.gains.emplace_back("SA", Eigen::MatrixXd(SA_));
+  Eigen::MatrixXd poles(3, 2);
+  for (int i = 0; i < 3; ++i) poles.row(i) << sliding_poles_(i).real(), sliding_poles_(i).imag();
+  r.gains.emplace_back("sliding_poles", poles);
+  r.gains.emplace_back("surface_Q", Eigen::MatrixXd(Q_));
+  r.gains.emplace_back("surface_R", Eigen::MatrixXd::Constant(1, 1, R_));
+  estimator_.report(r);
+  r.scalars.emplace_back("reaching_rate_per_s", q_);
+  r.scalars.emplace_back("switching_gain_N", k_);
+  r.scalars.emplace_back("boundary_layer", phi_);
+  r.scalars.emplace_back("sigma_s_noise", sigma_s_);
+  r.scalars.emplace_back("layer_sampled_loop_spectral_radius", layer_spectral_radius_);
+  r.warnings = warnings_;
+  return r;
+}
+
+}  // namespace ipbench::controllers
