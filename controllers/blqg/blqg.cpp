@@ -92,14 +92,14 @@ void BlqgController::configure(ConfigBlock& block, const ControllerContext& cont
   const Eigen::RowVector4d K_xi = (r_z4_ * Axi_ + r_z3_ + c4_ * r_z4_) / denom;
   K_ = K_xi * T_;
 
+  // Identify the rigid-body constants from the linear model (paper eqs. 3-7): a43 / b4 = g (M + m),
+  // a23 / b4 = m l g, 1 / b4 = (M + m) lambda - m l, a42 = -b b4.
+  const double G1 = A(3, 2) / b4_, G2 = A(1, 2) / b4_;
+  gravity_ = b4_ * (G1 * lambda_ - G2);
+  mass_ = G1 / gravity_;
+  ml_ = G2 / gravity_;
+  damping_ = -A(3, 1) / b4_;
   if (nonlinear_) {
-    // Identify the rigid-body constants from the linear model (paper eqs. 3-7): a43 / b4 = g (M + m),
-    // a23 / b4 = m l g, 1 / b4 = (M + m) lambda - m l, a42 = -b b4.
-    const double G1 = A(3, 2) / b4_, G2 = A(1, 2) / b4_;
-    gravity_ = b4_ * (G1 * lambda_ - G2);
-    mass_ = G1 / gravity_;
-    ml_ = G2 / gravity_;
-    damping_ = -A(3, 1) / b4_;
     if (!(gravity_ > 0.0 && mass_ > 0.0 && ml_ > 0.0 && lambda_ > 0.0 && damping_ >= -1e-9) || !std::isfinite(mass_))
       throw control::DesignError("blqg: the design model does not identify a cart-pole (g = " + num(gravity_) +
                                  ", M + m = " + num(mass_) + ", m l = " + num(ml_) + ", lambda = " + num(lambda_) +

@@ -33,11 +33,20 @@ class BlqgController final : public Controller {
   const Eigen::Matrix4d& T() const { return T_; }
   /// V = xi^T W xi in xi coordinates (the backstepping Lyapunov function), and the (Qo, Ro, Po, Ko, c3, c4) used.
   Eigen::Matrix4d lyapunov_matrix() const;
+  const Eigen::RowVector4d& z3_row() const { return r_z3_; }  ///< z3 = z3_row xi
+  const Eigen::RowVector4d& z4_row() const { return r_z4_; }  ///< z4 = z4_row xi
+  const Eigen::RowVector2d& Ko() const { return Ko_; }
+  const Eigen::Matrix2d& Po() const { return Po_; }
   const Eigen::Matrix2d& Qo() const { return Qo_; }
   double Ro() const { return Ro_; }
   double c3() const { return c3_; }
   double c4() const { return c4_; }
   bool nonlinear() const { return nonlinear_; }
+  /// Rigid-body constants identified from the linear model for the nonlinear last step.
+  struct Identified {
+    double total_mass_kg, ml_kgm, lambda_m, damping_Nspm, gravity_mps2;
+  };
+  Identified identified() const { return {mass_, ml_, lambda_, damping_, gravity_}; }
 
  private:
   Eigen::Matrix2d Qo_ = Eigen::Matrix2d::Identity(), Po_ = Eigen::Matrix2d::Identity();

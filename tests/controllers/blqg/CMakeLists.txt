@@ -1,0 +1,5 @@
+add_executable(test_controller_blqg test_blqg.cpp)
+target_link_libraries(test_controller_blqg PRIVATE ipbench_sim GTest::gtest_main)
+target_include_directories(test_controller_blqg PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(test_controller_blqg PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_controller_blqg)

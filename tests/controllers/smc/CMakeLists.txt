@@ -1,0 +1,5 @@
+add_executable(test_controller_smc test_smc.cpp)
+target_link_libraries(test_controller_smc PRIVATE ipbench_sim GTest::gtest_main)
+target_include_directories(test_controller_smc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(test_controller_smc PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_controller_smc)
