@@ -162,6 +162,13 @@ DesignReport BlqgController::design_report() const {
   r.gains.emplace_back("outer_K", Eigen::MatrixXd(Ko_));
   r.gains.emplace_back("outer_P", Eigen::MatrixXd(Po_));
   estimator_.report(r);
+  const auto poles_matrix = [](const Eigen::VectorXcd& v) {
+    Eigen::MatrixXd m(v.size(), 2);
+    for (Eigen::Index i = 0; i < v.size(); ++i) m.row(i) << v(i).real(), v(i).imag();
+    return m;
+  };
+  r.gains.emplace_back("regulator_poles", poles_matrix(control::sorted_eigenvalues(plant_.A - plant_.B * K_)));
+  r.gains.emplace_back("estimator_poles", poles_matrix(estimator_.poles()));
   r.scalars.emplace_back("lambda_m", lambda_);
   r.scalars.emplace_back("c3_per_s", c3_);
   r.scalars.emplace_back("c4_per_s", c4_);
