@@ -1,6 +1,8 @@
 # Defaults of the blqg controller (the one place they live; each run echoes them into resolved_scenario.yaml).
 # State order: x [m], x_dot [m/s], theta [rad], theta_dot [rad/s]; u is the cart force [N]. See README.md for the
 # coordinates zeta = x - lambda theta, eta = x_dot - lambda theta_dot and the three design steps.
+# Presets: no by_preset section is needed. These are the inputs of the design procedure; the gains it computes
+# differ per preset (paper, ctms) and are listed per preset in README.md and by `ipbench design --preset P`.
 outer_lqr:                        # LQR on (zeta, eta) with theta as its input
   Q: {diag: [1000.0, 0.0]}        # Table 3's weight 1000 on x, put on zeta (x corrected by the pendulum)
   R: 1000.0                       # Table 3's weight 1000 on theta, which is the outer loop's input

@@ -1,5 +1,7 @@
 # Defaults of the smc controller (the one place they live; each run echoes them into resolved_scenario.yaml).
 # State order: x [m], x_dot [m/s], theta [rad], theta_dot [rad/s]; u is the cart force [N]. See README.md.
+# Presets: no by_preset section is needed. These are the inputs of the design procedure; the gains it computes
+# differ per preset (paper, ctms) and are listed per preset in README.md and by `ipbench design --preset P`.
 surface:                     # sliding poles from the LQR design on (Q, R): its slow pair, and minus the modulus
   Q: {diag: [1000.0, 0.0, 1000.0, 0.0]}   # of its fast pair (Table 3's Q1 = 1000 C^T C, R1 = 1, as lqr)
   R: 1.0
