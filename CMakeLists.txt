@@ -48,7 +48,8 @@ add_library(ipbench_control SHARED
   src/control/linear_model.cpp
   src/control/riccati.cpp
   src/control/lti.cpp
-  src/control/frequency.cpp)
+  src/control/frequency.cpp
+  src/control/hinf.cpp)
 target_include_directories(ipbench_control PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipbench>)
 target_link_libraries(ipbench_control PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)
@@ -71,10 +72,17 @@ endif()
 # Built-in controllers: one folder each under controllers/.
 add_library(ipbench_controllers STATIC
   controllers/lqr/lqr.cpp
+  controllers/common/kalman_estimator.cpp
+  controllers/hinf/hinf.cpp
+  controllers/smc/smc.cpp
+  controllers/blqg/blqg.cpp
   controllers/registry.cpp)
 target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ipbench_controllers PUBLIC ipbench_api)
 ipbench_embed_text(ipbench_controllers lqr_default_yaml ${PROJECT_SOURCE_DIR}/controllers/lqr/default.yaml)
+ipbench_embed_text(ipbench_controllers hinf_default_yaml ${PROJECT_SOURCE_DIR}/controllers/hinf/default.yaml)
+ipbench_embed_text(ipbench_controllers smc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/smc/default.yaml)
+ipbench_embed_text(ipbench_controllers blqg_default_yaml ${PROJECT_SOURCE_DIR}/controllers/blqg/default.yaml)
 
 # Layer 2: the MuJoCo plant.
 add_library(ipbench_plant STATIC

@@ -6,3 +6,7 @@ target_compile_definitions(bench_step PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOUR
 add_executable(bench_table4 bench_table4.cpp)
 target_link_libraries(bench_table4 PRIVATE ipbench_report benchmark::benchmark)
 target_compile_definitions(bench_table4 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_baselines2 bench_baselines2.cpp)
+target_link_libraries(bench_baselines2 PRIVATE ipbench_sim benchmark::benchmark)
+target_compile_definitions(bench_baselines2 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
