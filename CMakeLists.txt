@@ -31,6 +31,9 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(LAPACK REQUIRED)
 find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
+# fuzzylite 6 (Debian libfuzzylite-dev): fuzzy inference of the fuzzy and fsmc controllers.
+find_path(FUZZYLITE_INCLUDE_DIR fl/Headers.h REQUIRED)
+find_library(FUZZYLITE_LIBRARY NAMES fuzzylite REQUIRED)
 
 # Embeds a text file (default YAML, model XML) as a C++ string so the binary is self-contained.
 function(ipbench_embed_text target var file)
@@ -63,10 +66,22 @@ target_compile_definitions(ipbench_api PUBLIC IPBENCH_VERSION_STRING="${PROJECT_
 # Built-in controllers: one folder each under controllers/.
 add_library(ipbench_controllers STATIC
   controllers/lqr/lqr.cpp
+  controllers/pid/pid_law.cpp
+  controllers/pid/pid.cpp
+  controllers/fuzzy/fuzzy_engine.cpp
+  controllers/fuzzy/fuzzy.cpp
+  controllers/fsmc/fsmc_law.cpp
+  controllers/fsmc/fsmc.cpp
   controllers/registry.cpp)
 target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ipbench_controllers PUBLIC ipbench_api)
+target_include_directories(ipbench_controllers SYSTEM PRIVATE ${FUZZYLITE_INCLUDE_DIR})
+target_link_libraries(ipbench_controllers PUBLIC ipbench_api PRIVATE ${FUZZYLITE_LIBRARY})
 ipbench_embed_text(ipbench_controllers lqr_default_yaml ${PROJECT_SOURCE_DIR}/controllers/lqr/default.yaml)
+ipbench_embed_text(ipbench_controllers pid_default_yaml ${PROJECT_SOURCE_DIR}/controllers/pid/default.yaml)
+ipbench_embed_text(ipbench_controllers fuzzy_default_yaml ${PROJECT_SOURCE_DIR}/controllers/fuzzy/default.yaml)
+ipbench_embed_text(ipbench_controllers fuzzy_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fuzzy/rules.fll)
+ipbench_embed_text(ipbench_controllers fsmc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/fsmc/default.yaml)
+ipbench_embed_text(ipbench_controllers fsmc_gain_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fsmc/gain_rules.fll)
 
 # Layer 2: the MuJoCo plant.
 add_library(ipbench_plant STATIC
@@ -105,6 +120,13 @@ configure_package_config_file(cmake/ipbenchConfig.cmake.in ${CMAKE_BINARY_DIR}/i
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake ${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
+
+# Tuning of the pid, fuzzy and fsmc baselines (scripts/tune_baselines1.sh writes results/tuning/).
+add_library(ipbench_tuning STATIC tools/tuning/sampled_lq.cpp)
+target_include_directories(ipbench_tuning PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ipbench_tuning PUBLIC ipbench_control)
+add_executable(ipbench_tune tools/tuning/tune_main.cpp)
+target_link_libraries(ipbench_tune PRIVATE ipbench_tuning ipbench_sim CLI11::CLI11)
 
 if(IPBENCH_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,26 @@
+# Defaults of the fsmc controller (the one place they live; each run echoes them into resolved_scenario.yaml).
+#   s = c (x_hat - x_ref e1), c by Ackermann's formula from the sliding poles, c B = 1 (s in N s)
+#   u = -(c A + eta c)(x_hat - x_ref e1) - alpha kappa(s / phi, s_dot / (eta phi)) sat(s / phi)
+#   alpha' = adaptation_rate (|s| / phi - 1), alpha in [gain_min_N, gain_max_N], alpha(0) = gain_min_N
+# kappa in [0, 1] from the fuzzy rule base, x_hat from a steady-state Kalman filter on the measured outputs.
+# The values per preset come from scripts/tune_baselines1.sh (build/ipbench_tune --controller fsmc,
+# results/tuning/fsmc_<preset>.json): the sliding poles and eta minimize the expected LQ cost of
+# scenarios/impulse_1N.yaml on the sampled linear loop; the switching term follows documented rules (README.md).
+# A custom plant gets the paper values.
+sliding_poles: [[-1.8684, 1.76921], [-1.8684, -1.76921], [-4.2355, 0]]   # [re, im] of the three poles of the motion on s = 0 [1/s]
+reaching_rate_per_s: 28.6838      # eta of the linear reaching law ds/dt = -eta s
+switching:
+  boundary_layer_Ns: 0.0122683      # phi
+  gain_min_N: 0.1
+  gain_max_N: 1.0                # the matched disturbance bound the design assumes (the paper's 1 N force)
+  adaptation_rate_Nps: 9.0
+  fuzzy_gain: true               # false: kappa = 1 (adaptive boundary-layer SMC without the fuzzy scheduler)
+rule_base: builtin               # builtin = controllers/fsmc/gain_rules.fll (embedded), or a path to an FLL file
+estimator:                       # the lqr baseline's Kalman filter weights
+  process_noise: 1.0
+  measurement_noise: 1.0e-4
+by_preset:
+  paper: {sliding_poles: [[-1.8684, 1.76921], [-1.8684, -1.76921], [-4.2355, 0]], reaching_rate_per_s: 28.6838,
+          switching: {boundary_layer_Ns: 0.0122683}}
+  ctms: {sliding_poles: [[-1.02266, 3.8066], [-1.02266, -3.8066], [-38.8903, 0]], reaching_rate_per_s: 38.8902,
+         switching: {boundary_layer_Ns: 0.0169814}}

@@ -1,0 +1,26 @@
+# Defaults of the pid controller (the one place they live; each run echoes them into resolved_scenario.yaml).
+# Law (controllers/pid/pid_law.hpp), theta > 0 where a positive force tips the pole:
+#   u = kp e + ki int(e) dt - kd d/dt(theta)_f,  e = theta_ref - theta
+#   theta_ref = cart_loop.kp (x - x_ref) + cart_loop.kd d/dt(x)_f      (cascade: true; 0 otherwise)
+# (.)_f = s / (derivative_filter_s s + 1). Run as the exact zero-order-hold discretization at control.period_s.
+# The gains per preset come from scripts/tune_baselines1.sh (build/ipbench_tune --controller pid), which writes
+# results/tuning/pid_<preset>.json: they minimize the expected LQ cost of scenarios/impulse_1N.yaml on the
+# sampled linear loop with the paper's Table 3 weights (README.md). A custom plant gets the paper values.
+cascade: true                    # outer cart-position loop; false = theta loop only (the cart then drifts)
+theta_loop:
+  kp: 30.6481                 # [N/rad]
+  ki: 741.421                 # [N/(rad s)]
+  kd: 57.6505                 # [N s/rad]
+  derivative_filter_s: 0.175211
+cart_loop:
+  kp: 0.0217778                 # [rad/m]
+  kd: 0.025407                 # [rad s/m]
+  derivative_filter_s: 0.999999
+anti_windup:                     # acts on the integral when control.u_max_N is finite
+  method: back_calculation       # back_calculation, clamping (conditional integration) or none
+  tracking_time_s: 0.0           # back-calculation time constant; 0 = sqrt(kd / ki) (Astrom & Hagglund)
+by_preset:
+  paper: {theta_loop: {kp: 30.6481, ki: 741.421, kd: 57.6505, derivative_filter_s: 0.175211},
+          cart_loop: {kp: 0.0217778, kd: 0.025407, derivative_filter_s: 0.999999}}
+  ctms: {theta_loop: {kp: 46.3341, ki: 283.545, kd: 4.55726, derivative_filter_s: 0.0285026},
+         cart_loop: {kp: 0.0593968, kd: 0.186768, derivative_filter_s: 0.647595}}
