@@ -8,19 +8,19 @@
 # sampled linear loop with the paper's Table 3 weights (README.md). A custom plant gets the paper values.
 cascade: true                    # outer cart-position loop; false = theta loop only (the cart then drifts)
 theta_loop:
-  kp: 30.6481                 # [N/rad]
-  ki: 741.421                 # [N/(rad s)]
-  kd: 57.6505                 # [N s/rad]
-  derivative_filter_s: 0.175211
+  kp: 10.7217                 # [N/rad]
+  ki: 789.067                 # [N/(rad s)]
+  kd: 63.4979                 # [N s/rad]
+  derivative_filter_s: 0.183525
 cart_loop:
-  kp: 0.0217778                 # [rad/m]
-  kd: 0.025407                 # [rad s/m]
-  derivative_filter_s: 0.999999
+  kp: 0.0148197                 # [rad/m]
+  kd: 0.0609852                 # [rad s/m]
+  derivative_filter_s: 2.06886
 anti_windup:                     # acts on the integral when control.u_max_N is finite
   method: back_calculation       # back_calculation, clamping (conditional integration) or none
   tracking_time_s: 0.0           # back-calculation time constant; 0 = sqrt(kd / ki) (Astrom & Hagglund)
 by_preset:
-  paper: {theta_loop: {kp: 30.6481, ki: 741.421, kd: 57.6505, derivative_filter_s: 0.175211},
-          cart_loop: {kp: 0.0217778, kd: 0.025407, derivative_filter_s: 0.999999}}
-  ctms: {theta_loop: {kp: 46.3341, ki: 283.545, kd: 4.55726, derivative_filter_s: 0.0285026},
-         cart_loop: {kp: 0.0593968, kd: 0.186768, derivative_filter_s: 0.647595}}
+  paper: {theta_loop: {kp: 10.7217, ki: 789.067, kd: 63.4979, derivative_filter_s: 0.183525},
+          cart_loop: {kp: 0.0148197, kd: 0.0609852, derivative_filter_s: 2.06886}}
+  ctms: {theta_loop: {kp: 46.3341, ki: 283.546, kd: 4.55726, derivative_filter_s: 0.0285026},
+         cart_loop: {kp: 0.0593968, kd: 0.186767, derivative_filter_s: 0.647594}}

@@ -74,8 +74,9 @@ tuning::DiscreteController pid_discrete(const controllers::PidGains& g, double T
 
 constexpr double kBig = 1e30;
 
-// Filter time constants are kept in [T/5, 1 s]: shorter is numerically meaningless at this period.
-double filter_penalty(double tf, double T) { return (tf < T / 5 || tf > 1.0) ? kBig : 0.0; }
+// Filter time constants are kept in [T/5, 10 s]: shorter is meaningless at this period; the upper bound is
+// generous (not active at the optima found).
+double filter_penalty(double tf, double T) { return (tf < T / 5 || tf > 10.0) ? kBig : 0.0; }
 
 struct Tuned {
   nlohmann::json params, yaml;
