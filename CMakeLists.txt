@@ -122,9 +122,9 @@ install(FILES ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake ${CMAKE_BINARY_DIR}/ipbenc
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
 
 # Tuning of the pid, fuzzy and fsmc baselines (scripts/tune_baselines1.sh writes results/tuning/).
-add_library(ipbench_tuning STATIC tools/tuning/sampled_lq.cpp)
+add_library(ipbench_tuning STATIC tools/tuning/sampled_lq.cpp tools/tuning/scenario_problem.cpp)
 target_include_directories(ipbench_tuning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ipbench_tuning PUBLIC ipbench_control)
+target_link_libraries(ipbench_tuning PUBLIC ipbench_sim)
 add_executable(ipbench_tune tools/tuning/tune_main.cpp)
 target_link_libraries(ipbench_tune PRIVATE ipbench_tuning ipbench_sim CLI11::CLI11)
 

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "control/linear_model.hpp"
@@ -52,6 +53,11 @@ LqCost evaluate_lq(const LqProblem& problem, const DiscreteController& controlle
 
 /// Sampled closed-loop matrix over [x; z].
 Eigen::MatrixXd sampled_closed_loop(const LqProblem& problem, const DiscreteController& controller);
+
+/// The problem of a scenario file on a preset: its design model, measured outputs [x, theta] (required), noise,
+/// control period, duration and first pulse; the paper's Table 3 weights Q = diag(1000, 0, 1000, 0), R = 1.
+/// Throws ConfigError if the scenario has no pulse or other outputs. (Defined in scenario_problem.cpp.)
+LqProblem problem_from_scenario(const std::string& scenario_path, const std::string& preset, double bias_N);
 
 /// Stationary covariance of the closed-loop state [x; z] under the sensor noise (the loop must be stable).
 Eigen::MatrixXd stationary_covariance(const LqProblem& problem, const DiscreteController& controller);

@@ -239,32 +239,13 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output folder");
   CLI11_PARSE(app, argc, argv);
   try {
+    const tuning::LqProblem p = tuning::problem_from_scenario(scenario_path, preset, bias_N);
     sim::ScenarioOverrides o;
     o.preset = preset;
-    o.controllers = {controller};
+    o.require_controllers = false;
     const sim::Scenario s = sim::load_scenario(scenario_path, o);
     const plant::CartPoleModel model = sim::load_plant(s);
     const ControllerContext ctx = sim::make_context(s, model);
-    tuning::LqProblem p;
-    p.plant = ctx.plant;
-    p.C = ctx.output_matrix;
-    p.noise_std = Eigen::Map<const Eigen::VectorXd>(ctx.noise_std.data(), static_cast<Eigen::Index>(ctx.noise_std.size()));
-    p.period_s = ctx.control_period_s;
-    p.duration_s = s.duration_s;
-    p.bias_N = bias_N;
-    bool have_pulse = false;
-    for (const auto& d : s.disturbances.items())
-      if (d.type == sim::DisturbanceType::pulse && !have_pulse) {
-        p.pulse_start_s = d.start_s;
-        p.pulse_duration_s = d.end_s - d.start_s;
-        p.pulse_N = d.amplitude_N;
-        have_pulse = true;
-      }
-    if (!have_pulse) throw ConfigError(scenario_path + ": the tuning cost needs a pulse disturbance");
-    if (ctx.output_names != std::vector<std::string>{"x", "theta"})
-      throw ConfigError(scenario_path + ": the tuning cost expects sensors.outputs [x, theta]");
-    p.Q = Eigen::Vector4d(1000.0, 0.0, 1000.0, 0.0).asDiagonal();
-    p.R = 1.0;
     const control::LqrDesign lqr = control::design_lqr(p.plant.A, p.plant.B, p.Q, Eigen::MatrixXd::Constant(1, 1, p.R));
     const Eigen::RowVector4d K = lqr.K.row(0);
 

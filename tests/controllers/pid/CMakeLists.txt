@@ -1,0 +1,4 @@
+add_executable(test_controller_pid test_pid.cpp)
+target_link_libraries(test_controller_pid PRIVATE ipbench_sim ipbench_tuning GTest::gtest_main)
+target_compile_definitions(test_controller_pid PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_controller_pid)
