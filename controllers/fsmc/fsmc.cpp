@@ -71,7 +71,11 @@ void FsmcController::configure(ConfigBlock& block, const ControllerContext& cont
   period_s_ = context.control_period_s;
 
   const RuleBaseSource src = read_rule_base(rule_base, builtin_fsmc_rule_base(), block.where("rule_base"));
-  engine_.load(src, {"s", "s_dot"}, {"gain"});
+  try {
+    engine_.load(src, {"s", "s_dot"}, {"gain"});
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(e.what()) + " (rule_base from " + block.where("rule_base") + ")");
+  }
   rule_base_name_ = src.name;
   // kappa scales a gain: it must stay in [0, 1] over the inputs' ranges.
   for (int i = 0; i <= 20; ++i)

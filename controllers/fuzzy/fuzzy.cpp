@@ -63,7 +63,11 @@ void FuzzyController::configure(ConfigBlock& block, const ControllerContext& con
   if (theta_index_ < 0 || x_index_ < 0)
     throw ConfigError(block.where("rule_base") + ": fuzzy needs x and theta among sensors.outputs");
   const RuleBaseSource src = read_rule_base(rule_base, builtin_fuzzy_rule_base(), block.where("rule_base"));
-  engine_.load(src, kFuzzyInputs, kFuzzyOutputs);
+  try {
+    engine_.load(src, kFuzzyInputs, kFuzzyOutputs);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(e.what()) + " (rule_base from " + block.where("rule_base") + ")");
+  }
   rule_base_name_ = src.name;
   scaling_ = s;
   u_max_N_ = context.u_max_N;
