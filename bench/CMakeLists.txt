@@ -2,3 +2,8 @@ find_package(benchmark REQUIRED)
 add_executable(bench_step bench_step.cpp)
 target_link_libraries(bench_step PRIVATE ipbench_sim benchmark::benchmark)
 target_compile_definitions(bench_step PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Step cost of the pid, fuzzy and fsmc baselines.
+add_executable(bench_baselines1 bench_baselines1.cpp)
+target_link_libraries(bench_baselines1 PRIVATE ipbench_sim benchmark::benchmark)
+target_compile_definitions(bench_baselines1 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
