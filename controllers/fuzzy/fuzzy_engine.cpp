@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 #include "api/config.hpp"
@@ -86,7 +87,10 @@ FuzzyEngine& FuzzyEngine::operator=(FuzzyEngine&&) noexcept = default;
 
 void FuzzyEngine::load(const RuleBaseSource& source, const std::vector<std::string>& inputs,
                        const std::vector<std::string>& outputs) {
-  fl::fuzzylite::setLogging(false);  // fuzzylite prints rule-loading errors to stdout; we report them instead
+  // fuzzylite prints rule-loading errors to stdout; we report them instead. Once, since controllers may be
+  // configured on several threads (table4's worker pool) and this is a global of the library.
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { fl::fuzzylite::setLogging(false); });
   const std::vector<std::string> lines = split_lines(source.text);
   name_ = source.name;
   std::unique_ptr<fl::Engine> e;

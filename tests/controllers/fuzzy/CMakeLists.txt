@@ -1,5 +1,6 @@
 add_executable(test_controller_fuzzy test_fuzzy.cpp)
-target_link_libraries(test_controller_fuzzy PRIVATE ipbench_sim GTest::gtest_main)
+find_package(Threads REQUIRED)
+target_link_libraries(test_controller_fuzzy PRIVATE ipbench_sim GTest::gtest_main Threads::Threads)
 target_include_directories(test_controller_fuzzy SYSTEM PRIVATE ${FUZZYLITE_INCLUDE_DIR})
 add_dependencies(test_controller_fuzzy ipbench)
 target_compile_definitions(test_controller_fuzzy PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <regex>
+#include <thread>
 
 #include "../baselines1_test_util.hpp"
 #include "controllers/fuzzy/fuzzy.hpp"
@@ -223,4 +224,20 @@ TEST(FuzzyController, CommandLineExitsWith2AndOneLineOnABadRuleBase) {
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
   EXPECT_NE(out.find(path + ":"), std::string::npos) << out;
   EXPECT_NE(out.find("one"), std::string::npos) << out;
+}
+
+TEST(FuzzyController, ConcurrentRunsOnThreadsGiveTheSequentialResults) {
+  // table4 runs controllers on a pool of threads: fuzzylite engines are per controller, so runs must not interact.
+  const std::vector<std::pair<std::string, std::string>> jobs = {
+      {"fuzzy", "ctms"}, {"fsmc", "paper"}, {"fuzzy", "paper"}, {"fsmc", "ctms"}};
+  std::vector<sim::RunResult> sequential, parallel(jobs.size());
+  for (const auto& [c, p] : jobs) sequential.push_back(ipbench::test::run_scenario("impulse_1N.yaml", c, p));
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < jobs.size(); ++i)
+    threads.emplace_back([&, i] { parallel[i] = ipbench::test::run_scenario("impulse_1N.yaml", jobs[i].first, jobs[i].second); });
+  for (auto& t : threads) t.join();
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    EXPECT_EQ(parallel[i].data, sequential[i].data) << jobs[i].first << " " << jobs[i].second;
+    EXPECT_EQ(parallel[i].metrics.max_abs_theta_rad, sequential[i].metrics.max_abs_theta_rad);
+  }
 }
