@@ -10,3 +10,7 @@ target_compile_definitions(bench_table4 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SO
 add_executable(bench_baselines2 bench_baselines2.cpp)
 target_link_libraries(bench_baselines2 PRIVATE ipbench_sim benchmark::benchmark)
 target_compile_definitions(bench_baselines2 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Step cost of the pid, fuzzy and fsmc baselines.
+add_executable(bench_baselines1 bench_baselines1.cpp)
+target_link_libraries(bench_baselines1 PRIVATE ipbench_sim benchmark::benchmark)
+target_compile_definitions(bench_baselines1 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
