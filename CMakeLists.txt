@@ -98,9 +98,24 @@ add_library(ipbench_report STATIC
 target_link_libraries(ipbench_report PUBLIC ipbench_sim ${MGL_LIBRARY} Threads::Threads)
 target_compile_definitions(ipbench_report PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Layer 4b: videos (MuJoCo off-screen rendering through OSMesa; OpenCV draws overlays and encodes; giflib previews).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(GIF REQUIRED)
+add_library(ipbench_render STATIC
+  src/render/options.cpp
+  src/render/tile_renderer.cpp
+  src/render/frames.cpp
+  src/render/video_file.cpp
+  src/render/render.cpp)
+target_link_libraries(ipbench_render PUBLIC ipbench_sim opencv_core opencv_imgproc opencv_videoio
+  PRIVATE PkgConfig::OSMESA GIF::GIF Threads::Threads)
+ipbench_embed_text(ipbench_render render_default_yaml ${PROJECT_SOURCE_DIR}/src/render/default.yaml)
+
 # Layer 5: command line.
 add_executable(ipbench src/cli/main.cpp)
-target_link_libraries(ipbench PRIVATE ipbench_report CLI11::CLI11)
+target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Install and export the SDK so out-of-tree controllers can find_package(ipbench).

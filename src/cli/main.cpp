@@ -7,6 +7,7 @@
 
 #include "control/riccati.hpp"
 #include "plant/cartpole_plant.hpp"
+#include "render/render.hpp"
 #include "report/table4.hpp"
 #include "sim/app.hpp"
 
@@ -72,6 +73,20 @@ int main(int argc, char** argv) {
   merge_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
   merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with; repeatable");
 
+  ipbench::render::RenderOptions render;
+  int render_fps = 0;
+  std::string render_size, render_layout;
+  auto* render_cmd = app.add_subcommand("render", "an MP4 of the scenario's controllers side by side (off-screen, OSMesa)");
+  render_cmd->add_option("scenario", render.scenario_path, "scenario YAML file")->required();
+  render_cmd->add_option("--controller", render.overrides.controllers, "render only this controller (repeatable)");
+  render_cmd->add_option("--out", render.out, "output FILE.mp4 (default results/videos/<scenario name>.mp4)");
+  render_cmd->add_option("--fps", render_fps, "frames per second (default 30)")->check(CLI::Range(1, 240));
+  render_cmd->add_option("--size", render_size, "size of one tile, WxH (default 640x480)");
+  render_cmd->add_option("--layout", render_layout, "grid or row (default grid)")->check(CLI::IsMember({"grid", "row"}));
+  render_cmd->add_option("--gif", render.gif, "also write an animated GIF preview FILE.gif");
+  render_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+  add_overrides(render_cmd, render.overrides, preset);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,10 +96,18 @@ int main(int argc, char** argv) {
   if (!preset.empty()) {
     run.overrides.preset = preset;
     lin_overrides.preset = preset;
+    render.overrides.preset = preset;
   }
   run.plugins = plugins;
   try {
     if (*run_cmd) return ipbench::sim::command_run(run, std::cerr);
+    if (*render_cmd) {
+      render.plugins = plugins;
+      if (render_fps > 0) render.video.fps = render_fps;
+      if (!render_size.empty()) render.video.size = render_size;
+      if (!render_layout.empty()) render.video.layout = render_layout;
+      return ipbench::render::command_render(render, std::cerr);
+    }
     if (*list_cmd) return ipbench::sim::command_list(plugins, std::cout);
     if (*lin_cmd) return ipbench::sim::command_linearize(model, lin_overrides, json, std::cout);
     if (*design_cmd) return ipbench::sim::command_design(run, design_controller, json, std::cout);

@@ -28,6 +28,8 @@ std::string controller_names(const std::vector<ControllerFactory>& catalog) {
   return s;
 }
 
+}  // namespace
+
 // Command-line plugins, then the scenario's; errors in the scenario's name the scenario file and key.
 std::vector<ControllerFactory> scenario_catalog(const Scenario& s, const std::vector<std::string>& cli) {
   std::vector<ControllerFactory> catalog = controller_catalog(cli);
@@ -45,6 +47,8 @@ std::vector<ControllerFactory> scenario_catalog(const Scenario& s, const std::ve
   }
   return catalog;
 }
+
+namespace {
 
 // Recursively overlays `over` onto `base` (maps merge key by key, anything else replaces).
 void deep_merge(YAML::Node base, const YAML::Node& over) {

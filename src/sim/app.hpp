@@ -22,6 +22,10 @@ struct ConfiguredController {
   YAML::Node resolved_block;
 };
 
+/// The controllers a scenario can use: the built-ins, the command line's plugins, then the scenario's `plugins:`;
+/// errors in the scenario's name the scenario file and key.
+std::vector<ControllerFactory> scenario_catalog(const Scenario& scenario, const std::vector<std::string>& cli_plugins);
+
 /// A controller's default YAML with its `by_preset: {PRESET: {...}}` section merged in for this preset.
 YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset);
 

@@ -63,6 +63,7 @@ struct Scenario {
   double trace_period_s = 0.01;
   std::vector<ControllerEntry> controllers;
   std::vector<std::string> plugins;  ///< shared libraries, paths resolved against the scenario's folder
+  YAML::Node render;         ///< the optional `render:` block, read only by `ipbench render` (src/render)
   std::shared_ptr<ConfigSource> source;
   YAML::Node resolved;       ///< the scenario with all defaults (controllers' blocks are added by the runner)
 };

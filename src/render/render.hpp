@@ -1,0 +1,47 @@
+#pragma once
+// `ipbench render`: a scenario's controllers side by side in one MP4, rendered off-screen by MuJoCo (OSMesa)
+// from the recorded trajectories of the runs whose metrics it reports. docs/render.md.
+#include <opencv2/core.hpp>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "render/frames.hpp"
+#include "render/options.hpp"
+#include "render/video_file.hpp"
+#include "sim/scenario.hpp"
+
+namespace ipbench::render {
+
+struct RenderOptions {
+  std::string scenario_path;
+  sim::ScenarioOverrides overrides;   ///< --controller, --preset, --set
+  std::vector<std::string> plugins;
+  std::string out;                    ///< FILE.mp4; default <render.out_dir>/<scenario name>.mp4
+  std::string gif;                    ///< optional preview FILE.gif
+  VideoOverrides video;               ///< --fps, --size, --layout
+};
+
+/// Runs every controller of the scenario once, then writes FILE.mp4 from those runs' traces and FILE.json
+/// beside it (their metrics, the video settings used, provenance). Exit code as `ipbench run`: 0, or 1 when a
+/// run failed (the video is still written, the failed tile says FAILED).
+int command_render(const RenderOptions& options, std::ostream& log);
+
+/// How a video was written.
+struct WrittenVideo {
+  VideoInfo info;                     ///< read back from the file
+  std::string codec;
+  std::vector<std::string> refused;   ///< codecs tried before the one used
+  int workers = 1;
+  double seconds = 0.0;
+  std::string gl_renderer;
+};
+
+/// Paints every frame of the plan with a pool of workers (one FramePainter, one OSMesa context each) and
+/// encodes them in order into `path` (atomically). Every `preview_every`-th frame is also appended to
+/// `preview` when it is not null. Progress goes to `log` (a bar on a terminal, plain lines otherwise).
+WrittenVideo write_video(const VideoPlan& plan, const std::string& path, std::ostream& log,
+                         std::vector<cv::Mat>* preview = nullptr, int preview_every = 1);
+
+}  // namespace ipbench::render
