@@ -6,3 +6,8 @@ target_compile_definitions(bench_step PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOUR
 add_executable(bench_table4 bench_table4.cpp)
 target_link_libraries(bench_table4 PRIVATE ipbench_report benchmark::benchmark)
 target_compile_definitions(bench_table4 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE ipbench_render benchmark::benchmark)
+target_compile_definitions(bench_render PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  IPBENCH_BENCH_TMP="${CMAKE_CURRENT_BINARY_DIR}")

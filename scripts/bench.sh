@@ -2,6 +2,7 @@
 # Builds (scripts/setup.sh) and runs the benchmarks; each prints the ratios measured in its own run:
 #   bench_step    closed-loop step / raw mj_step
 #   bench_table4  wall time of the Table 4 regeneration per preset, speed-up from 1 to 2 workers
+#   bench_render  frames/s of ipbench render: one 640x480 tile, a 2x2 grid, whole videos with H.264
 #   bench_*       per-controller step costs (when present)
 set -euo pipefail
 cd "$(dirname "$0")/.."

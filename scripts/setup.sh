@@ -20,7 +20,7 @@ packages=(
   build-essential cmake pkg-config gfortran git
   libmujoco-dev libqhull-dev libeigen3-dev libslicot-dev liblapack-dev libblas-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  libosmesa6-dev libopencv-dev libfuzzylite-dev libmgl-dev
+  libosmesa6-dev libopencv-dev libgif-dev libfuzzylite-dev libmgl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

@@ -16,8 +16,9 @@ const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kFailRed(40, 40, 230), 
 const cv::Scalar kChartBg(28, 28, 28), kGridGrey(70, 70, 70), kAxisGrey(150, 150, 150), kEmpty(18, 18, 18);
 
 // Tableau-like palette without orange (the pole is orange, and the pixel test segments it).
-const cv::Scalar kPalette[] = {{180, 119, 31}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148}, {207, 190, 23},
-                               {194, 119, 227}, {75, 86, 140}, {127, 127, 127}, {34, 189, 188}};
+// Red comes last: FAILED is red.
+const cv::Scalar kPalette[] = {{180, 119, 31}, {44, 160, 44}, {189, 103, 148}, {207, 190, 23}, {194, 119, 227},
+                               {75, 86, 140}, {127, 127, 127}, {34, 189, 188}, {40, 39, 214}};
 
 // Text with a dark outline so it reads on any background.
 void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, const cv::Scalar& colour, int thickness = 1) {
@@ -169,7 +170,7 @@ void VideoPlan::draw_chart() {
   chart_ = cv::Mat(h, w, CV_8UC3, kChartBg);
   const double fs = std::clamp(h / 320.0, 0.33, 0.6);  // font scale
   const int left = static_cast<int>(std::lround(110 * fs / 0.5)), right = 12;
-  const int top = static_cast<int>(std::lround(26 * fs / 0.5)), bottom = static_cast<int>(std::lround(24 * fs / 0.5));
+  const int top = static_cast<int>(std::lround(26 * fs / 0.5)), bottom = static_cast<int>(std::lround(26 * fs / 0.5)) + 2;
   plot_ = cv::Rect(left, top, std::max(w - left - right, 10), std::max(h - top - bottom, 10));
   // Time grid and labels.
   const double T = scenario_.duration_s;
@@ -186,8 +187,11 @@ void VideoPlan::draw_chart() {
     cv::line(chart_, {plot_.x, y}, {plot_.x + plot_.width, y}, v == 0.0 ? kAxisGrey : kGridGrey, 1);
     cv::putText(chart_, fmt::format("{:+.3g}", v), {4, y + 5}, cv::FONT_HERSHEY_SIMPLEX, fs, kAxisGrey, 1, cv::LINE_AA);
   }
-  cv::putText(chart_, "theta [rad]   t [s]", {4, static_cast<int>(18 * fs / 0.5)}, cv::FONT_HERSHEY_SIMPLEX, fs,
-              kAxisGrey, 1, cv::LINE_AA);
+  cv::putText(chart_, "theta [rad]", {4, static_cast<int>(18 * fs / 0.5)}, cv::FONT_HERSHEY_SIMPLEX, fs, kAxisGrey, 1,
+              cv::LINE_AA);
+  cv::putText(chart_, "t [s]", {static_cast<int>(chart_x(0)) + static_cast<int>(14 * fs / 0.5),
+                                 plot_.y + plot_.height + static_cast<int>(18 * fs / 0.5)},
+              cv::FONT_HERSHEY_SIMPLEX, fs, kAxisGrey, 1, cv::LINE_AA);
   // One curve per run, one point per pixel column (the largest |theta| in the column keeps peaks visible).
   const double dt = model_.timestep_s();
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
@@ -208,13 +212,14 @@ void VideoPlan::draw_chart() {
     if (r.failure != sim::FailureReason::none && !pts.empty())
       cv::drawMarker(chart_, pts.back(), kFailRed, cv::MARKER_TILTED_CROSS, 12, 2);
   }
-  // Legend along the top, after the axis label.
-  int lx = left + static_cast<int>(std::lround(130 * fs / 0.5));
+  // Legend along the top, after the axis label, as far as it fits (each tile also shows its name and colour).
+  int lx = left;
   const int ly = static_cast<int>(18 * fs / 0.5);
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     int base = 0;
     const std::string label = tracks_[i].name + (tracks_[i].run->failure != sim::FailureReason::none ? " (FAILED)" : "");
     const cv::Size ts2 = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, fs, 1, &base);
+    if (lx + 24 + ts2.width > w) break;
     cv::line(chart_, {lx, ly - 5}, {lx + 18, ly - 5}, colour(i), 3);
     cv::putText(chart_, label, {lx + 24, ly}, cv::FONT_HERSHEY_SIMPLEX, fs, kWhite, 1, cv::LINE_AA);
     lx += 24 + ts2.width + 20;
@@ -241,6 +246,7 @@ void FramePainter::paint(int k, cv::Mat& frame) {
     const int x = static_cast<int>(std::lround(plan_.chart_x(t)));
     cv::line(chart, {x, static_cast<int>(plan_.chart_y(1e9))}, {x, static_cast<int>(plan_.chart_y(-1e9))}, kWhite, 1);
     for (std::size_t i = 0; i < plan_.track_count(); ++i) {
+      if (plan_.failed_at(i, t)) continue;  // its curve ends in a cross at the failure
       const double th = plan_.value(i, plan_.row(i, t), "theta");
       cv::circle(chart, {x, static_cast<int>(std::lround(plan_.chart_y(th)))}, 4, plan_.colour(i), -1, cv::LINE_AA);
     }
@@ -256,7 +262,7 @@ void FramePainter::overlay(std::size_t i, double t, cv::Mat& tile) {
   const Track& tr = plan_.track(i);
   // Name with the chart colour, then time, theta and u of the recorded step shown.
   cv::rectangle(tile, {x0, line / 2}, {x0 + line / 2, line}, plan_.colour(i), -1);
-  text(tile, tr.name, {x0 + line, line}, fs * 1.1, kWhite, 2);
+  text(tile, tr.name, {x0 + line, line}, fs * 1.1, kWhite, fs < 0.5 ? 1 : 2);
   text(tile, fmt::format("t = {:.2f} s", t), {x0, 2 * line}, fs, kWhite);
   text(tile, fmt::format("theta = {:+.4f} rad ({:+.2f} deg)", theta, theta * 180.0 / kPi), {x0, 3 * line}, fs, kWhite);
   text(tile, fmt::format("u = {:+.3f} N", u), {x0, 4 * line}, fs, kWhite);

@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 #include <gif_lib.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <opencv2/imgproc.hpp>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -122,8 +125,14 @@ void write_gif(const std::string& path, const std::vector<cv::Mat>& frames, int 
   make_parent(path);
   const std::string temp = temp_name(path);
   int error = 0;
-  GifFileType* gif = EGifOpenFileName(temp.c_str(), false, &error);
-  if (!gif) throw std::runtime_error(path + ": cannot write: " + GifErrorString(error));
+  // open(2) with 0666 and the umask, like every other output (EGifOpenFileName would make it 0600).
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+  if (fd < 0) throw std::runtime_error(path + ": cannot write " + temp + ": " + std::strerror(errno));
+  GifFileType* gif = EGifOpenFileHandle(fd, &error);
+  if (!gif) {
+    ::close(fd);
+    throw std::runtime_error(path + ": cannot write: " + GifErrorString(error));
+  }
   auto fail = [&](const char* what) {
     const std::string reason = GifErrorString(gif->Error) ? GifErrorString(gif->Error) : "unknown error";
     int e = 0;

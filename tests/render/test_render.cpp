@@ -222,12 +222,14 @@ TEST(Render, FramesAndMetricsComeFromTheSameRunsAsIpbenchRun) {
 // The pole's angle read back from the pixels of the frame at the disturbance's peak (and two others) matches
 // the recorded theta of the step that frame shows.
 //
-// Tolerance 0.01 rad: the fit's error comes from pixel quantisation of the row midpoints (+-0.5 px, about
-// 0.3 px rms, over ~100 rows of a ~140 px pole, a slope error of order 0.3 px / (140 px x sqrt(100/12)) ~ 1e-3
-// rad; a worst case of half a pixel at each end of the pole gives atan(1 / 140) = 7e-3 rad), and from H.264's
-// lossy coding, which moves edges by well under a pixel at this bitrate. The frame shows the recorded step
-// nearest its time, so no interpolation error enters. A wrong sign, a wrong hinge mapping or a frame from another
-// time would miss by the peak angle itself (about 0.2 rad).
+// Tolerance 0.005 rad (0.29 deg). The fit's error comes from pixel quantisation of the row midpoints (+-0.5 px,
+// about 0.3 px rms, over ~150 rows of a ~150 px pole: a slope error of order 0.3 px / (150 px x sqrt(150 / 12))
+// ~ 6e-4 rad; the worst case, half a pixel the same way at both ends, is atan(1 / 150) = 7e-3 rad), and from
+// H.264's lossy coding, which moves edges by a fraction of a pixel. The frame shows the recorded step nearest its
+// time, so no interpolation error enters. Seen: 1e-4 rad on the painted frame, 1e-3 rad after H.264. A wrong
+// sign, a wrong hinge mapping or a frame from another time would miss by up to the peak angle (0.25 rad). A frame
+// one physics step (1 ms) off would move the pole by |theta_dot| x 1 ms (a few mrad here), which this test does
+// not resolve: VideoPlan.FrameKShowsTheRecordedStepNearestKOverFps checks that mapping exactly.
 TEST(Render, PoleAngleFromPixelsAtTheDisturbancePeakMatchesTheTrace) {
   sim::ScenarioOverrides none;
   const sim::Scenario s = sim::load_scenario(data("peak.yaml"), none);
@@ -258,9 +260,9 @@ TEST(Render, PoleAngleFromPixelsAtTheDisturbancePeakMatchesTheTrace) {
 
   render::FramePainter painter(plan);
   cv::Mat painted(plan.frame_size(), CV_8UC3);
-  const double tolerance = 0.01;
+  const double tolerance = 0.005;
   double worst = 0.0;
-  for (int k : {k_peak, k_peak / 2, plan.frame_count() - 1}) {
+  for (int k : {k_peak, k_peak + 8, plan.frame_count() - 1}) {
     const double expected = plan.value(0, plan.row(0, plan.frame_time(k)), "theta");
     painter.paint(k, painted);
     int rows = 0;
@@ -280,6 +282,30 @@ TEST(Render, PoleAngleFromPixelsAtTheDisturbancePeakMatchesTheTrace) {
   const cv::Point2d pivot = painter.renderer().project(st.x_m, 0.0, 0.0);
   const cv::Point2d tip = painter.renderer().project(st.x_m - 0.6 * std::sin(st.theta_rad), 0.0, 0.6 * std::cos(st.theta_rad));
   EXPECT_NEAR(std::atan2(-(tip.x - pivot.x), -(tip.y - pivot.y)), st.theta_rad, 1e-6);
+}
+
+TEST(VideoPlan, FrameKShowsTheRecordedStepNearestKOverFps) {
+  sim::ScenarioOverrides none;
+  const sim::Scenario s = sim::load_scenario(data("two.yaml"), none);
+  const auto catalog = sim::scenario_catalog(s, {});
+  const plant::CartPoleModel model = sim::load_plant(s);
+  const ControllerContext context = sim::make_context(s, model);
+  sim::ConfiguredController cc = sim::configure_controller(s, s.controllers.front(), catalog, context);
+  sim::ClosedLoop loop(model, s, *cc.controller);
+  const sim::RunResult run = loop.run();
+  render::VideoOverrides fps;
+  fps.fps = 24;  // not a divisor of the 1000 Hz physics rate
+  const render::VideoPlan plan(s, model, render::video_options(s, fps), {{"lqr", &run}});
+  ASSERT_EQ(plan.frame_count(), 24);  // 1 s x 24 fps
+  const std::size_t cols = run.columns.size();
+  for (int k = 0; k < plan.frame_count(); ++k) {
+    const std::size_t row = static_cast<std::size_t>(std::llround(k / 24.0 / 0.001));
+    ASSERT_EQ(plan.row(0, plan.frame_time(k)), row) << k;
+    const render::TileState st = plan.state(0, plan.frame_time(k));
+    EXPECT_EQ(st.x_m, run.data[row * cols + 1]);
+    EXPECT_EQ(st.theta_rad, run.data[row * cols + 3]);
+    EXPECT_NEAR(run.data[row * cols + 0], plan.frame_time(k), 0.5e-3 + 1e-12);
+  }
 }
 
 TEST(Render, FallsBackToTheNextCodecWithAClearMessage) {
@@ -336,8 +362,8 @@ TEST(Render, AFailedRunIsRenderedWithFailedAndExitCodeOne) {
   const auto frames = decode_all(out);
   ASSERT_EQ(frames.size(), 45u);  // 1.5 s x 30 fps
   // Red text in the tile's middle band after the failure, none before it.
-  auto red_pixels = [](const cv::Mat& f) {
-    cv::Mat band = f(cv::Rect(0, 80, 320, 100)), mask;
+  auto red_pixels = [](const cv::Mat& f) {  // the middle of the tile, clear of the red rail stops at its sides
+    cv::Mat band = f(cv::Rect(60, 80, 200, 100)), mask;
     cv::inRange(band, cv::Scalar(0, 0, 170), cv::Scalar(110, 110, 255), mask);
     return cv::countNonZero(mask);
   };

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Regenerates the README's example video, its sidecar JSON and its GIF preview under results/videos/ from
+# scenarios/render_example.yaml (docs/render.md). Usage: scripts/render_example.sh [BUILD_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+[ -x "$build/ipbench" ] || scripts/setup.sh --build-dir "$build"
+status=0
+"$build/ipbench" render scenarios/render_example.yaml --out results/videos/render_example.mp4 \
+  --gif results/videos/render_example.gif || status=$?
+# Exit code 1 says a run failed: this example shows one on purpose (lqr_R10000 runs into the rail end).
+if [ "$status" -gt 1 ]; then exit "$status"; fi
+ls -l results/videos/render_example.*
