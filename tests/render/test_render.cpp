@@ -276,12 +276,33 @@ TEST(Render, PoleAngleFromPixelsAtTheDisturbancePeakMatchesTheTrace) {
                 plan.frame_time(k), expected, from_painted, from_video, rows);
   }
   std::printf("worst |pixel angle - trace theta| = %.5f rad (tolerance %.3f)\n", worst, tolerance);
-  // The projection the overlays use agrees with the pixels: the pivot lies on the fitted pole line's foot.
+  // A tile 642 px wide: its RGB rows (1926 bytes) are not 4-byte aligned; a wrong GL_PACK_ALIGNMENT would shear
+  // the image and tilt the pole.
+  {
+    render::VideoOverrides odd;
+    odd.size = "642x482";
+    const render::VideoPlan odd_plan(s, model, render::video_options(s, odd), {{"lqr", &run}});
+    render::FramePainter odd_painter(odd_plan);
+    cv::Mat f(odd_plan.frame_size(), CV_8UC3);
+    odd_painter.paint(k_peak, f);
+    const double expected = odd_plan.value(0, odd_plan.row(0, odd_plan.frame_time(k_peak)), "theta");
+    EXPECT_NEAR(pole_angle_from_pixels(f(odd_plan.tile_rect(0))), expected, tolerance) << "642x482 tile";
+  }
+  // The projection the overlays use (TileRenderer::project) agrees with the pixels: points along the pole's
+  // axis land on orange pixels, a point 0.1 m beyond its tip does not.
   const render::TileState st = plan.state(0, plan.frame_time(k_peak));
   painter.paint(k_peak, painted);
-  const cv::Point2d pivot = painter.renderer().project(st.x_m, 0.0, 0.0);
-  const cv::Point2d tip = painter.renderer().project(st.x_m - 0.6 * std::sin(st.theta_rad), 0.0, 0.6 * std::cos(st.theta_rad));
-  EXPECT_NEAR(std::atan2(-(tip.x - pivot.x), -(tip.y - pivot.y)), st.theta_rad, 1e-6);
+  cv::Mat hsv, mask;
+  cv::cvtColor(painted(plan.tile_rect(0)), hsv, cv::COLOR_BGR2HSV);
+  cv::inRange(hsv, cv::Scalar(8, 120, 120), cv::Scalar(28, 255, 255), mask);
+  auto on_pole = [&](double along_m) {
+    const cv::Point2d p = painter.renderer().project(st.x_m - along_m * std::sin(st.theta_rad), 0.0,
+                                                     along_m * std::cos(st.theta_rad));
+    const int u = static_cast<int>(std::lround(p.x)), v = static_cast<int>(std::lround(p.y));
+    return u >= 0 && v >= 0 && u < mask.cols && v < mask.rows && mask.at<uchar>(v, u) != 0;
+  };
+  for (double along : {0.1, 0.3, 0.5, 0.58}) EXPECT_TRUE(on_pole(along)) << along << " m along the pole";
+  EXPECT_FALSE(on_pole(0.7));
 }
 
 TEST(VideoPlan, FrameKShowsTheRecordedStepNearestKOverFps) {
@@ -306,6 +327,43 @@ TEST(VideoPlan, FrameKShowsTheRecordedStepNearestKOverFps) {
     EXPECT_EQ(st.theta_rad, run.data[row * cols + 3]);
     EXPECT_NEAR(run.data[row * cols + 0], plan.frame_time(k), 0.5e-3 + 1e-12);
   }
+}
+
+// The cart's horizontal pixel position (centroid of its saturated blue, below the text block) in a tile.
+double cart_column(const cv::Mat& tile) {
+  cv::Mat hsv, mask;
+  cv::cvtColor(tile(cv::Rect(0, tile.rows / 3, tile.cols, tile.rows - tile.rows / 3)), hsv, cv::COLOR_BGR2HSV);
+  cv::inRange(hsv, cv::Scalar(95, 150, 150), cv::Scalar(125, 255, 255), mask);
+  const cv::Moments m = cv::moments(mask, true);
+  return m.m00 > 0 ? m.m10 / m.m00 : std::nan("");
+}
+
+TEST(Render, TheFixedCameraShowsTheCartMoveAndTheFollowingCameraKeepsItCentred) {
+  sim::ScenarioOverrides none;
+  const sim::Scenario s = sim::load_scenario(data("fails.yaml"), none);  // the cart runs to the rail end
+  const auto catalog = sim::scenario_catalog(s, {});
+  const plant::CartPoleModel model = sim::load_plant(s);
+  const ControllerContext context = sim::make_context(s, model);
+  sim::ConfiguredController cc = sim::configure_controller(s, s.controllers.front(), catalog, context);
+  sim::ClosedLoop loop(model, s, *cc.controller);
+  const sim::RunResult run = loop.run();
+  render::VideoOptions fixed = render::video_options(s), follow = fixed;
+  follow.follow = true;
+  const render::VideoPlan fixed_plan(s, model, fixed, {{"w", &run}}), follow_plan(s, model, follow, {{"w", &run}});
+  render::FramePainter fixed_painter(fixed_plan), follow_painter(follow_plan);
+  cv::Mat f(fixed_plan.frame_size(), CV_8UC3);
+  const int k_end = static_cast<int>(std::floor(run.failure_time_s * fixed.fps));  // cart near the rail end
+  const double x_end = fixed_plan.state(0, fixed_plan.frame_time(k_end)).x_m;
+  ASSERT_GT(std::abs(x_end), 0.5);
+  const double centre = 0.5 * fixed.tile_width;
+  fixed_painter.paint(0, f);
+  EXPECT_NEAR(cart_column(f(fixed_plan.tile_rect(0))), centre, 2.0);  // x = 0: the rail is centred
+  fixed_painter.paint(k_end, f);
+  const double moved = cart_column(f(fixed_plan.tile_rect(0))) - centre;
+  EXPECT_GT(std::abs(moved), 0.3 * centre);
+  EXPECT_EQ(moved > 0, x_end > 0);  // +x is to the right
+  follow_painter.paint(k_end, f);
+  EXPECT_NEAR(cart_column(f(follow_plan.tile_rect(0))), centre, 2.0);
 }
 
 TEST(Render, FallsBackToTheNextCodecWithAClearMessage) {
