@@ -69,6 +69,11 @@ VideoFile::VideoFile(const std::string& path, double fps, cv::Size size, const s
                      std::ostream& log)
     : path_(path), temp_(temp_name(path)), size_(size) {
   make_parent(path_);
+  {  // a folder we cannot write to would otherwise read as "no codec opened"
+    const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0) throw std::runtime_error(path_ + ": cannot write " + temp_ + ": " + std::strerror(errno));
+    ::close(fd);
+  }
   for (const auto& c : codecs) {
     if (c.size() == 4 &&
         writer_.open(temp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]), fps, size, true)) {
