@@ -22,4 +22,3 @@ controllers:
 render:
   size: 320x240                              # four tiles in a 2x2 grid: a 640x600 video with the chart
   overlay: {chart_height_px: 120}
-  preview: {fps: 10, width_px: 400}
