@@ -98,6 +98,7 @@ WrittenVideo write_video(const VideoPlan& plan, const std::string& path, std::os
       if (id == 0) {
         std::lock_guard<std::mutex> l(mu);
         out.gl_renderer = painter.renderer().gl_renderer();
+        out.gl_version = painter.renderer().gl_version();
       }
       for (;;) {
         const int k = next.fetch_add(1);
@@ -249,6 +250,8 @@ int command_render(const RenderOptions& o, std::ostream& log) {
                          {"codecs_refused", w.refused},
                          {"camera_distance_m", plan.scene().camera.distance_m},
                          {"gl_renderer", w.gl_renderer},
+                         {"gl_version", w.gl_version},
+                         {"opencv_version", CV_VERSION},
                          {"render", yaml_json(v.resolved)},
                          {"scenario", s.name},
                          {"scenario_file", s.file},

@@ -35,7 +35,7 @@ struct WrittenVideo {
   std::vector<std::string> refused;   ///< codecs tried before the one used
   int workers = 1;
   double seconds = 0.0;
-  std::string gl_renderer;
+  std::string gl_renderer, gl_version;
 };
 
 /// Paints every frame of the plan with a pool of workers (one FramePainter, one OSMesa context each) and

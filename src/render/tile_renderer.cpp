@@ -67,6 +67,8 @@ TileRenderer::TileRenderer(const plant::CartPoleModel& model, const SceneSetup& 
   if (auto get_string = reinterpret_cast<GetStringFn>(OSMesaGetProcAddress("glGetString"))) {
     const GLubyte* s = get_string(GL_RENDERER);
     if (s) gl_renderer_ = reinterpret_cast<const char*>(s);
+    const GLubyte* v = get_string(GL_VERSION);
+    if (v) gl_version_ = reinterpret_cast<const char*>(v);
   }
 
   mjv_defaultScene(&r.scene);

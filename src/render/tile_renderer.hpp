@@ -58,13 +58,15 @@ class TileRenderer {
   int height() const { return setup_.height; }
   /// The GL renderer string of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
   const std::string& gl_renderer() const { return gl_renderer_; }
+  /// The GL version string (e.g. "4.5 (Compatibility Profile) Mesa 22.3.6").
+  const std::string& gl_version() const { return gl_version_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   const plant::CartPoleModel& model_;
   SceneSetup setup_;
-  std::string gl_renderer_;
+  std::string gl_renderer_, gl_version_;
 };
 
 }  // namespace ipbench::render
