@@ -14,3 +14,8 @@ target_compile_definitions(bench_baselines2 PRIVATE IPBENCH_SOURCE_DIR="${PROJEC
 add_executable(bench_baselines1 bench_baselines1.cpp)
 target_link_libraries(bench_baselines1 PRIVATE ipbench_sim benchmark::benchmark)
 target_compile_definitions(bench_baselines1 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE ipbench_render benchmark::benchmark)
+target_compile_definitions(bench_render PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  IPBENCH_BENCH_TMP="${CMAKE_CURRENT_BINARY_DIR}")
