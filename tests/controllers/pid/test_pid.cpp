@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <sys/wait.h>
 
 #include "../baselines1_test_util.hpp"
 #include "control/lti.hpp"
@@ -262,4 +263,19 @@ TEST(PidController, BadGainBlocksAreConfigErrors) {
   // A cascade needs x among the measured outputs; the theta loop alone does not.
   EXPECT_THROW(configure("pid", "paper", "{}", {}, "sensors: {outputs: [theta]}"), ConfigError);
   EXPECT_NO_THROW(configure("pid", "paper", "{cascade: false}", {}, "sensors: {outputs: [theta]}"));
+}
+
+TEST(PidController, CommandLineExitsWith2AndOneLineOnABadGainBlock) {
+  const std::string cmd = std::string(IPBENCH_BIN) + " run " + IPBENCH_SOURCE_DIR +
+                          "/scenarios/impulse_1N.yaml --controller pid --out " + IPBENCH_TEST_TMP +
+                          "/cli_out --set controllers.pid.theta_loop.kp=-3 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  const int status = p ? pclose(p) : -1;
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  EXPECT_NE(out.find("--set controllers.pid.theta_loop.kp: expected a number > 0, got '-3'"), std::string::npos) << out;
 }
