@@ -52,7 +52,9 @@ add_library(ipbench_control SHARED
   src/control/riccati.cpp
   src/control/lti.cpp
   src/control/frequency.cpp
-  src/control/hinf.cpp)
+  src/control/hinf.cpp
+  src/control/laguerre.cpp
+  src/control/kfmpc.cpp)
 target_include_directories(ipbench_control PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipbench>)
 target_link_libraries(ipbench_control PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)
@@ -85,6 +87,7 @@ add_library(ipbench_controllers STATIC
   controllers/fuzzy/fuzzy.cpp
   controllers/fsmc/fsmc_law.cpp
   controllers/fsmc/fsmc.cpp
+  controllers/kfmpc/kfmpc.cpp
   controllers/registry.cpp)
 target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ipbench_controllers SYSTEM PRIVATE ${FUZZYLITE_INCLUDE_DIR})
@@ -97,7 +100,8 @@ ipbench_embed_text(ipbench_controllers pid_default_yaml ${PROJECT_SOURCE_DIR}/co
 ipbench_embed_text(ipbench_controllers fuzzy_default_yaml ${PROJECT_SOURCE_DIR}/controllers/fuzzy/default.yaml)
 ipbench_embed_text(ipbench_controllers fuzzy_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fuzzy/rules.fll)
 ipbench_embed_text(ipbench_controllers fsmc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/fsmc/default.yaml)
-ipbench_embed_text(ipbench_controllers fsmc_gain_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fsmc/gain_rules.fll)
+ipbench_embed_text(ipbench_controllers fsmc_gain_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fsmc/gain_rules.fll
+ipbench_embed_text(ipbench_controllers kfmpc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/kfmpc/default.yaml)
 
 # Layer 2: the MuJoCo plant.
 add_library(ipbench_plant STATIC
@@ -174,3 +178,4 @@ endif()
 if(IPBENCH_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(tools)

@@ -2,15 +2,17 @@
 
 #include "blqg_default_yaml.hpp"
 #include "controllers/blqg/blqg.hpp"
-#include "controllers/hinf/hinf.hpp"
-#include "controllers/lqr/lqr.hpp"
 #include "controllers/fsmc/fsmc.hpp"
 #include "controllers/fuzzy/fuzzy.hpp"
+#include "controllers/hinf/hinf.hpp"
+#include "controllers/kfmpc/kfmpc.hpp"
+#include "controllers/lqr/lqr.hpp"
 #include "controllers/pid/pid.hpp"
 #include "controllers/smc/smc.hpp"
 #include "fsmc_default_yaml.hpp"
 #include "fuzzy_default_yaml.hpp"
 #include "hinf_default_yaml.hpp"
+#include "kfmpc_default_yaml.hpp"
 #include "lqr_default_yaml.hpp"
 #include "pid_default_yaml.hpp"
 #include "smc_default_yaml.hpp"
@@ -42,6 +44,11 @@ std::vector<ControllerFactory> builtin_controllers() {
        "[Patra et al. 2019]",
        blqg_default_yaml, "controllers/blqg/default.yaml",
        [] { return ControllerPtr(new controllers::BlqgController()); }},
+      {"kfmpc",
+       "Kalman-filter continuous-time Laguerre MPC of the seed paper [Patra 2020; Wang 2009 ch. 6-8], with "
+       "exponential weighting, Hildreth-QP constraints and cart tracking",
+       kfmpc_default_yaml, "controllers/kfmpc/default.yaml",
+       [] { return ControllerPtr(new controllers::KfmpcController()); }},
   };
 }
 
