@@ -100,7 +100,7 @@ ipbench_embed_text(ipbench_controllers pid_default_yaml ${PROJECT_SOURCE_DIR}/co
 ipbench_embed_text(ipbench_controllers fuzzy_default_yaml ${PROJECT_SOURCE_DIR}/controllers/fuzzy/default.yaml)
 ipbench_embed_text(ipbench_controllers fuzzy_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fuzzy/rules.fll)
 ipbench_embed_text(ipbench_controllers fsmc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/fsmc/default.yaml)
-ipbench_embed_text(ipbench_controllers fsmc_gain_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fsmc/gain_rules.fll
+ipbench_embed_text(ipbench_controllers fsmc_gain_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fsmc/gain_rules.fll)
 ipbench_embed_text(ipbench_controllers kfmpc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/kfmpc/default.yaml)
 
 # Layer 2: the MuJoCo plant.
