@@ -19,3 +19,7 @@ add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE ipbench_render benchmark::benchmark)
 target_compile_definitions(bench_render PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IPBENCH_BENCH_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+
+add_executable(bench_kfmpc bench_kfmpc.cpp)
+target_link_libraries(bench_kfmpc PRIVATE ipbench_sim benchmark::benchmark)
+target_compile_definitions(bench_kfmpc PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
