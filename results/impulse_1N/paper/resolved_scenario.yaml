@@ -45,6 +45,7 @@ metrics:
   band_floor_rad: 0.002
   steady_window_s: 1
 reference:
+  type: constant
   x_m: 0
 output:
   trace_period_s: 0.01

@@ -45,6 +45,7 @@ metrics:
   band_floor_rad: 0.002
   steady_window_s: 1
 reference:
+  type: constant
   x_m: 0
 output:
   trace_period_s: 0.01
@@ -135,6 +136,36 @@ controllers:
     estimator:
       process_noise: 1
       measurement_noise: 0.0001
+  kfmpc:
+    type: kfmpc
+    outputs: [x, theta]
+    ideal_full_state: false
+    laguerre:
+      p: 6
+      N: 8
+    horizon_s: 2
+    q1: 1000
+    R1: 1
+    weighting:
+      alpha: 2
+      beta: 0
+      correct_Q: true
+    estimator:
+      Q2: 100000
+      R2: 0.0025000000000000001
+      regularization: 0
+      disturbance_model: stochastic
+    quadrature:
+      tolerance: 9.9999999999999995e-07
+      max_intervals: 16384
+      prediction: exponential
+    constraints:
+      enabled: false
+      u_max_N: .inf
+      du_max_Nps: .inf
+      points_s: [0.0]
+      max_iterations: 100
+      tolerance: 9.9999999999999995e-07
   smc:
     type: smc
     surface:
