@@ -152,11 +152,13 @@ nlohmann::json debian_versions() {
 nlohmann::json provenance_json() {
   const std::string src = IPBENCH_SOURCE_DIR;
   const std::string git = "git -C '" + src + "' ";
-  // The revision of the code, not of the results: results/ is excluded so committing results changes nothing.
-  std::string rev = run_capture(git + "log -1 --format=%H -- . ':(exclude)results' 2>/dev/null");
-  const std::string dirty = run_capture(git + "status --porcelain --untracked-files=no -- . ':(exclude)results' 2>/dev/null");
+  // The revision of the code, not of the results: results/ and README.md (whose tables the main job copies in)
+  // are excluded, so committing what a run wrote does not change what the next run records.
+  const std::string code = " -- . ':(exclude)results' ':(exclude)README.md'";
+  std::string rev = run_capture(git + "log -1 --format=%H" + code + " 2>/dev/null");
+  const std::string dirty = run_capture(git + "status --porcelain --untracked-files=no" + code + " 2>/dev/null");
   if (rev.empty()) rev = "unknown";
-  const std::string date = run_capture(git + "log -1 --format=%cI -- . ':(exclude)results' 2>/dev/null");
+  const std::string date = run_capture(git + "log -1 --format=%cI" + code + " 2>/dev/null");
   return {{"ipbench_version", IPBENCH_VERSION_STRING},
           {"git_revision", rev},
           {"git_tree_dirty", !dirty.empty()},

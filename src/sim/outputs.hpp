@@ -28,7 +28,7 @@ std::string trace_csv(const RunResult& result, std::size_t every);
 /// The metrics of one run in the metrics.json schema.
 nlohmann::json metrics_json(const RunResult& result);
 
-/// How results were made: ipbench version, the last git revision that changed anything outside results/,
+/// How results were made: ipbench version, the last git revision that changed anything outside results/ and README.md,
 /// whether that tree had uncommitted changes, library versions.
 nlohmann::json provenance_json();
 
