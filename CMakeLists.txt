@@ -30,7 +30,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(LAPACK REQUIRED)
+find_package(Threads REQUIRED)
 find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
+# fuzzylite 6 (Debian libfuzzylite-dev): fuzzy inference of the fuzzy and fsmc controllers.
+find_path(FUZZYLITE_INCLUDE_DIR fl/Headers.h REQUIRED)
+find_library(FUZZYLITE_LIBRARY NAMES fuzzylite REQUIRED)
 
 # Embeds a text file (default YAML, model XML) as a C++ string so the binary is self-contained.
 function(ipbench_embed_text target var file)
@@ -47,6 +51,8 @@ add_library(ipbench_control SHARED
   src/control/linear_model.cpp
   src/control/riccati.cpp
   src/control/lti.cpp
+  src/control/frequency.cpp
+  src/control/hinf.cpp
   src/control/laguerre.cpp
   src/control/kfmpc.cpp)
 target_include_directories(ipbench_control PUBLIC
@@ -61,15 +67,40 @@ add_library(ipbench_api SHARED
 target_link_libraries(ipbench_api PUBLIC ipbench_control yaml-cpp)
 set_target_properties(ipbench_api PROPERTIES EXPORT_NAME api)
 target_compile_definitions(ipbench_api PUBLIC IPBENCH_VERSION_STRING="${PROJECT_VERSION}")
+if(IPBENCH_SANITIZE)
+  # A sanitized SDK needs sanitized plugins: Eigen's allocations cross the boundary, and mixing instrumented
+  # and plain code makes ASan see frees of memory it did not allocate.
+  target_compile_options(ipbench_api INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined -fno-omit-frame-pointer>)
+  target_link_options(ipbench_api INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+endif()
 
 # Built-in controllers: one folder each under controllers/.
 add_library(ipbench_controllers STATIC
   controllers/lqr/lqr.cpp
+  controllers/common/kalman_estimator.cpp
+  controllers/hinf/hinf.cpp
+  controllers/smc/smc.cpp
+  controllers/blqg/blqg.cpp
+  controllers/pid/pid_law.cpp
+  controllers/pid/pid.cpp
+  controllers/fuzzy/fuzzy_engine.cpp
+  controllers/fuzzy/fuzzy.cpp
+  controllers/fsmc/fsmc_law.cpp
+  controllers/fsmc/fsmc.cpp
   controllers/kfmpc/kfmpc.cpp
   controllers/registry.cpp)
 target_include_directories(ipbench_controllers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ipbench_controllers PUBLIC ipbench_api)
+target_include_directories(ipbench_controllers SYSTEM PRIVATE ${FUZZYLITE_INCLUDE_DIR})
+target_link_libraries(ipbench_controllers PUBLIC ipbench_api PRIVATE ${FUZZYLITE_LIBRARY})
 ipbench_embed_text(ipbench_controllers lqr_default_yaml ${PROJECT_SOURCE_DIR}/controllers/lqr/default.yaml)
+ipbench_embed_text(ipbench_controllers hinf_default_yaml ${PROJECT_SOURCE_DIR}/controllers/hinf/default.yaml)
+ipbench_embed_text(ipbench_controllers smc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/smc/default.yaml)
+ipbench_embed_text(ipbench_controllers blqg_default_yaml ${PROJECT_SOURCE_DIR}/controllers/blqg/default.yaml)
+ipbench_embed_text(ipbench_controllers pid_default_yaml ${PROJECT_SOURCE_DIR}/controllers/pid/default.yaml)
+ipbench_embed_text(ipbench_controllers fuzzy_default_yaml ${PROJECT_SOURCE_DIR}/controllers/fuzzy/default.yaml)
+ipbench_embed_text(ipbench_controllers fuzzy_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fuzzy/rules.fll)
+ipbench_embed_text(ipbench_controllers fsmc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/fsmc/default.yaml)
+ipbench_embed_text(ipbench_controllers fsmc_gain_rules_fll ${PROJECT_SOURCE_DIR}/controllers/fsmc/gain_rules.fll)
 ipbench_embed_text(ipbench_controllers kfmpc_default_yaml ${PROJECT_SOURCE_DIR}/controllers/kfmpc/default.yaml)
 
 # Layer 2: the MuJoCo plant.
@@ -92,9 +123,32 @@ target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_controllers ipben
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
 target_compile_definitions(ipbench_sim PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Layer 4: command line.
+# Layer 4: outputs (Table 4, figures).
+find_library(MGL_LIBRARY NAMES mgl REQUIRED)
+add_library(ipbench_report STATIC
+  src/report/table4.cpp
+  src/report/figures.cpp)
+target_link_libraries(ipbench_report PUBLIC ipbench_sim ${MGL_LIBRARY} Threads::Threads)
+target_compile_definitions(ipbench_report PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Layer 4b: videos (MuJoCo off-screen rendering through OSMesa; OpenCV draws overlays and encodes; giflib previews).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(GIF REQUIRED)
+add_library(ipbench_render STATIC
+  src/render/options.cpp
+  src/render/tile_renderer.cpp
+  src/render/frames.cpp
+  src/render/video_file.cpp
+  src/render/render.cpp)
+target_link_libraries(ipbench_render PUBLIC ipbench_sim opencv_core opencv_imgproc opencv_videoio
+  PRIVATE PkgConfig::OSMESA GIF::GIF Threads::Threads)
+ipbench_embed_text(ipbench_render render_default_yaml ${PROJECT_SOURCE_DIR}/src/render/default.yaml)
+
+# Layer 5: command line.
 add_executable(ipbench src/cli/main.cpp)
-target_link_libraries(ipbench PRIVATE ipbench_sim CLI11::CLI11)
+target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Install and export the SDK so out-of-tree controllers can find_package(ipbench).
@@ -109,6 +163,13 @@ configure_package_config_file(cmake/ipbenchConfig.cmake.in ${CMAKE_BINARY_DIR}/i
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake ${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
+
+# Tuning of the pid, fuzzy and fsmc baselines (scripts/tune_baselines1.sh writes results/tuning/).
+add_library(ipbench_tuning STATIC tools/tuning/sampled_lq.cpp tools/tuning/scenario_problem.cpp)
+target_include_directories(ipbench_tuning PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ipbench_tuning PUBLIC ipbench_sim)
+add_executable(ipbench_tune tools/tuning/tune_main.cpp)
+target_link_libraries(ipbench_tune PRIVATE ipbench_tuning ipbench_sim CLI11::CLI11)
 
 if(IPBENCH_BUILD_TESTS)
   enable_testing()

@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <sstream>
 
 #include "control/riccati.hpp"
 #include "plant/cartpole_plant.hpp"
+#include "render/render.hpp"
+#include "report/table4.hpp"
 #include "sim/app.hpp"
 
 namespace {
@@ -51,6 +54,39 @@ int main(int argc, char** argv) {
   design_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(design_cmd, run.overrides, preset);
 
+  ipbench::report::Table4Options table;
+  std::string table_preset = "all", shard;
+  auto* table_cmd = app.add_subcommand("table4", "regenerate the paper's Table 4 and figures on one plant");
+  table_cmd->add_option("--preset", table_preset, "plant preset")->check(CLI::IsMember({"paper", "ctms", "all"}));
+  table_cmd->add_option("--out", table.out_dir, "output folder (default results/table4)");
+  table_cmd->add_option("--jobs", table.jobs, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  table_cmd->add_option("--shard", shard, "run only slice K of N of the work list and write a partial result (K/N)");
+  table_cmd->add_option("--spec", table.spec_path, "what to measure (default scenarios/table4.yaml)");
+  table_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
+  table_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+
+  std::vector<std::string> merge_dirs;
+  auto* merge_cmd = app.add_subcommand("merge", "combine --shard outputs into the tables of a single run");
+  merge_cmd->add_option("dirs", merge_dirs, "folders holding shard-K-of-N.json files")->required();
+  merge_cmd->add_option("--out", table.out_dir, "output folder (default results/table4)");
+  merge_cmd->add_option("--spec", table.spec_path, "the spec the shards ran (default scenarios/table4.yaml)");
+  merge_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
+  merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with; repeatable");
+
+  ipbench::render::RenderOptions render;
+  int render_fps = 0;
+  std::string render_size, render_layout;
+  auto* render_cmd = app.add_subcommand("render", "an MP4 of the scenario's controllers side by side (off-screen, OSMesa)");
+  render_cmd->add_option("scenario", render.scenario_path, "scenario YAML file")->required();
+  render_cmd->add_option("--controller", render.overrides.controllers, "render only this controller (repeatable)");
+  render_cmd->add_option("--out", render.out, "output FILE.mp4 (default results/videos/<scenario name>.mp4)");
+  render_cmd->add_option("--fps", render_fps, "frames per second (default 30)")->check(CLI::Range(1, 240));
+  render_cmd->add_option("--size", render_size, "size of one tile, WxH (default 640x480)");
+  render_cmd->add_option("--layout", render_layout, "grid or row (default grid)")->check(CLI::IsMember({"grid", "row"}));
+  render_cmd->add_option("--gif", render.gif, "also write an animated GIF preview FILE.gif");
+  render_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+  add_overrides(render_cmd, render.overrides, preset);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -60,13 +96,36 @@ int main(int argc, char** argv) {
   if (!preset.empty()) {
     run.overrides.preset = preset;
     lin_overrides.preset = preset;
+    render.overrides.preset = preset;
   }
   run.plugins = plugins;
   try {
     if (*run_cmd) return ipbench::sim::command_run(run, std::cerr);
+    if (*render_cmd) {
+      render.plugins = plugins;
+      if (render_fps > 0) render.video.fps = render_fps;
+      if (!render_size.empty()) render.video.size = render_size;
+      if (!render_layout.empty()) render.video.layout = render_layout;
+      return ipbench::render::command_render(render, std::cerr);
+    }
     if (*list_cmd) return ipbench::sim::command_list(plugins, std::cout);
     if (*lin_cmd) return ipbench::sim::command_linearize(model, lin_overrides, json, std::cout);
     if (*design_cmd) return ipbench::sim::command_design(run, design_controller, json, std::cout);
+    if (*table_cmd || *merge_cmd) {
+      table.plugins = plugins;
+      if (table_preset != "all") table.presets = {table_preset};
+      if (!shard.empty()) {
+        int k = 0, n = 0;
+        char slash = 0;
+        std::istringstream in(shard);
+        if (!(in >> k >> slash >> n) || slash != '/' || n < 1 || k < 1 || k > n || !in.eof())
+          throw ipbench::ConfigError("--shard " + shard + ": expected K/N with 1 <= K <= N, e.g. --shard 2/4");
+        table.shard_index = k;
+        table.shard_count = n;
+      }
+      if (*table_cmd) return ipbench::report::command_table4(table, std::cerr);
+      return ipbench::report::command_merge(merge_dirs, table, std::cerr);
+    }
   } catch (const ipbench::ConfigError& e) {
     std::cerr << "ipbench: error: " << e.what() << "\n";
     return 2;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "control/hinf.hpp"
 #include "control/lti.hpp"
 #include "control/riccati.hpp"
 #include "sim/outputs.hpp"
@@ -28,6 +29,8 @@ std::string controller_names(const std::vector<ControllerFactory>& catalog) {
   return s;
 }
 
+}  // namespace
+
 // Command-line plugins, then the scenario's; errors in the scenario's name the scenario file and key.
 std::vector<ControllerFactory> scenario_catalog(const Scenario& s, const std::vector<std::string>& cli) {
   std::vector<ControllerFactory> catalog = controller_catalog(cli);
@@ -45,6 +48,8 @@ std::vector<ControllerFactory> scenario_catalog(const Scenario& s, const std::ve
   }
   return catalog;
 }
+
+namespace {
 
 // Recursively overlays `over` onto `base` (maps merge key by key, anything else replaces).
 void deep_merge(YAML::Node base, const YAML::Node& over) {
@@ -142,9 +147,15 @@ nlohmann::json design_json(const ConfiguredController& cc) {
     plant.C = r.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : cc.context.output_matrix;
     plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
     j["closed_loop_poles"] = complex_json(control::sorted_eigenvalues(control::closed_loop_matrix(plant, k)));
+    // H-infinity norm from the cart force F (entering like u) to theta of that loop; null when it is unstable.
+    const control::HinfNorm h = control::hinf_norm(control::disturbance_to_state(plant, k, 2));
+    j["hinf_norm_F_to_theta"] = h.stable ? nlohmann::json(h.value) : nlohmann::json(nullptr);
+    j["hinf_norm_F_to_theta_peak_rad_s"] = h.stable ? nlohmann::json(h.peak_frequency_rad_s) : nlohmann::json(nullptr);
   } else {
     j["state_space"] = nullptr;
     j["closed_loop_poles"] = nullptr;
+    j["hinf_norm_F_to_theta"] = nullptr;
+    j["hinf_norm_F_to_theta_peak_rad_s"] = nullptr;
   }
   j["warnings"] = r.warnings;
   // Controller-specific sections (kfmpc: parameters, rank_report, quadrature, ...), never replacing the above.
@@ -270,6 +281,13 @@ int command_design(const RunOptions& o, const std::string& controller, bool json
     for (const auto& w : j["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";
   }
   return 0;
+}
+
+control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report) {
+  control::StateSpace plant = context.plant;
+  plant.C = report.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : context.output_matrix;
+  plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
+  return plant;
 }
 
 }  // namespace ipbench::sim

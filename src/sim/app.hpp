@@ -22,6 +22,10 @@ struct ConfiguredController {
   YAML::Node resolved_block;
 };
 
+/// The controllers a scenario can use: the built-ins, the command line's plugins, then the scenario's `plugins:`;
+/// errors in the scenario's name the scenario file and key.
+std::vector<ControllerFactory> scenario_catalog(const Scenario& scenario, const std::vector<std::string>& cli_plugins);
+
 /// A controller's default YAML with its `by_preset: {PRESET: {...}}` section merged in for this preset.
 YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset);
 
@@ -48,6 +52,10 @@ int command_list(const std::vector<std::string>& plugins, std::ostream& out);
 int command_linearize(const std::string& model, const ScenarioOverrides& overrides, bool json, std::ostream& out);
 /// `ipbench design`: gains, closed-loop poles, state space of one controller.
 int command_design(const RunOptions& options, const std::string& controller, bool json, std::ostream& out);
+
+/// The design model as the controller sees it: outputs are the measured ones, or the full state when the
+/// controller reads the true state; D = 0. Pair it with the report's state_space for closed-loop analysis.
+control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report);
 
 /// The design report of a configured controller as JSON (gains, poles, state_space, warnings).
 nlohmann::json design_json(const ConfiguredController& configured);
