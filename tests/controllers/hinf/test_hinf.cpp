@@ -112,8 +112,8 @@ TEST(HinfController, HugeMarginGivesTheLqrControllersLqg) {
   for (const std::string preset : {"paper", "ctms"}) {
     const auto h = configure("hinf", preset, "{gamma_margin: 1.0e6}");
     const auto l = configure("lqr", preset);
-    const control::StateSpace& K = *h.report().state_space;
-    const control::StateSpace& L = *l.report().state_space;
+    const control::StateSpace K = *h.report().state_space;  // copy: report() returns by value
+    const control::StateSpace L = *l.report().state_space;
     for (double w : {0.01, 0.3, 1.0, 5.0, 30.0, 300.0}) {
       const auto resp = [w](const control::StateSpace& s) -> Eigen::MatrixXcd {
         const Eigen::Index n = s.A.rows();
