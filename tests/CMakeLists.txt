@@ -1,5 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# Replaces the global operator new to count allocations: only the allocation-test binaries link it.
+add_library(ipbench_test_alloc_counter OBJECT common/alloc_counter.cpp)
+target_include_directories(ipbench_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+# Helpers of the tests that drive the ipbench binary (run_binary.hpp).
+add_library(ipbench_test_common INTERFACE)
+target_include_directories(ipbench_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(ipbench_test_common INTERFACE nlohmann_json::nlohmann_json)
+
 foreach(area control plant api controllers sim cli report render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})

@@ -106,15 +106,8 @@ void BlqgController::configure(ConfigBlock& block, const ControllerContext& cont
                                  ", b = " + num(damping_) + "); use backstepping.last_step: linear");
   }
 
-  control::StateSpace ctrl;
-  ctrl.A = A - B * K_ - estimator_.L() * C_;
-  ctrl.B = estimator_.L();
-  ctrl.C = -K_;
-  ctrl.D = Eigen::MatrixXd::Zero(1, C_.rows());
-  control::StateSpace pl = plant_;
-  pl.C = C_;
-  pl.D = Eigen::MatrixXd::Zero(C_.rows(), 1);
-  sampled_radius_ = control::spectral_radius(control::sampled_closed_loop_matrix(pl, ctrl, context.control_period_s));
+  sampled_radius_ = control::spectral_radius(control::sampled_closed_loop_matrix(
+      estimator_.measured_plant(), estimator_.feedback_controller(K_), context.control_period_s));
   if (!(sampled_radius_ < 1.0))
     warnings_.push_back("the linearized loop sampled at the control period is unstable (spectral radius " +
                         num(sampled_radius_) + ")");
@@ -174,12 +167,7 @@ DesignReport BlqgController::design_report() const {
   r.scalars.emplace_back("c4_per_s", c4_);
   r.scalars.emplace_back("sampled_loop_spectral_radius", sampled_radius_);
   if (!nonlinear_) {
-    control::StateSpace ss;
-    ss.A = plant_.A - plant_.B * K_ - estimator_.L() * C_;
-    ss.B = estimator_.L();
-    ss.C = -K_;
-    ss.D = Eigen::MatrixXd::Zero(1, C_.rows());
-    r.state_space = ss;
+    r.state_space = estimator_.feedback_controller(K_);
   } else {
     r.scalars.emplace_back("identified_total_mass_kg", mass_);
     r.scalars.emplace_back("identified_ml_kgm", ml_);

@@ -1,14 +1,14 @@
 #include "controllers/common/kalman_estimator.hpp"
 
+#include <string>
+
 #include "control/lti.hpp"
 #include "control/riccati.hpp"
 
 namespace ipbench::controllers {
 
-void KalmanEstimator::configure(ConfigBlock& block, const ControllerContext& context) {
-  plant_ = context.plant;
-  C_ = context.output_matrix;
-  num_outputs_ = static_cast<int>(C_.rows());
+void KalmanEstimator::read_settings(ConfigBlock& block, int num_outputs) {
+  num_outputs_ = num_outputs;
   process_noise_ = block.get_double("process_noise", Range::positive());
   if (block.raw("measurement_noise").IsSequence()) {
     measurement_noise_ = block.get_matrix("measurement_noise", num_outputs_, 1).col(0).asDiagonal();
@@ -17,6 +17,14 @@ void KalmanEstimator::configure(ConfigBlock& block, const ControllerContext& con
     measurement_noise_ = Eigen::MatrixXd::Identity(num_outputs_, num_outputs_) *
                          block.get_double("measurement_noise", Range::positive());
   }
+}
+
+void KalmanEstimator::design(const ControllerContext& context) {
+  plant_ = context.plant;
+  C_ = context.output_matrix;
+  if (C_.rows() != num_outputs_)
+    throw control::DesignError("KalmanEstimator: settings read for " + std::to_string(num_outputs_) +
+                               " outputs, but the context measures " + std::to_string(C_.rows()));
   const control::KalmanDesign kf = control::design_kalman(
       plant_.A, plant_.B, C_, Eigen::MatrixXd::Constant(1, 1, process_noise_), measurement_noise_);
   L_ = kf.L;
@@ -45,6 +53,22 @@ control::StateSpace KalmanEstimator::state_space() const {
   s.B << plant_.B, L_;
   s.C = Eigen::MatrixXd::Identity(4, 4);
   s.D = Eigen::MatrixXd::Zero(4, 1 + num_outputs_);
+  return s;
+}
+
+control::StateSpace KalmanEstimator::feedback_controller(const Eigen::RowVector4d& K) const {
+  control::StateSpace s;
+  s.A = plant_.A - plant_.B * K - L_ * C_;
+  s.B = L_;
+  s.C = -K;
+  s.D = Eigen::MatrixXd::Zero(1, num_outputs_);
+  return s;
+}
+
+control::StateSpace KalmanEstimator::measured_plant() const {
+  control::StateSpace s = plant_;
+  s.C = C_;
+  s.D = Eigen::MatrixXd::Zero(num_outputs_, 1);
   return s;
 }
 

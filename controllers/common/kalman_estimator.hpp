@@ -17,7 +17,14 @@ class KalmanEstimator {
   /// Reads `process_noise` (a positive number) and `measurement_noise` (a positive number or one per output)
   /// from block, then designs and discretizes the filter. Throws ConfigError on bad keys, DesignError if the
   /// filter Riccati equation has no stabilizing solution.
-  void configure(ConfigBlock& block, const ControllerContext& context);
+  void configure(ConfigBlock& block, const ControllerContext& context) {
+    read_settings(block, static_cast<int>(context.output_matrix.rows()));
+    design(context);
+  }
+  /// The key-reading half of configure(), for a controller that may not run the filter (lqr's ideal_full_state).
+  void read_settings(ConfigBlock& block, int num_outputs);
+  /// The design half of configure(): the filter for the settings read. Throws DesignError as configure() does.
+  void design(const ControllerContext& context);
   void reset() { x_hat_.setZero(); }
   const Eigen::Vector4d& estimate() const { return x_hat_; }
   /// Advances the estimate with this period's measurement y (num_outputs() values) and applied force; no allocation.
@@ -30,6 +37,10 @@ class KalmanEstimator {
   const Eigen::MatrixXd& measurement_noise() const { return measurement_noise_; }
   /// The estimator as an LTI system from [u; y] to x_hat: (A - L C, [B, L], I, 0).
   control::StateSpace state_space() const;
+  /// The observer-based controller u = -K x_hat as an LTI system from y to u: (A - B K - L C, L, -K, 0).
+  control::StateSpace feedback_controller(const Eigen::RowVector4d& K) const;
+  /// The design plant with the measured outputs, (A, B, C, 0): the other half of a sampled-loop check.
+  control::StateSpace measured_plant() const;
   /// Steady-state covariance of the estimation error the sensor noise alone causes (white, per-sample std
   /// `noise_std` per output): P = Phi P Phi^T + Gy diag(noise_std^2) Gy^T.
   Eigen::Matrix4d noise_covariance(const std::vector<double>& noise_std) const;

@@ -99,19 +99,9 @@ void SmcController::configure(ConfigBlock& block, const ControllerContext& conte
 
   // Inside the layer the law is linear: u = -(S A + (q + k / phi) S) x_hat. Check that loop, sampled.
   warnings_.clear();
-  control::StateSpace ctrl = estimator_.state_space();
   const Eigen::RowVector4d F = SA_ + (q_ + k_ / phi_) * S_;
-  control::StateSpace lin;
-  const Eigen::MatrixXd& C = context.output_matrix;
-  lin.A = plant_.A - plant_.B * F - estimator_.L() * C;
-  lin.B = estimator_.L();
-  lin.C = -F;
-  lin.D = Eigen::MatrixXd::Zero(1, C.rows());
-  control::StateSpace pl = plant_;
-  pl.C = C;
-  pl.D = Eigen::MatrixXd::Zero(C.rows(), 1);
-  layer_spectral_radius_ =
-      control::spectral_radius(control::sampled_closed_loop_matrix(pl, lin, context.control_period_s));
+  layer_spectral_radius_ = control::spectral_radius(control::sampled_closed_loop_matrix(
+      estimator_.measured_plant(), estimator_.feedback_controller(F), context.control_period_s));
   if (!(layer_spectral_radius_ < 1.0))
     warnings_.push_back("inside the boundary layer the sampled loop is unstable (spectral radius " +
                         std::to_string(layer_spectral_radius_) + "): widen the layer (sample_factor)");

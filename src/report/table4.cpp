@@ -151,9 +151,7 @@ struct Runner {
   }
 
   static json run_json(const sim::RunResult& r) {
-    json j = sim::metrics_json(r);
-    j.erase("step_cost_ns");  // wall time: kept apart so results stay deterministic
-    return j;
+    return sim::metrics_json(r);  // wall time (step cost) is not in it: results stay deterministic
   }
 
   bool pulse_ok(const PresetContext& pc, const std::string& name, double amplitude) const {

@@ -143,9 +143,7 @@ nlohmann::json design_json(const ConfiguredController& cc) {
                         {"D", matrix_json(k.D)}};
     j["state_space_input"] = r.reads_true_state ? nlohmann::json(control::kStateNames)
                                                 : nlohmann::json(cc.context.output_names);
-    control::StateSpace plant = cc.context.plant;
-    plant.C = r.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : cc.context.output_matrix;
-    plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
+    const control::StateSpace plant = plant_seen_by(cc.context, r);
     j["closed_loop_poles"] = complex_json(control::sorted_eigenvalues(control::closed_loop_matrix(plant, k)));
     // H-infinity norm from the cart force F (entering like u) to theta of that loop; null when it is unstable.
     const control::HinfNorm h = control::hinf_norm(control::disturbance_to_state(plant, k, 2));
@@ -193,6 +191,8 @@ int command_run(const RunOptions& o, std::ostream& log) {
                             {"design_model", s.design_model},
                             {"controllers", nlohmann::json::object()}};
   std::vector<std::pair<std::string, std::string>> files;
+  // Wall time changes on every run, so it goes to timing.csv (gitignored) and metrics.json stays reproducible.
+  std::string timing_csv = "controller,step_cost_ns_median\n";
   const auto every = static_cast<std::size_t>(std::llround(s.trace_period_s / model.timestep_s()));
   bool any_failed = false;
   for (auto& cc : configured) {
@@ -209,6 +209,7 @@ int command_run(const RunOptions& o, std::ostream& log) {
       m["controller_statistics"] = stats;
     }
     metrics["controllers"][cc.entry.name] = m;
+    timing_csv += fmt::format("{},{}\n", cc.entry.name, r.metrics.step_cost_ns);
     files.emplace_back((fs::path(out_dir) / cc.entry.name / "trace.csv").string(), trace_csv(r, every));
     if (r.failure != FailureReason::none) {
       any_failed = true;
@@ -223,6 +224,7 @@ int command_run(const RunOptions& o, std::ostream& log) {
   }
   metrics["provenance"] = provenance_json();
   files.emplace_back((fs::path(out_dir) / "metrics.json").string(), metrics.dump(2) + "\n");
+  files.emplace_back((fs::path(out_dir) / "timing.csv").string(), timing_csv);
   files.emplace_back((fs::path(out_dir) / "resolved_scenario.yaml").string(),
                      "# Resolved from " + s.file + " by ipbench run: every default filled in.\n" + yaml_text(resolved));
   for (const auto& [path, content] : files) write_file_atomic(path, content);

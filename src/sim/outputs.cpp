@@ -121,8 +121,7 @@ nlohmann::json metrics_json(const RunResult& r) {
           {"total_variation_u_N", m.total_variation_u_N},
           {"failed", r.failure != FailureReason::none},
           {"failure_reason", failure_reason_name(r.failure)},
-          {"failure_time_s", r.failure != FailureReason::none ? nlohmann::json(r.failure_time_s) : nlohmann::json(nullptr)},
-          {"step_cost_ns", m.step_cost_ns}};
+          {"failure_time_s", r.failure != FailureReason::none ? nlohmann::json(r.failure_time_s) : nlohmann::json(nullptr)}};
 }
 
 namespace {

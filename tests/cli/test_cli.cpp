@@ -1,7 +1,6 @@
 // The command-line contract, exercised through the real binary.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
@@ -10,24 +9,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "run_binary.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr
-};
+using Result = ipbench::test::CommandResult;
+using ipbench::test::read_json;
+using ipbench::test::write_file;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(IPBENCH_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return ipbench::test::run_command(std::string(IPBENCH_BIN) + " " + args); }
 
 std::string scenario(const std::string& name) { return std::string(IPBENCH_SOURCE_DIR) + "/scenarios/" + name; }
 
@@ -36,17 +28,6 @@ fs::path tmp_dir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string write_file(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p) << text;
-  return p.string();
 }
 
 }  // namespace
@@ -68,11 +49,20 @@ TEST(Cli, RunWritesMetricsTraceAndResolvedScenario) {
     const auto& lqr = m["controllers"]["lqr"];
     for (const char* key : {"settling_time_s", "overshoot_rad", "undershoot_rad", "steady_state_error_rad",
                             "max_abs_theta_rad", "max_abs_x_m", "max_abs_u_N", "control_energy_N2s", "failed",
-                            "failure_reason", "step_cost_ns"})
+                            "failure_reason"})
       EXPECT_TRUE(lqr.contains(key)) << key;
     EXPECT_FALSE(lqr["failed"].get<bool>());
     EXPECT_LE(lqr["max_abs_theta_rad"].get<double>(), 0.05);
-    EXPECT_GT(lqr["step_cost_ns"].get<double>(), 0.0);
+    EXPECT_FALSE(lqr.contains("step_cost_ns"));  // wall time lives in timing.csv, so metrics.json is reproducible
+    {
+      std::ifstream timing(out / "timing.csv");
+      std::string head, row;
+      std::getline(timing, head);
+      std::getline(timing, row);
+      EXPECT_EQ(head, "controller,step_cost_ns_median");
+      ASSERT_EQ(row.rfind("lqr,", 0), 0u) << row;
+      EXPECT_GT(std::stod(row.substr(4)), 0.0) << row;
+    }
     std::ifstream trace(out / "lqr" / "trace.csv");
     std::string header;
     std::getline(trace, header);

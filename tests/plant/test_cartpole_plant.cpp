@@ -16,26 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "control/linear_model.hpp"
 #include "control/lti.hpp"
 
-// Counts C++ heap allocations while g_count_allocations is set (the no-allocation test below).
-// GCC 12 flags malloc/free inside replaced operator new/delete as mismatched: a known false positive.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-// GCC 12 at -O2 also flags assigning a string to PlantOptions::integrator (std::optional<std::string>) as
+// GCC 12 at -O2 flags assigning a string to PlantOptions::integrator (std::optional<std::string>) as
 // "may be used uninitialized": a known false positive of that compiler.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (g_count_allocations) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -547,9 +534,8 @@ TEST(Simulation, PerStepPathDoesNotAllocate) {
   auto* saved_free = mju_user_free;
   mju_user_malloc = counting_malloc;
   mju_user_free = counting_free;
-  g_allocations = 0;
   g_mj_allocations = 0;
-  g_count_allocations = true;
+  ipbench::test::start_counting_allocations();
   double sum = 0;
   for (int k = 0; k < 200; ++k) {
     data.set_cart_force(0.1 * std::sin(k * 0.01));
@@ -558,19 +544,18 @@ TEST(Simulation, PerStepPathDoesNotAllocate) {
     const auto s = data.state();
     sum += s[2] + (ok ? 0.0 : 1.0);
   }
-  g_count_allocations = false;
-  const long cxx = g_allocations.load(), mj = g_mj_allocations.load();
+  const long cxx = ipbench::test::stop_counting_allocations(), mj = g_mj_allocations.load();
   // The counters do count: a new mjData and a std::vector register.
-  g_count_allocations = true;
+  ipbench::test::start_counting_allocations();
   CartPoleData probe(model);
   std::vector<double> v(10);
-  g_count_allocations = false;
+  const long probe_cxx = ipbench::test::stop_counting_allocations();
   mju_user_malloc = saved_malloc;
   mju_user_free = saved_free;
   EXPECT_EQ(cxx, 0);
   EXPECT_EQ(mj, 0);
   EXPECT_GT(g_mj_allocations.load(), 0);
-  EXPECT_GT(g_allocations.load(), 0);
+  EXPECT_GT(probe_cxx, 0);
   EXPECT_TRUE(std::isfinite(sum + v[0]));
 }
 

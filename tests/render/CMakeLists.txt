@@ -1,6 +1,6 @@
 find_package(GIF REQUIRED)
 add_executable(test_render test_render.cpp)
-target_link_libraries(test_render PRIVATE ipbench_render GIF::GIF GTest::gtest_main)
+target_link_libraries(test_render PRIVATE ipbench_render GIF::GIF GTest::gtest_main ipbench_test_common)
 add_dependencies(test_render ipbench)
 target_compile_definitions(test_render PRIVATE
   IPBENCH_BIN="$<TARGET_FILE:ipbench>"

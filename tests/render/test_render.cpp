@@ -3,7 +3,6 @@
 #include <gif_lib.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -16,6 +15,7 @@
 #include <sstream>
 
 #include "render/render.hpp"
+#include "run_binary.hpp"
 #include "sim/app.hpp"
 
 namespace fs = std::filesystem;
@@ -23,20 +23,13 @@ using namespace ipbench;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr
-};
+using Result = ipbench::test::CommandResult;
+using ipbench::test::read_json;
+using ipbench::test::write_file;
 
 // The real binary, without a display: nothing may need X11.
 Result run(const std::string& args) {
-  const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(IPBENCH_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return ipbench::test::run_command("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(IPBENCH_BIN) + " " + args);
 }
 
 std::string data(const std::string& name) { return std::string(IPBENCH_SOURCE_DIR) + "/tests/render/data/" + name; }
@@ -48,16 +41,6 @@ fs::path tmp_dir(const std::string& name) {
   return d;
 }
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string write_file(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p) << text;
-  return p.string();
-}
 
 // Decodes every frame (not just the container's count).
 std::vector<cv::Mat> decode_all(const fs::path& p) {

@@ -1,5 +1,5 @@
 add_executable(test_report test_table4.cpp test_frequency.cpp)
-target_link_libraries(test_report PRIVATE ipbench_report GTest::gtest_main)
+target_link_libraries(test_report PRIVATE ipbench_report GTest::gtest_main ipbench_test_common)
 add_dependencies(test_report ipbench)
 target_compile_definitions(test_report PRIVATE
   IPBENCH_BIN="$<TARGET_FILE:ipbench>"

@@ -2,7 +2,6 @@
 // shards, every controller (and a plugin) gets a column, numbers agree with `ipbench run`, figures are written.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
@@ -10,27 +9,19 @@
 #include <fstream>
 #include <sstream>
 
+#include "run_binary.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 int run(const std::string& args, std::string* output = nullptr) {
-  const std::string cmd = std::string(IPBENCH_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const ipbench::test::CommandResult r = ipbench::test::run_command(std::string(IPBENCH_BIN) + " " + args);
+  if (output) *output = r.out;
+  return r.code;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using ipbench::test::slurp;
 
 const std::string kSpec = std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/small_spec.yaml";
 const std::string kCommon = " --spec " + kSpec + " --preset ctms --no-figures --plugin " + EXAMPLE_PLUGIN;

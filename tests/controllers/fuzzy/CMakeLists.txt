@@ -9,6 +9,6 @@ gtest_discover_tests(test_controller_fuzzy)
 
 # Allocation counting replaces the global operator new: its own binary (pid, fuzzy and fsmc).
 add_executable(test_baselines1_no_allocation test_no_allocation.cpp)
-target_link_libraries(test_baselines1_no_allocation PRIVATE ipbench_sim GTest::gtest_main)
+target_link_libraries(test_baselines1_no_allocation PRIVATE ipbench_sim GTest::gtest_main ipbench_test_alloc_counter)
 target_compile_definitions(test_baselines1_no_allocation PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_baselines1_no_allocation)
