@@ -299,7 +299,8 @@ StepStatus KfmpcController::compute(const StepInput& input, double& u_N) {
     const Qp::Result r = qp_.solve(eta_, gamma_, qp_max_iterations_, qp_tolerance_);
     du = L0_.dot(eta_);
     ++stats_.samples;
-    if (r.iterations > 0) ++stats_.constrained_samples;
+    if (r.constrained) ++stats_.constrained_samples;
+    if (r.constrained && r.iterations == 0) ++stats_.active_set_reused;
     stats_.iterations += r.iterations;
     stats_.max_iterations = std::max(stats_.max_iterations, r.iterations);
     if (!r.converged) ++stats_.not_converged;
@@ -443,7 +444,8 @@ DesignReport KfmpcController::design_report() const {
                         {"qp_iterations_max", static_cast<double>(stats_.max_iterations)},
                         {"qp_not_converged", static_cast<double>(stats_.not_converged)},
                         {"qp_active_max", static_cast<double>(stats_.max_active)},
-                        {"qp_clipped", static_cast<double>(stats_.clipped)}};
+                        {"qp_clipped", static_cast<double>(stats_.clipped)},
+                        {"qp_active_set_reused", static_cast<double>(stats_.active_set_reused)}};
   }
   return r;
 }

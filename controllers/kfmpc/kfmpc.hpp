@@ -25,13 +25,14 @@ class KfmpcController final : public Controller {
   /// QP counters since reset() (all zero for the unconstrained controller).
   struct QpStatistics {
     long samples = 0;              ///< compute() calls
-    long constrained_samples = 0;  ///< the unconstrained optimum violated a bound, Hildreth ran
+    long constrained_samples = 0;  ///< the unconstrained optimum violated a bound, so the QP ran
     long iterations = 0;           ///< Hildreth sweeps, summed
     int max_iterations = 0;        ///< the most sweeps in one sample
     long not_converged = 0;        ///< samples that hit the iteration limit
     int max_active = 0;            ///< largest active set
     int last_active = 0;           ///< active set of the last sample
     long clipped = 0;              ///< samples whose u was clipped to the bounds after the QP (non-convergence)
+    long active_set_reused = 0;    ///< constrained samples solved exactly by a guessed active set, no sweep
   };
 
   void configure(ConfigBlock& block, const ControllerContext& context) override;

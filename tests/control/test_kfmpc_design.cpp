@@ -556,6 +556,43 @@ TEST(KfmpcErrors, ImpossibleDesignsThrowWithValues) {
   EXPECT_THROW(design_laguerre_mpc(a.A, a.B, bad), DesignError);
 }
 
+namespace {
+// The QP's optimum by enumerating every active set: the equality-constrained optimum of each, kept if it is
+// feasible with multipliers >= 0, the cheapest of those. Empty when none is found.
+Eigen::VectorXd brute_force_qp(const Eigen::MatrixXd& E, const Eigen::VectorXd& F, const Eigen::MatrixXd& M,
+                               const Eigen::VectorXd& gamma) {
+  const int n = static_cast<int>(E.rows()), m = static_cast<int>(M.rows());
+  double best = 1e300;
+  Eigen::VectorXd best_x;
+  for (int mask = 0; mask < (1 << m); ++mask) {
+    std::vector<int> act;
+    for (int i = 0; i < m; ++i)
+      if (mask & (1 << i)) act.push_back(i);
+    const int k = static_cast<int>(act.size());
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + k, n + k);
+    Eigen::VectorXd rhs(n + k);
+    K.topLeftCorner(n, n) = E;
+    rhs.head(n) = -F;
+    for (int a = 0; a < k; ++a) {
+      K.block(0, n + a, n, 1) = M.row(act[a]).transpose();
+      K.block(n + a, 0, 1, n) = M.row(act[a]);
+      rhs(n + a) = gamma(act[a]);
+    }
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+    if (lu.rank() < n + k) continue;
+    const Eigen::VectorXd sol = lu.solve(rhs);
+    const Eigen::VectorXd x = sol.head(n);
+    if ((M * x - gamma).maxCoeff() > 1e-9 || (k > 0 && sol.tail(k).minCoeff() < -1e-9)) continue;
+    const double J = 0.5 * x.dot(E * x) + F.dot(x);
+    if (J < best) {
+      best = J;
+      best_x = x;
+    }
+  }
+  return best_x;
+}
+}  // namespace
+
 TEST(Hildreth, MatchesBruteForceActiveSetEnumeration) {
   std::mt19937 rng(7);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -572,34 +609,7 @@ TEST(Hildreth, MatchesBruteForceActiveSetEnumeration) {
       gamma(i) = 0.2 + std::abs(g(rng));
       for (int k = 0; k < n; ++k) M(i, k) = g(rng);
     }
-    // Brute force: every active set, equality-constrained optimum, keep the feasible one with lambda >= 0.
-    double best = 1e300;
-    Eigen::VectorXd best_x;
-    for (int mask = 0; mask < (1 << m); ++mask) {
-      std::vector<int> act;
-      for (int i = 0; i < m; ++i)
-        if (mask & (1 << i)) act.push_back(i);
-      const int k = static_cast<int>(act.size());
-      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + k, n + k);
-      Eigen::VectorXd rhs(n + k);
-      K.topLeftCorner(n, n) = E;
-      rhs.head(n) = -F;
-      for (int a = 0; a < k; ++a) {
-        K.block(0, n + a, n, 1) = M.row(act[a]).transpose();
-        K.block(n + a, 0, 1, n) = M.row(act[a]);
-        rhs(n + a) = gamma(act[a]);
-      }
-      const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
-      if (lu.rank() < n + k) continue;
-      const Eigen::VectorXd sol = lu.solve(rhs);
-      const Eigen::VectorXd x = sol.head(n);
-      if ((M * x - gamma).maxCoeff() > 1e-9 || (k > 0 && sol.tail(k).minCoeff() < -1e-9)) continue;
-      const double J = 0.5 * x.dot(E * x) + F.dot(x);
-      if (J < best) {
-        best = J;
-        best_x = x;
-      }
-    }
+    const Eigen::VectorXd best_x = brute_force_qp(E, F, M, gamma);
     ASSERT_GT(best_x.size(), 0);
     HildrethQp<8, 8> qp;
     qp.setup(E, M);
@@ -609,4 +619,45 @@ TEST(Hildreth, MatchesBruteForceActiveSetEnumeration) {
     EXPECT_TRUE(r.converged) << trial;
     EXPECT_LT((Eigen::VectorXd(eta) - best_x).norm(), 1e-6 * (1 + best_x.norm())) << trial;
   }
+}
+
+TEST(Hildreth, WarmStartedSequenceReusesTheActiveSetAndStaysExact) {
+  // A slowly drifting linear term, as in consecutive MPC samples: each solve must equal the brute-force optimum
+  // whether it came from the reused active set, the violated-bound guess or Hildreth's sweeps.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int n = 4, m = 6;
+  Eigen::MatrixXd Rr(n, n), M(m, n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) Rr(i, k) = g(rng);
+  for (int i = 0; i < m; ++i)
+    for (int k = 0; k < n; ++k) M(i, k) = g(rng);
+  const Eigen::MatrixXd E = Rr * Rr.transpose() + 0.5 * Eigen::MatrixXd::Identity(n, n);
+  Eigen::VectorXd F0(n), dF(n), gamma(m);
+  for (int i = 0; i < n; ++i) {
+    F0(i) = 3.0 * g(rng);
+    dF(i) = g(rng);
+  }
+  for (int i = 0; i < m; ++i) gamma(i) = 0.2 + std::abs(g(rng));
+  HildrethQp<8, 8> qp;
+  qp.setup(E, M);
+  int reused = 0, swept = 0, constrained = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::VectorXd F = F0 * std::cos(0.03 * k) + 2.0 * dF * std::sin(0.05 * k);
+    const Eigen::VectorXd best_x = brute_force_qp(E, F, M, gamma);
+    ASSERT_GT(best_x.size(), 0) << k;
+    HildrethQp<8, 8>::VarVector eta = -E.llt().solve(F);
+    HildrethQp<8, 8>::ConVector gam = gamma;
+    const auto r = qp.solve(eta, gam, 5000, 1e-10);
+    EXPECT_TRUE(r.converged) << k;
+    EXPECT_LT((Eigen::VectorXd(eta) - best_x).norm(), 1e-8 * (1 + best_x.norm())) << k;
+    EXPECT_LE((M * Eigen::VectorXd(eta) - gamma).maxCoeff(), 1e-9) << k;
+    if (r.constrained) ++constrained;
+    if (r.constrained && r.iterations == 0) ++reused;
+    if (r.iterations > 0) ++swept;
+  }
+  // The sequence exercises every path: most constrained samples reuse a set, and some need sweeps.
+  EXPECT_GT(constrained, 50);
+  EXPECT_GT(reused, constrained / 2);
+  EXPECT_GT(swept, 0);
 }
