@@ -8,6 +8,6 @@ build=${1:-build}
 status=0
 "$build/ipbench" render scenarios/render_example.yaml --out results/videos/render_example.mp4 \
   --gif results/videos/render_example.gif || status=$?
-# Exit code 1 says a run failed: this example shows one on purpose (lqr_R10000 runs into the rail end).
+# Exit code 1 says a run failed (the video then shows FAILED on that tile); anything above is an error.
 if [ "$status" -gt 1 ]; then exit "$status"; fi
 ls -l results/videos/render_example.*
