@@ -45,7 +45,8 @@ std::string plain(const std::string& s) {
 }
 
 void panel(mglGraph& gr, const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
-           const std::string& ylabel, bool legend, bool logx = false, const char* style_suffix = "") {
+           const std::string& ylabel, bool legend, bool logx = false, const char* style_suffix = "",
+           double title_size = -1.6) {
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (const auto& s : series)
     for (size_t i = 0; i < s.x.size(); ++i) {
@@ -70,7 +71,9 @@ void panel(mglGraph& gr, const std::vector<Series>& series, const std::string& t
   gr.SetRanges(x0, x1, y0 - pad, y1 + pad);
   gr.SetFunc(logx ? "lg(x)" : "", "");
   // The quantity and unit go in the title: MathGL's rotated y label collides with exponent tick labels.
-  gr.Title((title + ": " + ylabel).c_str(), "", 4);
+  // Printed in axes-relative coordinates ('a'), just above the box: MathGL's Title() puts the
+  // text where large fonts are cut off by the picture's edge. Negative sizes are relative to the default.
+  gr.Puts(mglPoint(0.5, 1.08), (title + ": " + ylabel).c_str(), ":aC", title_size);
   gr.Axis();
   gr.Grid("xy", "h:");
   gr.Label('x', xlabel.c_str(), 0);
@@ -152,9 +155,9 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     }
     mglGraph gr(0, 1400, 600);
     gr.SubPlot(2, 1, 0);
-    panel(gr, ap, "Fig. 7a: AP, " + c + ", 0.1 s pulses" + pre, "t [s]", "theta [rad]", true);
+    panel(gr, ap, "Fig. 7a: AP, " + c + ", 0.1 s pulses" + pre, "t [s]", "theta [rad]", true, false, "", -0.85);
     gr.SubPlot(2, 1, 1);
-    panel(gr, av, "Fig. 7b: AV, " + c, "t [s]", "theta dot [rad/s]", false);
+    panel(gr, av, "Fig. 7b: AV, " + c, "t [s]", "theta dot [rad/s]", false, false, "", -0.85);
     save(gr, dir / "fig7_forces.png");
   }
   {  // Fig. 8: open- and closed-loop poles.
@@ -167,7 +170,7 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
       so.y.push_back(open(i).imag());
     }
     gr.SubPlot(2, 1, 0);
-    panel(gr, {so}, "Fig. 8a: open-loop poles" + pre, "Re [1/s]", "Im [1/s]", true, false, " x");
+    panel(gr, {so}, "Fig. 8a: open-loop poles" + pre, "Re [1/s]", "Im [1/s]", true, false, " x", -0.85);
     std::vector<Series> closed;
     for (const auto& c : in.controllers) {
       const DesignReport r = in.design(c);
@@ -183,7 +186,8 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
       closed.push_back(s);
     }
     gr.SubPlot(2, 1, 1);
-    panel(gr, closed, "Fig. 8b: closed-loop poles (linear controllers)", "Re [1/s]", "Im [1/s]", true, false, " x");
+    panel(gr, closed, "Fig. 8b: closed-loop poles (linear controllers)", "Re [1/s]", "Im [1/s]", true, false, " x",
+          -0.85);
     save(gr, dir / "fig8_poles.png");
   }
   {  // Fig. 9: Bode magnitude and phase from F to theta, open loop and closed loop with KFMPC (or each linear one).
@@ -224,9 +228,9 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     }
     mglGraph gr(0, 1400, 600);
     gr.SubPlot(2, 1, 0);
-    panel(gr, mag, "Fig. 9: |theta / F|" + pre, "omega [rad/s]", "magnitude [dB]", true, true);
+    panel(gr, mag, "Fig. 9: |theta / F|" + pre, "omega [rad/s]", "magnitude [dB]", true, true, "", -0.85);
     gr.SubPlot(2, 1, 1);
-    panel(gr, phase, "Fig. 9: phase of theta / F", "omega [rad/s]", "phase [deg]", false, true);
+    panel(gr, phase, "Fig. 9: phase of theta / F", "omega [rad/s]", "phase [deg]", false, true, "", -0.85);
     save(gr, dir / "fig9_bode.png");
   }
   log << "wrote figures to " << dir.string() << "\n";
