@@ -10,6 +10,7 @@ plant:
   preset: paper
 control:
   period_s: 0.01
+  reference_preview_s: 2.0   # r(t .. t + 2 s) is shown to the controllers; only kfmpc_preview uses it
 sensors:
   outputs: [x, theta]
   noise_percent: 1
@@ -17,4 +18,5 @@ sensors:
 reference: {type: step, initial_m: 0.0, x_m: 0.2, start_s: 1.0}
 controllers:
   kfmpc: {}
+  kfmpc_preview: {type: kfmpc, reference_preview: true}   # the same design, told r over its horizon
   lqr: {}

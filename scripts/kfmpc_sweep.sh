@@ -7,9 +7,13 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh >/dev/null
 build/kfmpc_sweep "$@"
 for preset in paper ctms; do
-  for scenario in impulse_1N impulse_1N_noisefree track_step_0p2m track_square track_sine; do
+  for scenario in impulse_1N impulse_1N_noisefree track_square; do
     build/ipbench run "scenarios/$scenario.yaml" --preset "$preset" --controller kfmpc --controller lqr \
       --out "results/kfmpc/$scenario/$preset"
+  done
+  # The tracking scenarios list kfmpc with and without reference preview, and lqr.
+  for scenario in track_step_0p2m track_sine; do
+    build/ipbench run "scenarios/$scenario.yaml" --preset "$preset" --out "results/kfmpc/$scenario/$preset"
   done
   # kfmpc with binding bounds beside the unconstrained one (the scenario's own controller list).
   build/ipbench run scenarios/impulse_1N_constrained.yaml --preset "$preset" \

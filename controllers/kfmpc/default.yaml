@@ -4,6 +4,7 @@
 # (scripts/kfmpc_sweep.sh); controllers/kfmpc/README.md says why.
 outputs: [x, theta]      # measured outputs that feed the augmented model (any subset of sensors.outputs)
 ideal_full_state: false  # diagnostic: x_a from the true plant state instead of the Kalman filter
+reference_preview: false # track r(t + tau) over the horizon (needs control.reference_preview_s >= horizon_s)
 laguerre:
   p: 6.0                 # scaling pole of the Laguerre network [1/s]
   N: 8                   # number of Laguerre functions

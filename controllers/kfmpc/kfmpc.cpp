@@ -81,6 +81,7 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   const int n = control::kStateSize + q;
 
   ideal_full_state_ = block.get_bool("ideal_full_state", false);
+  const bool preview = block.get_bool("reference_preview", false);
   ConfigBlock lag = block.child("laguerre");
   const double p = lag.get_double("p", Range::positive());
   const int N = lag.get_int("N", 1, Range::closed(1, kMaxLaguerre));
@@ -128,6 +129,17 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   qp_tolerance_ = con.get_double("tolerance", 1e-6, Range::positive());
   con.finish();
   block.finish();
+  // The preview must cover the horizon: the cost integrates the target over all of it.
+  preview_samples_ = 0;
+  if (preview) {
+    if (x_row_ < 0) block.fail("reference_preview", "outputs that include x (the preview is a cart-position target)");
+    const int needed = static_cast<int>(std::ceil(horizon_s / period_s_ - 1e-9)) + 1;
+    if (context.x_ref_preview_samples < needed)
+      block.fail("reference_preview", "control.reference_preview_s >= horizon_s = " + std::to_string(horizon_s) +
+                                          " s in the scenario (it is " + std::to_string(context.reference_preview_s) +
+                                          " s)");
+    preview_samples_ = needed;
+  }
   if (constrained_ && !std::isfinite(bound_u_N_) && !std::isfinite(bound_du_Nps_))
     con.fail("enabled", "u_max_N or du_max_Nps finite when constraints are enabled");
   const int rows = (std::isfinite(bound_u_N_) ? 2 : 0) + (std::isfinite(bound_du_Nps_) ? 2 : 0);
@@ -179,6 +191,16 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   H_ = design_.mpc.H * S;
   h_ref_ = x_row_ >= 0 ? Eigen::VectorXd(design_.mpc.H.col(x_row_)) : Eigen::VectorXd::Zero(design_.mpc.H.rows());
   L0_ = design_.mpc.L0_block.row(0).transpose();
+  if (preview_samples_ > 0) {
+    Eigen::VectorXd e_x = Eigen::VectorXd::Zero(n);
+    e_x(x_row_) = 1.0;
+    G_preview_ = control::laguerre_reference_preview(design_.model.B, options_.mpc, design_.mpc, e_x, period_s_,
+                                                     preview_samples_);
+    k_preview_ = (design_.mpc.L0_block.row(0) * G_preview_).transpose();
+  } else {
+    G_preview_.resize(0, 0);
+    k_preview_.resize(0);
+  }
   St_ = S.transpose();
   T_state_.setZero();
   T_state_.topRows(n) = design_.model.A.leftCols(control::kStateSize);
@@ -248,6 +270,8 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   parameters_["quadrature"]["max_intervals"] = max_intervals;
   parameters_["quadrature"]["prediction"] = prediction;
   parameters_["ideal_full_state"] = ideal_full_state_;
+  parameters_["reference_preview"] = preview;
+  if (preview) parameters_["reference_preview_samples"] = preview_samples_;
   parameters_["constraints"]["enabled"] = constrained_;
   if (constrained_) {
     parameters_["constraints"]["u_max_N"] = bound_u_N_;
@@ -283,13 +307,19 @@ StepStatus KfmpcController::compute(const StepInput& input, double& u_N) {
     x_hat_.noalias() = St_ * x_a_;
   }
   // x_ref = [0; r]: the equilibrium at cart position r (it lies in S, so only its K and H columns are needed).
+  // With preview, the target follows r over the whole horizon instead of holding r(t_i).
   const double r = input.x_ref_m;
+  if (preview_samples_ > 0 && !input.x_ref_preview_m) return StepStatus::failed;
+  const Eigen::Map<const Eigen::VectorXd> r_preview(input.x_ref_preview_m, preview_samples_);
   double du = 0.0;
   if (!constrained_) {
-    du = -K_.dot(x_hat_) + k_ref_ * r;
+    du = -K_.dot(x_hat_) + (preview_samples_ > 0 ? k_preview_.dot(r_preview) : k_ref_ * r);
   } else {
     eta_.noalias() = -H_ * x_hat_;
-    eta_ += h_ref_ * r;
+    if (preview_samples_ > 0)
+      eta_.noalias() += G_preview_ * r_preview;
+    else
+      eta_ += h_ref_ * r;
     gamma_ = gamma_base_ + gamma_uprev_ * u_prev_;
     if (first_rows_) {
       // du/dt(t_i) within the rate bound and within what keeps u = u_prev + T du/dt inside the amplitude bound.

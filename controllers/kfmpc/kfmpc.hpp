@@ -74,6 +74,10 @@ class KfmpcController final : public Controller {
   EtaGain H_;                                       // eta_unconstrained = -H_ x_hat_s + h_ref_ r
   EtaVector h_ref_;
   EtaVector L0_;                                    // du/dt = L0^T eta
+  // Reference preview (reference_preview: true): eta += G r_s, du/dt += k_preview^T r_s, r_s = r(t_i + k T).
+  int preview_samples_ = 0;
+  Eigen::MatrixXd G_preview_;                       // sum N x preview_samples_
+  Eigen::VectorXd k_preview_;                       // (L0^T G)^T
 
   // Ideal full-state mode (diagnostic): x_a = [A_m x + B_m u_prev; C_m x] from the true state, no estimator.
   bool ideal_full_state_ = false;

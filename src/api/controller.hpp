@@ -25,6 +25,10 @@ struct ControllerContext {
   double control_period_s = 0.01;         ///< compute() is called every control period, u held in between
   double u_max_N = std::numeric_limits<double>::infinity();  ///< actuator saturation (inf = none)
   std::string preset;                     ///< plant preset ("paper", "ctms") or "" for a custom model
+  /// How far ahead the runner shows the cart reference (scenario `control.reference_preview_s`, 0 = not at all):
+  /// StepInput::x_ref_preview_m then holds x_ref_preview_samples values, one per control period from t.
+  double reference_preview_s = 0.0;
+  int x_ref_preview_samples = 0;
 };
 
 /// One call of compute(): measured outputs and the reference, plus the true state for controllers
@@ -35,6 +39,9 @@ struct StepInput {
   int num_outputs = 0;
   double x_ref_m = 0.0;                ///< cart position reference
   const double* true_state = nullptr;  ///< x, x_dot, theta, theta_dot of the plant (for ideal full-state mode)
+  /// r(t + k T) [m] for k = 0 .. ControllerContext::x_ref_preview_samples - 1, T the control period; null without
+  /// preview. Appended after the ABI v1 fields, which keep their layout, so older plugins are unaffected.
+  const double* x_ref_preview_m = nullptr;
 };
 
 /// Hot-loop status: never throw from compute().

@@ -203,6 +203,63 @@ ReducedCare solve_care_controllable(const Eigen::MatrixXd& A, const Eigen::Matri
   return rc;
 }
 
+Eigen::MatrixXd laguerre_reference_preview(const Eigen::MatrixXd& B, const LaguerreMpcOptions& o,
+                                           const LaguerreMpcDesign& d, const Eigen::VectorXd& ref_direction,
+                                           double T_s, int samples, int panels_per_sample) {
+  const Eigen::Index n = d.A_design.rows(), Nt = d.L0_block.cols();
+  if (B.rows() != n || B.cols() != d.L0_block.rows() || ref_direction.size() != n || d.Omega.rows() != Nt ||
+      d.Q_design.rows() != n)
+    throw DesignError("laguerre_reference_preview: B is " + dims(B) + ", ref_direction has " +
+                      std::to_string(ref_direction.size()) + " entries, the design has n = " + std::to_string(n) +
+                      " and " + std::to_string(Nt) + " Laguerre parameters");
+  if (samples < 1 || !(T_s > 0.0) || !std::isfinite(T_s) || panels_per_sample < 2 || panels_per_sample % 2 != 0)
+    throw DesignError("laguerre_reference_preview: samples = " + std::to_string(samples) + " (>= 1), T_s = " +
+                      num(T_s) + " s (> 0) and panels_per_sample = " + std::to_string(panels_per_sample) +
+                      " (even, >= 2)");
+  Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(Nt, Nt);
+  {
+    Eigen::Index off = 0;
+    for (const auto& net : o.networks) {
+      Abar.block(off, off, net.N, net.N) = net.Ap;
+      off += net.N;
+    }
+  }
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n + Nt, n + Nt);
+  Z.topLeftCorner(n, n) = d.A_design;
+  Z.topRightCorner(n, Nt) = B * d.L0_block;
+  Z.bottomRightCorner(Nt, Nt) = Abar.transpose();
+  // The target enters the weighted problem as e^{-alpha tau} x_r(tau); Q_design x_r is the same at every node.
+  const Eigen::VectorXd q_ref = d.Q_design * ref_direction;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Nt, samples);
+  const double T = o.horizon_s;
+  const double h = T_s / panels_per_sample;
+  const Eigen::MatrixXd F_h = (Z * h).exp();
+  Eigen::MatrixXd F = Eigen::MatrixXd::Identity(n + Nt, n + Nt);  // e^{Z tau} at the interval's start
+  for (int j = 0; j * T_s < T - 1e-12 * T; ++j) {
+    const double a = j * T_s, b = std::min((j + 1) * T_s, T);
+    // The last interval may be shorter than T_s: its own node spacing, starting from e^{Z a}.
+    const bool full = b - a > T_s * (1.0 - 1e-12);
+    const double hj = full ? h : (b - a) / panels_per_sample;
+    const Eigen::MatrixXd Fstep = full ? F_h : (Z * hj).exp();
+    Eigen::MatrixXd Fn = F;
+    for (int i = 0; i <= panels_per_sample; ++i) {
+      const double tau = a + i * hj;
+      const double w = (i == 0 || i == panels_per_sample ? 1.0 : (i % 2 ? 4.0 : 2.0)) * hj / 3.0;
+      const Eigen::VectorXd v = Fn.topRightCorner(n, Nt).transpose() * q_ref * (std::exp(-o.alpha * tau) * w);
+      if (j + 1 < samples) {  // r linear between samples j and j + 1
+        const double s1 = (tau - a) / T_s;
+        rhs.col(j) += (1.0 - s1) * v;
+        rhs.col(j + 1) += s1 * v;
+      } else {
+        rhs.col(samples - 1) += v;  // held after the last sample
+      }
+      if (i < panels_per_sample) Fn = Fn * Fstep;
+    }
+    F = Fn;  // e^{Z b}
+  }
+  return d.Omega.llt().solve(rhs);
+}
+
 LaguerreMpcDesign design_laguerre_mpc(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                       const LaguerreMpcOptions& o) {
   const Eigen::Index n = A.rows(), m = B.cols();

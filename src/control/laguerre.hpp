@@ -112,6 +112,17 @@ struct LaguerreMpcDesign {
 LaguerreMpcDesign design_laguerre_mpc(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                       const LaguerreMpcOptions& options);
 
+/// Reference preview (our extension of Wang's tracking to a known future reference): the gain G (sum N x samples)
+/// such that eta = -H x(t_i) + G r_s minimizes the design's cost (weighting e^{-2 alpha tau}, Q_design, R_L) for
+/// the target x_r(tau) = ref_direction r(t_i + tau), where r_s holds r(t_i + k T_s), k = 0 .. samples - 1, and r is
+/// linear between the samples and held after the last. Integrated by Simpson's rule, panels_per_sample panels per
+/// sample interval, with phi(t)^T from the block exponential. When A ref_direction = 0 (an equilibrium direction,
+/// like the cart position) the columns of G sum to H ref_direction: a constant preview is the regulator's x_ref.
+/// Throws DesignError on inconsistent sizes or samples < 1.
+Eigen::MatrixXd laguerre_reference_preview(const Eigen::MatrixXd& B, const LaguerreMpcOptions& options,
+                                           const LaguerreMpcDesign& design, const Eigen::VectorXd& ref_direction,
+                                           double sample_period_s, int samples, int panels_per_sample = 8);
+
 /// Orthonormal basis (columns) of the controllable subspace of (A, B), built as an orthogonalized Krylov
 /// staircase; a direction counts when its norm exceeds rel_tol * max(1, ||A||, ||B||).
 Eigen::MatrixXd controllable_subspace(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double rel_tol = 1e-9);

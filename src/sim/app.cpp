@@ -95,6 +95,8 @@ ControllerContext make_context(const Scenario& s, const plant::CartPoleModel& mo
   c.noise_std = s.sensors.noise_std;
   c.control_period_s = s.control_period_s;
   c.u_max_N = s.u_max_N;
+  c.reference_preview_s = s.reference_preview_s;
+  c.x_ref_preview_samples = preview_samples(s);
   c.preset = s.preset == "none" ? "" : s.preset;
   return c;
 }

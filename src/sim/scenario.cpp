@@ -175,6 +175,7 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
       std::round(steps_per_control) < 1)
     control_block.fail("period_s", "a whole multiple of plant.timestep_s = " + std::to_string(*s.plant.timestep_s));
   s.u_max_N = control_block.get_double("u_max_N", std::numeric_limits<double>::infinity(), Range::positive());
+  s.reference_preview_s = control_block.get_double("reference_preview_s", 0.0, Range{0.0, 60.0, true});
   control_block.finish();
 
   parse_sensors(top.child("sensors"), s);
@@ -242,6 +243,11 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
   top.finish();
   s.resolved = top.resolved();
   return s;
+}
+
+int preview_samples(const Scenario& s) {
+  if (!(s.reference_preview_s > 0.0)) return 0;
+  return static_cast<int>(std::ceil(s.reference_preview_s / s.control_period_s - 1e-9)) + 1;
 }
 
 Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides) {

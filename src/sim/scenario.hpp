@@ -74,6 +74,7 @@ struct Scenario {
   std::array<double, 4> initial_state{0, 0, 0, 0};
   double control_period_s = 0.01;
   double u_max_N = 0.0;      ///< inf when unsaturated
+  double reference_preview_s = 0.0;  ///< how far ahead controllers see r(t) [s] (0 = only r(t) itself)
   SensorOptions sensors;
   DisturbanceSet disturbances;
   FailureLimits failure;
@@ -94,6 +95,9 @@ struct ScenarioOverrides {
   std::vector<std::string> controllers;  ///< --controller: run only these (added with defaults if absent)
   bool require_controllers = true;       ///< false for commands that only need the plant
 };
+
+/// Samples of the reference preview: r(t + k T) for k = 0 .. n - 1 covers reference_preview_s (0 without preview).
+int preview_samples(const Scenario& s);
 
 /// Reads and validates a scenario. Throws ConfigError with "FILE:LINE: KEY: expected ..." on bad input.
 Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides);

@@ -26,6 +26,7 @@ ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenar
   if (steps_per_control_ < 1) steps_per_control_ = 1;
   for (const auto& name : scenario.sensors.outputs) output_state_index_.push_back(control::state_index(name));
   y_.assign(output_state_index_.size(), 0.0);
+  x_ref_preview_.assign(static_cast<std::size_t>(preview_samples(scenario)), 0.0);
   columns_ = 8 + y_.size();  // ..., y_<output>..., x_ref
   trace_.assign(total_steps_ * columns_, 0.0);
   step_cost_ns_.assign(total_steps_ / steps_per_control_ + 1, 0.0);
@@ -64,6 +65,11 @@ bool ClosedLoop::step() {
     in.num_outputs = static_cast<int>(y_.size());
     in.x_ref_m = scenario_.reference.at(t);
     in.true_state = s.data();
+    if (!x_ref_preview_.empty()) {
+      for (std::size_t k = 0; k < x_ref_preview_.size(); ++k)
+        x_ref_preview_[k] = scenario_.reference.at(t + static_cast<double>(k) * scenario_.control_period_s);
+      in.x_ref_preview_m = x_ref_preview_.data();
+    }
     double u = 0.0;
     StepStatus status = StepStatus::failed;
     const auto t0 = std::chrono::steady_clock::now();

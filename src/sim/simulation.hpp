@@ -58,6 +58,7 @@ class ClosedLoop {
   double dt_s_ = 0.0;
   double u_hold_N_ = 0.0;
   std::vector<double> y_;              // measured outputs of the last tick
+  std::vector<double> x_ref_preview_;  // r(t + k T), k = 0 .. preview_samples - 1 (empty without preview)
   std::vector<int> output_state_index_;
   std::vector<double> trace_;          // total_steps x columns
   std::vector<double> step_cost_ns_;   // one per control tick

@@ -404,6 +404,47 @@ TEST(LaguerreMpc, ConstraintRowsIntegrateTheLaguerreFunctions) {
   }
 }
 
+TEST(LaguerrePreview, MatchesGaussLegendreOfTheTrackingCostAndReducesToTheRegulatorTarget) {
+  for (const std::string pr : {"paper", "ctms"}) {
+    const AugmentedModel a = cartpole_augmented(pr, {"x", "theta"});
+    const LaguerreMpcOptions o = cartpole_mpc(a, 6.0, 8, 2.0, alpha_of(pr));
+    const LaguerreMpcDesign d = design_laguerre_mpc(a.A, a.B, o);
+    const Eigen::Index n = a.A.rows(), Nt = d.Omega.rows();
+    Eigen::VectorXd e_x = Eigen::VectorXd::Zero(n);
+    e_x(kStateSize) = 1.0;  // the cart-position output of x_a = [dx_m/dt; x; theta]
+    ASSERT_LT((a.A * e_x).norm(), 1e-12);  // an equilibrium direction
+    const double T = 0.01;
+    const int samples = 201;  // covers T_p = 2 s
+    const Eigen::MatrixXd G = laguerre_reference_preview(a.B, o, d, e_x, T, samples);
+    // A constant preview is the regulator's target x_ref = e_x r: the columns sum to H e_x.
+    EXPECT_LT(rel(G.rowwise().sum(), d.H * e_x), 1e-6) << pr;
+    EXPECT_LT(rel(laguerre_reference_preview(a.B, o, d, e_x, T, 1), d.H * e_x), 1e-6) << pr;
+    // Any other reference: Omega^-1 int_0^Tp phi(t) Q_design e^{-alpha t} e_x r(t) dt with r linear between the
+    // samples, by Gauss-Legendre on each sample interval and e^{Z t} afresh at every node.
+    Eigen::VectorXd r_s(samples);
+    for (int k = 0; k < samples; ++k) r_s(k) = 0.1 * std::sin(1.3 * k * T) + 0.05 * (k * T) * (k * T) - 0.02;
+    const LaguerreNetwork& net = o.networks.front();
+    Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n + Nt, n + Nt);
+    Z.topLeftCorner(n, n) = a.A - o.alpha * Eigen::MatrixXd::Identity(n, n);
+    Z.topRightCorner(n, Nt) = a.B * net.L0.transpose();
+    Z.bottomRightCorner(Nt, Nt) = net.Ap.transpose();
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Nt);
+    for (int k = 0; k + 1 < samples; ++k)
+      rhs += integrate(
+          [&](double t) {
+            const double s1 = (t - k * T) / T;
+            const double r = (1.0 - s1) * r_s(k) + s1 * r_s(k + 1);
+            const Eigen::MatrixXd phiT = (Z * t).exp().topRightCorner(n, Nt);
+            return Eigen::MatrixXd(phiT.transpose() * d.Q_design * e_x * (std::exp(-o.alpha * t) * r));
+          },
+          k * T, (k + 1) * T, 1);
+    const Eigen::VectorXd expected = d.Omega.llt().solve(rhs);
+    EXPECT_LT(rel(G * r_s, expected), 2e-7) << pr;  // Simpson, 8 panels per 10 ms: 5e-8 measured (ctms)
+    EXPECT_THROW(laguerre_reference_preview(a.B, o, d, e_x, T, 0), DesignError);
+    EXPECT_THROW(laguerre_reference_preview(a.B, o, d, Eigen::VectorXd::Zero(n + 1), T, 5), DesignError);
+  }
+}
+
 TEST(AugmentedModel, StructureOfTheCartPole) {
   const StateSpace s = analytic_cartpole(preset("ctms"));
   const Eigen::MatrixXd W1 = Eigen::MatrixXd::Identity(5, 5), W2 = Eigen::MatrixXd::Identity(6, 6);

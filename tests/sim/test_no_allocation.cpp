@@ -41,6 +41,17 @@ TEST(NoAllocation, ClosedLoopStepWithKfmpcAllocatesNothing) {
       "{constraints: {enabled: true, u_max_N: 0.7, du_max_Nps: 6, points_s: [0, 0.1, 0.2, 0.4]}}";
   EXPECT_EQ(allocations_while_stepping(plain, "kfmpc", {constrained}, &failed), 0) << "constrained";
   EXPECT_FALSE(failed);
+  // Reference preview (the runner fills r(t + k T) each tick), unconstrained and constrained.
+  sim::ScenarioOverrides p = o;
+  p.set.push_back("control.reference_preview_s=2");
+  const sim::Scenario with_preview = ipbench::test::scenario_from(ipbench::test::kImpulseYaml, p);
+  EXPECT_EQ(allocations_while_stepping(with_preview, "kfmpc", {"{reference_preview: true}"}, &failed), 0) << "preview";
+  EXPECT_FALSE(failed);
+  const std::string constrained_preview =
+      "{reference_preview: true, constraints: {enabled: true, u_max_N: 0.7, du_max_Nps: 6, points_s: [0, 0.1]}}";
+  EXPECT_EQ(allocations_while_stepping(with_preview, "kfmpc", {constrained_preview}, &failed), 0)
+      << "constrained preview";
+  EXPECT_FALSE(failed);
 }
 
 TEST(NoAllocation, ClosedLoopStepWithLqrAndKalmanAllocatesNothing) {

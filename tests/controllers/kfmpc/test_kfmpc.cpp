@@ -130,6 +130,35 @@ TEST(KfmpcController, TracksSquareAndSineReferences) {
   }
 }
 
+TEST(KfmpcController, ReferencePreviewAnticipatesTheStepAndFollowsTheSineCloser) {
+  const std::vector<std::string> preview = {"control.reference_preview_s=2", "controllers.kfmpc.reference_preview=true"};
+  for (const std::string preset : {"paper", "ctms"}) {
+    SCOPED_TRACE(preset);
+    std::vector<std::string> sets = {"sensors.noise_percent=0", "duration_s=15"};
+    Loaded plain = load("track_step_0p2m.yaml", preset, sets);
+    sets.insert(sets.end(), preview.begin(), preview.end());
+    Loaded ahead = load("track_step_0p2m.yaml", preset, sets);
+    const sim::RunResult a = run(plain), b = run(ahead);
+    ASSERT_EQ(b.failure, sim::FailureReason::none);
+    // 0.1 s before the step at 1 s: without preview nothing has happened yet; with it the cart already makes
+    // its non-minimum-phase move away from the target (measured -13 mm on paper, -0.66 mm on ctms).
+    const std::size_t row = 900, cols = a.columns.size();
+    ASSERT_EQ(a.columns[1], "x");
+    EXPECT_LT(std::abs(a.data[row * cols + 1]), 1e-9);
+    EXPECT_LT(b.data[row * cols + 1], -2e-4);
+    EXPECT_LT(b.metrics.steady_state_error_x_m, 1e-6);  // the same zero steady-state error
+    Loaded sine_plain = load("track_sine.yaml", preset);
+    Loaded sine_ahead = load("track_sine.yaml", preset, preview);
+    const sim::RunResult c = run(sine_plain), d = run(sine_ahead);
+    EXPECT_EQ(d.failure, sim::FailureReason::none);
+    EXPECT_LT(d.metrics.steady_state_error_x_m, 0.95 * c.metrics.steady_state_error_x_m);
+  }
+  // The preview must cover the horizon.
+  const std::string e = config_error("paper", {"controllers.kfmpc.reference_preview=true"});
+  EXPECT_NE(e.find("reference_preview"), std::string::npos) << e;
+  EXPECT_NE(e.find("control.reference_preview_s >= horizon_s"), std::string::npos) << e;
+}
+
 TEST(KfmpcController, ConstrainedControllerNeverExceedsItsBoundsWhenTheyBind) {
   struct Case {
     std::string file, preset;
