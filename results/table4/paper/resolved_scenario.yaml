@@ -26,6 +26,7 @@ plant:
 control:
   period_s: 0.01
   u_max_N: .inf
+  reference_preview_s: 0
 sensors:
   outputs: [x, theta]
   full_scale:
@@ -140,6 +141,7 @@ controllers:
     type: kfmpc
     outputs: [x, theta]
     ideal_full_state: false
+    reference_preview: false
     laguerre:
       p: 6
       N: 8

@@ -26,6 +26,7 @@ plant:
 control:
   period_s: 0.01
   u_max_N: .inf
+  reference_preview_s: 2
 sensors:
   outputs: [x, theta]
   full_scale:
@@ -52,6 +53,38 @@ controllers:
     type: kfmpc
     outputs: [x, theta]
     ideal_full_state: false
+    reference_preview: false
+    laguerre:
+      p: 6
+      N: 8
+    horizon_s: 2
+    q1: 1000
+    R1: 1
+    weighting:
+      alpha: 6
+      beta: 0
+      correct_Q: true
+    estimator:
+      Q2: 100000
+      R2: 0.0025000000000000001
+      regularization: 0
+      disturbance_model: stochastic
+    quadrature:
+      tolerance: 9.9999999999999995e-07
+      max_intervals: 16384
+      prediction: exponential
+    constraints:
+      enabled: false
+      u_max_N: .inf
+      du_max_Nps: .inf
+      points_s: [0.0]
+      max_iterations: 100
+      tolerance: 9.9999999999999995e-07
+  kfmpc_preview:
+    type: kfmpc
+    outputs: [x, theta]
+    ideal_full_state: false
+    reference_preview: true
     laguerre:
       p: 6
       N: 8
