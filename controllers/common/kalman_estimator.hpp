@@ -2,6 +2,8 @@
 // Steady-state Kalman filter on the measured outputs, run exactly discretized at the control period: the
 // estimator that controllers/lqr uses, shared by the controllers that need velocities (smc, blqg).
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,19 @@ class KalmanEstimator {
   /// Advances the estimate with this period's measurement y (num_outputs() values) and applied force; no allocation.
   void update(const double* y, double u_applied_N);
   int num_outputs() const { return num_outputs_; }
+  /// One observer-based control step: u = law(x_hat - [x_ref; 0; 0; 0]), then the estimate advances with the
+  /// force the actuator applies (u clipped to +/- u_max_N). Fails on a wrong measurement count or a non-finite u.
+  template <typename Law>
+  StepStatus control_step(const StepInput& input, double u_max_N, const Law& law, double& u_N) {
+    if (input.num_outputs != num_outputs_ || !input.y) return StepStatus::failed;
+    Eigen::Vector4d e = x_hat_;
+    e(0) -= input.x_ref_m;
+    const double u = law(e);
+    if (!std::isfinite(u)) return StepStatus::failed;
+    u_N = u;
+    update(input.y, std::clamp(u, -u_max_N, u_max_N));
+    return StepStatus::ok;
+  }
 
   const Eigen::MatrixXd& L() const { return L_; }                   ///< continuous gain, 4 x q
   const Eigen::VectorXcd& poles() const { return poles_; }          ///< eig(A - L C)

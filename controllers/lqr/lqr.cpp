@@ -36,22 +36,14 @@ void LqrController::configure(ConfigBlock& block, const ControllerContext& conte
 void LqrController::reset() { estimator_.reset(); }
 
 StepStatus LqrController::compute(const StepInput& input, double& u_N) {
-  Eigen::Vector4d error;
-  if (ideal_full_state_) {
-    if (!input.true_state) return StepStatus::failed;
-    error = Eigen::Map<const Eigen::Vector4d>(input.true_state);
-  } else {
-    if (input.num_outputs != num_outputs_) return StepStatus::failed;
-    error = estimator_.estimate();
-  }
+  const auto law = [this](const Eigen::Vector4d& e) { return -K_.dot(e); };
+  if (!ideal_full_state_) return estimator_.control_step(input, u_max_N_, law, u_N);
+  if (!input.true_state) return StepStatus::failed;
+  Eigen::Vector4d error = Eigen::Map<const Eigen::Vector4d>(input.true_state);
   error(0) -= input.x_ref_m;
-  double u = -K_.dot(error);
+  const double u = law(error);
   if (!std::isfinite(u)) return StepStatus::failed;
   u_N = u;
-  if (!ideal_full_state_) {
-    // The estimator must see the force the actuator really applies.
-    estimator_.update(input.y, std::clamp(u, -u_max_N_, u_max_N_));
-  }
   return StepStatus::ok;
 }
 

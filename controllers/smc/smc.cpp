@@ -116,14 +116,7 @@ double SmcController::law(const Eigen::Vector4d& e) const {
 }
 
 StepStatus SmcController::compute(const StepInput& input, double& u_N) {
-  if (input.num_outputs != estimator_.num_outputs()) return StepStatus::failed;
-  Eigen::Vector4d e = estimator_.estimate();
-  e(0) -= input.x_ref_m;
-  const double u = law(e);
-  if (!std::isfinite(u)) return StepStatus::failed;
-  u_N = u;
-  estimator_.update(input.y, std::clamp(u, -u_max_N_, u_max_N_));
-  return StepStatus::ok;
+  return estimator_.control_step(input, u_max_N_, [this](const Eigen::Vector4d& e) { return law(e); }, u_N);
 }
 
 DesignReport SmcController::design_report() const {

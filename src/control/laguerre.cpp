@@ -203,6 +203,24 @@ ReducedCare solve_care_controllable(const Eigen::MatrixXd& A, const Eigen::Matri
   return rc;
 }
 
+namespace {
+// phi(t)^T = int_0^t e^{A(t-s)} B L0_block e^{Abar^T s} ds is the top-right block of e^{Z t},
+// Z = [[A, B L0_block], [0, Abar^T]], Abar = blkdiag(A_p,j) (Van Loan).
+Eigen::MatrixXd prediction_generator(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& L0_block,
+                                     const std::vector<LaguerreNetwork>& networks) {
+  const Eigen::Index n = A.rows(), Nt = L0_block.cols();
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n + Nt, n + Nt);
+  Z.topLeftCorner(n, n) = A;
+  Z.topRightCorner(n, Nt) = B * L0_block;
+  Eigen::Index off = n;
+  for (const auto& net : networks) {
+    Z.block(off, off, net.N, net.N) = net.Ap.transpose();
+    off += net.N;
+  }
+  return Z;
+}
+}  // namespace
+
 Eigen::MatrixXd laguerre_reference_preview(const Eigen::MatrixXd& B, const LaguerreMpcOptions& o,
                                            const LaguerreMpcDesign& d, const Eigen::VectorXd& ref_direction,
                                            double T_s, int samples, int panels_per_sample) {
@@ -216,18 +234,7 @@ Eigen::MatrixXd laguerre_reference_preview(const Eigen::MatrixXd& B, const Lague
     throw DesignError("laguerre_reference_preview: samples = " + std::to_string(samples) + " (>= 1), T_s = " +
                       num(T_s) + " s (> 0) and panels_per_sample = " + std::to_string(panels_per_sample) +
                       " (even, >= 2)");
-  Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(Nt, Nt);
-  {
-    Eigen::Index off = 0;
-    for (const auto& net : o.networks) {
-      Abar.block(off, off, net.N, net.N) = net.Ap;
-      off += net.N;
-    }
-  }
-  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n + Nt, n + Nt);
-  Z.topLeftCorner(n, n) = d.A_design;
-  Z.topRightCorner(n, Nt) = B * d.L0_block;
-  Z.bottomRightCorner(Nt, Nt) = Abar.transpose();
+  const Eigen::MatrixXd Z = prediction_generator(d.A_design, B, d.L0_block, o.networks);
   // The target enters the weighted problem as e^{-alpha tau} x_r(tau); Q_design x_r is the same at every node.
   const Eigen::VectorXd q_ref = d.Q_design * ref_direction;
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Nt, samples);
@@ -317,23 +324,17 @@ LaguerreMpcDesign design_laguerre_mpc(const Eigen::MatrixXd& A, const Eigen::Mat
   }();
   d.L0_block = laguerre_initial_block(o.networks);
   Eigen::MatrixXd R_L = Eigen::MatrixXd::Zero(Nt, Nt);
-  Eigen::MatrixXd Abar = Eigen::MatrixXd::Zero(Nt, Nt);  // blkdiag(A_p,j)
   {
     int off = 0;
     for (Eigen::Index j = 0; j < m; ++j) {
       const LaguerreNetwork& net = o.networks[static_cast<size_t>(j)];
       R_L.block(off, off, net.N, net.N) = o.R(j) * Eigen::MatrixXd::Identity(net.N, net.N);
-      Abar.block(off, off, net.N, net.N) = net.Ap;
       off += net.N;
     }
   }
-  // phi(t)^T = int_0^t e^{A(t-s)} B L0_block e^{Abar^T s} ds is the top-right block of e^{Z t},
-  // Z = [[A, B L0_block], [0, Abar^T]] (Van Loan). This is the default way to evaluate it: eq. 30's triangular
-  // recursion amplifies rounding by up to |(lambda - p) / (lambda + p)| per Laguerre order (see prediction).
-  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n + Nt, n + Nt);
-  Z.topLeftCorner(n, n) = d.A_design;
-  Z.topRightCorner(n, Nt) = B * d.L0_block;
-  Z.bottomRightCorner(Nt, Nt) = Abar.transpose();
+  // The default way to evaluate phi(t)^T (prediction_generator): eq. 30's triangular recursion amplifies
+  // rounding by up to |(lambda - p) / (lambda + p)| per Laguerre order (see prediction).
+  const Eigen::MatrixXd Z = prediction_generator(d.A_design, B, d.L0_block, o.networks);
   std::optional<LaguerrePrediction> recursion;
   try {
     recursion.emplace(d.A_design, B, o.networks);
