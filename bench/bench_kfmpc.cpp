@@ -78,9 +78,13 @@ void BM_KfmpcStep(benchmark::State& state, const std::string& preset, std::vecto
     y[2 * k] = 0.05 * std::sin(2 * M_PI * 0.5 * t);
     y[2 * k + 1] = 0.02 * std::sin(2 * M_PI * 0.5 * t + 1.0);
   }
+  // A reference preview when the scenario asks for one: a slow sine over the samples the context announces.
+  std::vector<double> preview(static_cast<std::size_t>(s.context.x_ref_preview_samples));
+  for (std::size_t k = 0; k < preview.size(); ++k) preview[k] = 0.1 * std::sin(2 * M_PI * 0.05 * 0.01 * k);
   c.reset();
   StepInput in;
   in.num_outputs = 2;
+  if (!preview.empty()) in.x_ref_preview_m = preview.data();
   int k = 0;
   double u = 0.0;
   for (auto _ : state) {
@@ -106,12 +110,18 @@ void BM_KfmpcStep_ConstrainedFourPoints(benchmark::State& state) {
                {"controllers.kfmpc.constraints={enabled: true, u_max_N: 0.3, du_max_Nps: 5, points_s: [0, 0.1, 0.2, 0.4]}"});
 }
 
+// Reference preview over the 2 s horizon (201 samples): eta gains G r_s, du/dt gains k_preview^T r_s.
+void BM_KfmpcStep_Preview(benchmark::State& state) {
+  BM_KfmpcStep(state, "ctms", {"control.reference_preview_s=2", "controllers.kfmpc.reference_preview=true"});
+}
+
 BENCHMARK(BM_KfmpcDesign_Paper)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KfmpcDesign_Ctms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KfmpcConfigure_Ctms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KfmpcStep_Unconstrained);
 BENCHMARK(BM_KfmpcStep_ConstrainedFirstSample);
 BENCHMARK(BM_KfmpcStep_ConstrainedFourPoints);
+BENCHMARK(BM_KfmpcStep_Preview);
 
 }  // namespace
 
