@@ -1,4 +1,1 @@
-add_executable(test_controller_kfmpc test_kfmpc.cpp)
-target_link_libraries(test_controller_kfmpc PRIVATE ipbench_sim GTest::gtest_main)
-target_compile_definitions(test_controller_kfmpc PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_controller_kfmpc)
+ipbench_controller_test(kfmpc)

@@ -1,4 +1,1 @@
-add_executable(test_controller_lqr test_lqr.cpp)
-target_link_libraries(test_controller_lqr PRIVATE ipbench_sim GTest::gtest_main)
-target_compile_definitions(test_controller_lqr PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_controller_lqr)
+ipbench_controller_test(lqr)
