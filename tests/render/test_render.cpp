@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "render/render.hpp"
@@ -89,6 +90,26 @@ double pole_angle_from_pixels(const cv::Mat& tile_bgr, int* rows_used = nullptr)
   const double a = (n * sxy - sx * sy) / (n * syy - sy * sy);
   if (rows_used) *rows_used = static_cast<int>(n);
   return std::atan(a);
+}
+
+// A scenario from tests/render/data run once with its first controller, as `ipbench render` would run it.
+struct FirstRun {
+  sim::Scenario scenario;
+  std::unique_ptr<plant::CartPoleModel> model;
+  sim::RunResult run;
+};
+
+FirstRun run_first_controller(const std::string& name) {
+  sim::ScenarioOverrides none;
+  FirstRun r{sim::load_scenario(data(name), none), nullptr, {}};
+  const auto catalog = sim::scenario_catalog(r.scenario, {});
+  r.model = std::make_unique<plant::CartPoleModel>(sim::load_plant(r.scenario));
+  const ControllerContext context = sim::make_context(r.scenario, *r.model);
+  sim::ConfiguredController cc =
+      sim::configure_controller(r.scenario, r.scenario.controllers.front(), catalog, context);
+  sim::ClosedLoop loop(*r.model, r.scenario, *cc.controller);
+  r.run = loop.run();
+  return r;
 }
 
 }  // namespace
@@ -214,14 +235,10 @@ TEST(Render, FramesAndMetricsComeFromTheSameRunsAsIpbenchRun) {
 // one physics step (1 ms) off would move the pole by |theta_dot| x 1 ms (a few mrad here), which this test does
 // not resolve: VideoPlan.FrameKShowsTheRecordedStepNearestKOverFps checks that mapping exactly.
 TEST(Render, PoleAngleFromPixelsAtTheDisturbancePeakMatchesTheTrace) {
-  sim::ScenarioOverrides none;
-  const sim::Scenario s = sim::load_scenario(data("peak.yaml"), none);
-  const auto catalog = sim::scenario_catalog(s, {});
-  const plant::CartPoleModel model = sim::load_plant(s);
-  const ControllerContext context = sim::make_context(s, model);
-  sim::ConfiguredController cc = sim::configure_controller(s, s.controllers.front(), catalog, context);
-  sim::ClosedLoop loop(model, s, *cc.controller);
-  const sim::RunResult run = loop.run();
+  const FirstRun first = run_first_controller("peak.yaml");
+  const sim::Scenario& s = first.scenario;
+  const plant::CartPoleModel& model = *first.model;
+  const sim::RunResult& run = first.run;
   ASSERT_EQ(run.failure, sim::FailureReason::none);
   render::VideoOptions v = render::video_options(s);
   const render::VideoPlan plan(s, model, v, {{"lqr", &run}});
@@ -289,14 +306,10 @@ TEST(Render, PoleAngleFromPixelsAtTheDisturbancePeakMatchesTheTrace) {
 }
 
 TEST(VideoPlan, FrameKShowsTheRecordedStepNearestKOverFps) {
-  sim::ScenarioOverrides none;
-  const sim::Scenario s = sim::load_scenario(data("two.yaml"), none);
-  const auto catalog = sim::scenario_catalog(s, {});
-  const plant::CartPoleModel model = sim::load_plant(s);
-  const ControllerContext context = sim::make_context(s, model);
-  sim::ConfiguredController cc = sim::configure_controller(s, s.controllers.front(), catalog, context);
-  sim::ClosedLoop loop(model, s, *cc.controller);
-  const sim::RunResult run = loop.run();
+  const FirstRun first = run_first_controller("two.yaml");
+  const sim::Scenario& s = first.scenario;
+  const plant::CartPoleModel& model = *first.model;
+  const sim::RunResult& run = first.run;
   render::VideoOverrides fps;
   fps.fps = 24;  // not a divisor of the 1000 Hz physics rate
   const render::VideoPlan plan(s, model, render::video_options(s, fps), {{"lqr", &run}});
@@ -322,14 +335,10 @@ double cart_column(const cv::Mat& tile) {
 }
 
 TEST(Render, TheFixedCameraShowsTheCartMoveAndTheFollowingCameraKeepsItCentred) {
-  sim::ScenarioOverrides none;
-  const sim::Scenario s = sim::load_scenario(data("fails.yaml"), none);  // the cart runs to the rail end
-  const auto catalog = sim::scenario_catalog(s, {});
-  const plant::CartPoleModel model = sim::load_plant(s);
-  const ControllerContext context = sim::make_context(s, model);
-  sim::ConfiguredController cc = sim::configure_controller(s, s.controllers.front(), catalog, context);
-  sim::ClosedLoop loop(model, s, *cc.controller);
-  const sim::RunResult run = loop.run();
+  const FirstRun first = run_first_controller("fails.yaml");  // the cart runs to the rail end
+  const sim::Scenario& s = first.scenario;
+  const plant::CartPoleModel& model = *first.model;
+  const sim::RunResult& run = first.run;
   render::VideoOptions fixed = render::video_options(s), follow = fixed;
   follow.follow = true;
   const render::VideoPlan fixed_plan(s, model, fixed, {{"w", &run}}), follow_plan(s, model, follow, {{"w", &run}});
