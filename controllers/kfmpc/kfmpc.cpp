@@ -466,18 +466,19 @@ DesignReport KfmpcController::design_report() const {
   mats["state_order"] = "[dx_m/dt (x, x_dot, theta, theta_dot); y (outputs)]";
   det["augmented_model"] = mats;
   r.details = det;
-
-  if (constrained_) {
-    r.run_statistics = {{"qp_samples", static_cast<double>(stats_.samples)},
-                        {"qp_constrained_samples", static_cast<double>(stats_.constrained_samples)},
-                        {"qp_iterations_total", static_cast<double>(stats_.iterations)},
-                        {"qp_iterations_max", static_cast<double>(stats_.max_iterations)},
-                        {"qp_not_converged", static_cast<double>(stats_.not_converged)},
-                        {"qp_active_max", static_cast<double>(stats_.max_active)},
-                        {"qp_clipped", static_cast<double>(stats_.clipped)},
-                        {"qp_active_set_reused", static_cast<double>(stats_.active_set_reused)}};
-  }
   return r;
+}
+
+RunStatistics KfmpcController::run_statistics() const {
+  if (!constrained_) return {};
+  return {{"qp_samples", static_cast<double>(stats_.samples)},
+          {"qp_constrained_samples", static_cast<double>(stats_.constrained_samples)},
+          {"qp_iterations_total", static_cast<double>(stats_.iterations)},
+          {"qp_iterations_max", static_cast<double>(stats_.max_iterations)},
+          {"qp_not_converged", static_cast<double>(stats_.not_converged)},
+          {"qp_active_max", static_cast<double>(stats_.max_active)},
+          {"qp_clipped", static_cast<double>(stats_.clipped)},
+          {"qp_active_set_reused", static_cast<double>(stats_.active_set_reused)}};
 }
 
 }  // namespace ipbench::controllers

@@ -39,6 +39,7 @@ class KfmpcController final : public Controller {
   void reset() override;
   StepStatus compute(const StepInput& input, double& u_N) override;
   DesignReport design_report() const override;
+  RunStatistics run_statistics() const override;
 
   const QpStatistics& qp_statistics() const { return stats_; }
   const control::KfmpcDesign& design() const { return design_; }

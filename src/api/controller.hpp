@@ -59,9 +59,15 @@ struct DesignReport {
   /// Structured, controller-specific report (e.g. `parameters`, a rank report), as YAML so the API stays free of
   /// JSON; each top-level key becomes a key of `ipbench design --json`. Null when a controller has none.
   YAML::Node details;
-  /// Counters of the runs since the last reset() (e.g. QP iterations), written into metrics.json by `ipbench run`.
-  std::vector<std::pair<std::string, double>> run_statistics;
 };
+
+/// Named counters of the run since the last reset() (e.g. QP iterations), written into metrics.json.
+using RunStatistics = std::vector<std::pair<std::string, double>>;
+
+/// The force the actuator applies for a requested u [N]: u clipped to +/- u_max_N (inf = unsaturated). The
+/// runner applies it to what compute() returns; a controller that models its actuator (an estimator fed with
+/// the applied force, anti-windup) calls the same function, so saturation is defined in this one place.
+inline double saturate_force_N(double u_N, double u_max_N) { return u_N < -u_max_N ? -u_max_N : (u_N > u_max_N ? u_max_N : u_N); }
 
 /// A cart-pole controller. configure() may throw ConfigError (bad YAML) or control::DesignError;
 /// reset() and compute() should not throw (a throw from compute() fails that run) and compute() must not allocate.
@@ -76,6 +82,8 @@ class Controller {
   virtual StepStatus compute(const StepInput& input, double& u_N) = 0;
   /// Gains, LTI form and notes of the configured design.
   virtual DesignReport design_report() const = 0;
+  /// Counters of the run since the last reset(); cheap (read after every run). Empty by default.
+  virtual RunStatistics run_statistics() const { return {}; }
 };
 
 /// Deletes a controller through the function of the library that created it (plugins) or with delete.

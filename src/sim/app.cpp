@@ -204,10 +204,10 @@ int command_run(const RunOptions& o, std::ostream& log) {
     const RunResult r = loop.run();
     nlohmann::json m = metrics_json(r);
     m["type"] = cc.entry.type;
-    const DesignReport after = cc.controller->design_report();
-    if (!after.run_statistics.empty()) {
+    const RunStatistics run_stats = cc.controller->run_statistics();
+    if (!run_stats.empty()) {
       nlohmann::json stats = nlohmann::json::object();
-      for (const auto& [name, v] : after.run_statistics) stats[name] = v;
+      for (const auto& [name, v] : run_stats) stats[name] = v;
       m["controller_statistics"] = stats;
     }
     metrics["controllers"][cc.entry.name] = m;

@@ -90,7 +90,7 @@ bool ClosedLoop::step() {
       fail(FailureReason::controller_nan);
       return false;
     }
-    u_hold_N_ = std::clamp(u, -scenario_.u_max_N, scenario_.u_max_N);
+    u_hold_N_ = saturate_force_N(u, scenario_.u_max_N);
   }
   // Disturbance force at the step's midpoint: robust to rounding at pulse edges, exact for a held pulse.
   const double F = scenario_.disturbances.force_N(t + 0.5 * dt_s_);

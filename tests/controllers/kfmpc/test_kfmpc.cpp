@@ -206,7 +206,7 @@ TEST(KfmpcController, ConstrainedControllerNeverExceedsItsBoundsWhenTheyBind) {
     }
     // The report carries the QP counters for metrics.json.
     bool has = false;
-    for (const auto& [name, v] : l.cc.controller->design_report().run_statistics)
+    for (const auto& [name, v] : l.cc.controller->run_statistics())
       has = has || (name == "qp_constrained_samples" && v > 0);
     EXPECT_TRUE(has);
   }
