@@ -110,28 +110,43 @@ target_link_libraries(ipbench_plant PUBLIC ipbench_control mujoco::mujoco)
 target_compile_definitions(ipbench_plant PUBLIC IPBENCH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 ipbench_embed_text(ipbench_plant cartpole_xml ${PROJECT_SOURCE_DIR}/models/cartpole.xml)
 
-# Layer 3: scenarios, disturbances, closed-loop runner, metrics, outputs.
+# Layer 3: scenarios, disturbances, closed-loop runner, metrics. Knows controllers only through the interface.
 add_library(ipbench_sim STATIC
   src/sim/scenario.cpp
   src/sim/disturbance.cpp
   src/sim/simulation.cpp
-  src/sim/metrics.cpp
-  src/sim/plugin_loader.cpp
-  src/sim/outputs.cpp
-  src/sim/app.cpp)
-target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_controllers ipbench_api
-  nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
-target_compile_definitions(ipbench_sim PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  src/sim/metrics.cpp)
+target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_api fmt::fmt)
 
-# Layer 4: outputs (Table 4, figures).
+# Layer 4: the engine: prepared experiments (scenario, plant, context, configured controllers) and the worker pool.
+add_library(ipbench_engine STATIC
+  src/engine/experiment.cpp
+  src/engine/work_pool.cpp)
+target_link_libraries(ipbench_engine PUBLIC ipbench_sim Threads::Threads PRIVATE fmt::fmt)
+
+# Layer 5: the application: the built-in catalog and plugins, the commands run/list/linearize/design, writers.
+add_library(ipbench_app STATIC
+  src/app/catalog.cpp
+  src/app/plugins.cpp
+  src/app/writers.cpp
+  src/app/commands.cpp)
+target_link_libraries(ipbench_app PUBLIC ipbench_engine ipbench_controllers nlohmann_json::nlohmann_json
+  spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
+target_compile_definitions(ipbench_app PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Layer 5b: Table 4 (spec, plan, rows, writers) and the paper's figures.
 find_library(MGL_LIBRARY NAMES mgl REQUIRED)
 add_library(ipbench_report STATIC
+  src/report/table4_spec.cpp
+  src/report/table4_plan.cpp
+  src/report/table4_rows.cpp
+  src/report/table4_writers.cpp
   src/report/table4.cpp
   src/report/figures.cpp)
-target_link_libraries(ipbench_report PUBLIC ipbench_sim ${MGL_LIBRARY} Threads::Threads)
+target_link_libraries(ipbench_report PUBLIC ipbench_app ${MGL_LIBRARY} Threads::Threads)
 target_compile_definitions(ipbench_report PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Layer 4b: videos (MuJoCo off-screen rendering through OSMesa; OpenCV draws overlays and encodes; giflib previews).
+# Layer 5c: videos (MuJoCo off-screen rendering through OSMesa; OpenCV draws overlays and encodes; giflib previews).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -142,12 +157,12 @@ add_library(ipbench_render STATIC
   src/render/frames.cpp
   src/render/video_file.cpp
   src/render/render.cpp)
-target_link_libraries(ipbench_render PUBLIC ipbench_sim opencv_core opencv_imgproc opencv_videoio
+target_link_libraries(ipbench_render PUBLIC ipbench_app opencv_core opencv_imgproc opencv_videoio
   PRIVATE PkgConfig::OSMESA GIF::GIF Threads::Threads)
 ipbench_embed_text(ipbench_render render_default_yaml ${PROJECT_SOURCE_DIR}/src/render/default.yaml)
 
-# Layer 5: command line.
-add_executable(ipbench src/cli/main.cpp)
+# The ipbench program.
+add_executable(ipbench src/app/main.cpp)
 target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
@@ -156,7 +171,20 @@ include(CMakePackageConfigHelpers)
 install(TARGETS ipbench_control ipbench_api EXPORT ipbenchTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ipbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY src/control src/api DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ipbench FILES_MATCHING PATTERN "*.hpp")
+# The public SDK: what a plugin includes (the controller interface, config blocks, the entry point) and the design
+# tools it may use (linear models, LTI helpers, Riccati/LQR/Kalman). Everything else in src/ is internal and is
+# not installed; tests/cli's sdk_headers test checks that the installed tree is exactly this list, self-contained.
+set(IPBENCH_PUBLIC_HEADERS
+  api/config.hpp
+  api/controller.hpp
+  api/plugin.hpp
+  control/linear_model.hpp
+  control/lti.hpp
+  control/riccati.hpp)
+foreach(h ${IPBENCH_PUBLIC_HEADERS})
+  get_filename_component(dir ${h} DIRECTORY)
+  install(FILES src/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ipbench/${dir})
+endforeach()
 install(EXPORT ipbenchTargets NAMESPACE ipbench:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
 configure_package_config_file(cmake/ipbenchConfig.cmake.in ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
@@ -167,9 +195,9 @@ install(FILES ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake ${CMAKE_BINARY_DIR}/ipbenc
 # Tuning of the pid, fuzzy and fsmc baselines (scripts/tune_baselines1.sh writes results/tuning/).
 add_library(ipbench_tuning STATIC tools/tuning/sampled_lq.cpp tools/tuning/scenario_problem.cpp)
 target_include_directories(ipbench_tuning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ipbench_tuning PUBLIC ipbench_sim)
+target_link_libraries(ipbench_tuning PUBLIC ipbench_app)
 add_executable(ipbench_tune tools/tuning/tune_main.cpp)
-target_link_libraries(ipbench_tune PRIVATE ipbench_tuning ipbench_sim CLI11::CLI11)
+target_link_libraries(ipbench_tune PRIVATE ipbench_tuning CLI11::CLI11)
 
 if(IPBENCH_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_step bench_step.cpp)
-target_link_libraries(bench_step PRIVATE ipbench_sim benchmark::benchmark)
+target_link_libraries(bench_step PRIVATE ipbench_app benchmark::benchmark)
 target_compile_definitions(bench_step PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_table4 bench_table4.cpp)
@@ -8,11 +8,11 @@ target_link_libraries(bench_table4 PRIVATE ipbench_report benchmark::benchmark)
 target_compile_definitions(bench_table4 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_baselines2 bench_baselines2.cpp)
-target_link_libraries(bench_baselines2 PRIVATE ipbench_sim benchmark::benchmark)
+target_link_libraries(bench_baselines2 PRIVATE ipbench_app benchmark::benchmark)
 target_compile_definitions(bench_baselines2 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Step cost of the pid, fuzzy and fsmc baselines.
 add_executable(bench_baselines1 bench_baselines1.cpp)
-target_link_libraries(bench_baselines1 PRIVATE ipbench_sim benchmark::benchmark)
+target_link_libraries(bench_baselines1 PRIVATE ipbench_app benchmark::benchmark)
 target_compile_definitions(bench_baselines1 PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_render bench_render.cpp)
@@ -21,5 +21,5 @@ target_compile_definitions(bench_render PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SO
   IPBENCH_BENCH_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 
 add_executable(bench_kfmpc bench_kfmpc.cpp)
-target_link_libraries(bench_kfmpc PRIVATE ipbench_sim benchmark::benchmark)
+target_link_libraries(bench_kfmpc PRIVATE ipbench_app benchmark::benchmark)
 target_compile_definitions(bench_kfmpc PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

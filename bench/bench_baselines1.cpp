@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "app/catalog.hpp"
+#include "app/commands.hpp"
 
 using namespace ipbench;
 
@@ -21,9 +21,8 @@ sim::Scenario scenario(const std::string& controller, const std::string& preset)
 
 // compute() alone, fed a decaying oscillation plus 1 % noise so every rule region and filter state is visited.
 void compute_cost(benchmark::State& state, const std::string& controller, const std::string& preset) {
-  const sim::Scenario s = scenario(controller, preset);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
+  engine::Experiment ex = app::prepare_experiment(scenario(controller, preset));
+  engine::ConfiguredController& cc = ex.controller(0);
   std::mt19937_64 rng(1);
   std::normal_distribution<double> n(0.0, 1.0);
   constexpr int kSamples = 1000;
@@ -49,10 +48,9 @@ void compute_cost(benchmark::State& state, const std::string& controller, const 
 }
 
 void closed_loop_step(benchmark::State& state, const std::string& controller, const std::string& preset) {
-  const sim::Scenario s = scenario(controller, preset);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
-  sim::ClosedLoop loop(model, s, *cc.controller);
+  engine::Experiment ex = app::prepare_experiment(scenario(controller, preset));
+  engine::ConfiguredController& cc = ex.controller(0);
+  sim::ClosedLoop loop(ex.model(), ex.scenario(), *cc.controller);
   loop.reset();
   for (auto _ : state)
     if (!loop.step()) loop.reset();

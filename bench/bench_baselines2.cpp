@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "app/catalog.hpp"
+#include "app/commands.hpp"
 
 using namespace ipbench;
 
@@ -20,9 +20,8 @@ sim::Scenario scenario_for(const std::string& controller) {
 }
 
 void compute_only(benchmark::State& state, const std::string& controller) {
-  const sim::Scenario s = scenario_for(controller);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
+  engine::Experiment ex = app::prepare_experiment(scenario_for(controller));
+  engine::ConfiguredController& cc = ex.controller(0);
   cc.controller->reset();
   // A measurement that moves a little every call, so no branch or estimator settles into a fixed point.
   double y[2] = {0.001, 0.002};
@@ -41,10 +40,9 @@ void compute_only(benchmark::State& state, const std::string& controller) {
 }
 
 void closed_loop(benchmark::State& state, const std::string& controller) {
-  const sim::Scenario s = scenario_for(controller);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
-  sim::ClosedLoop loop(model, s, *cc.controller);
+  engine::Experiment ex = app::prepare_experiment(scenario_for(controller));
+  engine::ConfiguredController& cc = ex.controller(0);
+  sim::ClosedLoop loop(ex.model(), ex.scenario(), *cc.controller);
   loop.reset();
   for (auto _ : state) {
     if (!loop.step()) loop.reset();

@@ -8,35 +8,27 @@
 
 #include "control/kfmpc.hpp"
 #include "controllers/kfmpc/kfmpc.hpp"
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "app/catalog.hpp"
+#include "app/commands.hpp"
 
 using namespace ipbench;
 
 namespace {
 
-struct Setup {
-  sim::Scenario scenario;
-  std::unique_ptr<plant::CartPoleModel> model;
-  ControllerContext context;
-};
-
-Setup setup(const std::string& preset, std::vector<std::string> sets = {}) {
+// impulse_1N with kfmpc only, prepared (kfmpc configured once).
+engine::Experiment setup(const std::string& preset, std::vector<std::string> sets = {}) {
   sim::ScenarioOverrides o;
   o.preset = preset;
   o.controllers = {"kfmpc"};
   o.set = std::move(sets);
-  Setup s{sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o), nullptr, {}};
-  s.model = std::make_unique<plant::CartPoleModel>(sim::load_plant(s.scenario));
-  s.context = sim::make_context(s.scenario, *s.model);
-  return s;
+  return app::load_experiment(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);
 }
 
 // The control-layer design alone (augmented model, Laguerre gain, FARE, LTI form, ZOH matrices, sampled poles).
 void BM_KfmpcDesign(benchmark::State& state, const std::string& preset) {
-  const Setup s = setup(preset);
-  const sim::ConfiguredController cc =
-      sim::configure_controller(s.scenario, s.scenario.controllers.front(), builtin_controllers(), s.context);
+  const engine::Experiment ex = setup(preset);
+  const engine::ConfiguredController& cc = ex.controller(0);
+  const ControllerContext& context = ex.context();
   const auto* k = dynamic_cast<const controllers::KfmpcController*>(cc.controller.get());
   control::KfmpcOptions o;
   const control::KfmpcDesign& ref = k->design();
@@ -47,9 +39,9 @@ void BM_KfmpcDesign(benchmark::State& state, const std::string& preset) {
   o.mpc.alpha = preset == "ctms" ? 6.0 : 2.0;
   o.Q2 = Eigen::MatrixXd::Constant(1, 1, 1e5);
   o.R2 = 0.0025 * Eigen::MatrixXd::Identity(2, 2);
-  const Eigen::MatrixXd Cm = s.context.output_matrix;
+  const Eigen::MatrixXd Cm = context.output_matrix;
   for (auto _ : state) {
-    control::KfmpcDesign d = control::design_kfmpc(s.context.plant.A, s.context.plant.B, Cm, s.context.plant.B, o);
+    control::KfmpcDesign d = control::design_kfmpc(context.plant.A, context.plant.B, Cm, context.plant.B, o);
     benchmark::DoNotOptimize(d.mpc.K.data());
   }
   state.counters["quadrature_intervals"] = ref.mpc.quadrature_intervals;
@@ -59,19 +51,16 @@ void BM_KfmpcDesign_Ctms(benchmark::State& state) { BM_KfmpcDesign(state, "ctms"
 
 // What `ipbench run` pays per controller: YAML defaults, design, online matrices.
 void BM_KfmpcConfigure_Ctms(benchmark::State& state) {
-  const Setup s = setup("ctms");
+  const engine::Experiment ex = setup("ctms");
   for (auto _ : state) {
-    sim::ConfiguredController cc =
-        sim::configure_controller(s.scenario, s.scenario.controllers.front(), builtin_controllers(), s.context);
+    engine::ConfiguredController cc = ex.configure(ex.scenario().controllers.front());
     benchmark::DoNotOptimize(cc.controller.get());
   }
 }
 
 void BM_KfmpcStep(benchmark::State& state, const std::string& preset, std::vector<std::string> sets) {
-  const Setup s = setup(preset, std::move(sets));
-  sim::ConfiguredController cc =
-      sim::configure_controller(s.scenario, s.scenario.controllers.front(), builtin_controllers(), s.context);
-  Controller& c = *cc.controller;
+  engine::Experiment ex = setup(preset, std::move(sets));
+  Controller& c = *ex.controller(0).controller;
   std::vector<double> y(2 * 1000);
   for (int k = 0; k < 1000; ++k) {
     const double t = 0.01 * k;
@@ -79,7 +68,7 @@ void BM_KfmpcStep(benchmark::State& state, const std::string& preset, std::vecto
     y[2 * k + 1] = 0.02 * std::sin(2 * M_PI * 0.5 * t + 1.0);
   }
   // A reference preview when the scenario asks for one: a slow sine over the samples the context announces.
-  std::vector<double> preview(static_cast<std::size_t>(s.context.x_ref_preview_samples));
+  std::vector<double> preview(static_cast<std::size_t>(ex.context().x_ref_preview_samples));
   for (std::size_t k = 0; k < preview.size(); ++k) preview[k] = 0.1 * std::sin(2 * M_PI * 0.05 * 0.01 * k);
   c.reset();
   StepInput in;

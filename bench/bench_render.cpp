@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "render/render.hpp"
-#include "sim/app.hpp"
+#include "app/catalog.hpp"
 
 namespace {
 
@@ -17,20 +17,18 @@ using namespace ipbench;
 
 // The impulse_1N scenario on the ctms preset with n copies of its controller, each run once.
 struct Fixture {
-  sim::Scenario scenario;
-  plant::CartPoleModel model;
+  std::shared_ptr<engine::Experiment> experiment;
+  const sim::Scenario& scenario;
+  const plant::CartPoleModel& model;
   std::vector<sim::RunResult> runs;
   static Fixture make(int n) {
     sim::ScenarioOverrides o;
     o.preset = "ctms";
-    sim::Scenario s = sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);
-    plant::CartPoleModel m = sim::load_plant(s);
-    const auto catalog = sim::scenario_catalog(s, {});
-    const ControllerContext ctx = sim::make_context(s, m);
-    sim::ConfiguredController cc = sim::configure_controller(s, s.controllers.front(), catalog, ctx);
-    sim::ClosedLoop loop(m, s, *cc.controller);
-    std::vector<sim::RunResult> runs(n, loop.run());
-    return {std::move(s), std::move(m), std::move(runs)};
+    o.controllers = {"lqr"};
+    auto ex = std::make_shared<engine::Experiment>(
+        app::load_experiment(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o));
+    std::vector<sim::RunResult> runs(n, ex->run(0));
+    return {ex, ex->scenario(), ex->model(), std::move(runs)};
   }
   render::VideoPlan plan(int chart_px, int jobs = 0) const {
     render::VideoOverrides ov;

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <map>
 
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "app/catalog.hpp"
+#include "app/commands.hpp"
 
 using namespace ipbench;
 
@@ -16,12 +16,13 @@ namespace {
 sim::Scenario bench_scenario(double control_period_s) {
   sim::ScenarioOverrides o;
   o.set = {"control.period_s=" + std::to_string(control_period_s), "duration_s=5"};
+  o.controllers = {"lqr"};
   return sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);
 }
 
 void BM_RawMjStep(benchmark::State& state) {
-  const sim::Scenario s = bench_scenario(0.001);
-  const plant::CartPoleModel model = sim::load_plant(s);
+  const engine::Experiment ex = engine::Experiment::plant_only(bench_scenario(0.001));
+  const plant::CartPoleModel& model = ex.model();
   plant::CartPoleData data(model);
   // Start off the equilibrium: at exactly zero MuJoCo takes fast paths (unit quaternions need no
   // normalization), which would make the raw step unrepresentatively cheap. The uncontrolled pole falls for
@@ -41,10 +42,8 @@ void BM_RawMjStep(benchmark::State& state) {
 }
 
 void closed_loop(benchmark::State& state, double control_period_s) {
-  const sim::Scenario s = bench_scenario(control_period_s);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
-  sim::ClosedLoop loop(model, s, *cc.controller);
+  engine::Experiment ex = app::prepare_experiment(bench_scenario(control_period_s));
+  sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
   loop.reset();
   for (auto _ : state) {
     if (!loop.step()) loop.reset();

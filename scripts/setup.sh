@@ -1,14 +1,20 @@
 #!/usr/bin/env bash
 # Installs ipbench's Debian packages (idempotent) and builds it with CMake (Release) into build/.
-# Usage: scripts/setup.sh [--sanitize] [--build-dir DIR]
+# Usage: scripts/setup.sh [--sanitize] [--main] [--build-dir DIR]
+#   --main      only what the main job needs: no test or benchmark packages, only the ipbench program is built
+#   --sanitize  AddressSanitizer + UBSan build in build-asan/ (tests, no benchmarks)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 build_dir=build
 cmake_extra=()
+targets=()
+main_only=0
+sanitize=0
 while [ $# -gt 0 ]; do
   case "$1" in
-    --sanitize) cmake_extra+=(-DIPBENCH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIPBENCH_BUILD_BENCH=OFF); build_dir=build-asan ;;
+    --sanitize) sanitize=1; build_dir=build-asan ;;
+    --main) main_only=1; targets=(--target ipbench) ;;
     --build-dir) build_dir="$2"; shift ;;
     *) echo "setup.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -21,8 +27,9 @@ packages=(
   libmujoco-dev libqhull-dev libeigen3-dev libslicot-dev liblapack-dev libblas-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libosmesa6-dev libopencv-dev libgif-dev libfuzzylite-dev libmgl-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
 )
+# The tests and benchmarks need these; the main job does not.
+[ "$main_only" -eq 1 ] || packages+=(libgtest-dev libgmock-dev libbenchmark-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -36,5 +43,14 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "${cmake_extra[@]}"
-cmake --build "$build_dir" -j "$jobs"
+if [ "$sanitize" -eq 1 ]; then
+  # The sanitized leg runs the tests only: no benchmarks.
+  cmake_extra+=(-DIPBENCH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIPBENCH_BUILD_TESTS=ON -DIPBENCH_BUILD_BENCH=OFF)
+elif [ "$main_only" -eq 0 ]; then
+  cmake_extra+=(-DCMAKE_BUILD_TYPE=Release -DIPBENCH_BUILD_TESTS=ON -DIPBENCH_BUILD_BENCH=ON)
+elif [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  # A fresh main-job build does not look for GoogleTest or Google Benchmark; an existing build keeps its options.
+  cmake_extra+=(-DCMAKE_BUILD_TYPE=Release -DIPBENCH_BUILD_TESTS=OFF -DIPBENCH_BUILD_BENCH=OFF)
+fi
+cmake -S . -B "$build_dir" "${cmake_extra[@]}"
+cmake --build "$build_dir" -j "$jobs" "${targets[@]}"

@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "controllers/kfmpc/kfmpc.hpp"
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
-#include "sim/outputs.hpp"
+#include "app/catalog.hpp"
+#include "app/commands.hpp"
+#include "app/writers.hpp"
 
 using namespace ipbench;
 
@@ -61,11 +61,7 @@ sim::Metrics run(const std::string& scenario, const Point& p, bool* failed) {
   o.preset = p.preset;
   o.controllers = {"kfmpc"};
   o.set = overrides(p);
-  const sim::Scenario s = sim::load_scenario(kSource + "/scenarios/" + scenario, o);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
-  sim::ClosedLoop loop(model, s, *cc.controller);
-  const sim::RunResult r = loop.run();
+  const sim::RunResult r = app::load_experiment(kSource + "/scenarios/" + scenario, o).run(0);
   *failed = r.failure != sim::FailureReason::none;
   return r.metrics;
 }
@@ -78,14 +74,13 @@ Row evaluate(const Point& p, bool simulate = true) {
     o.preset = p.preset;
     o.controllers = {"kfmpc"};
     o.set = overrides(p);
-    const sim::Scenario s = sim::load_scenario(kSource + "/scenarios/impulse_1N.yaml", o);
-    const plant::CartPoleModel model = sim::load_plant(s);
-    const ControllerContext context = sim::make_context(s, model);
+    const engine::Experiment ex = app::load_experiment(kSource + "/scenarios/impulse_1N.yaml", o);
+    // The design alone, timed on a second configuration of the same entry.
     const auto t0 = std::chrono::steady_clock::now();
-    const sim::ConfiguredController cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), context);
+    const engine::ConfiguredController cc = ex.configure(ex.scenario().controllers.front());
     const auto t1 = std::chrono::steady_clock::now();
     row.design_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    const nlohmann::json j = sim::design_json(cc);
+    const nlohmann::json j = app::design_json(ex, cc);
     row.cond_Omega = j["scalars"]["cond_Omega"];
     row.quad_err_K = j["scalars"]["quadrature_error_K"];
     row.intervals = j["scalars"]["quadrature_intervals"];
@@ -175,7 +170,7 @@ std::vector<Row> sweep(const std::string& dir, const std::string& name, const st
     rows.push_back(evaluate(p, simulate));
     out += csv_row(rows.back(), keys);
   }
-  sim::write_file_atomic(dir + "/" + name + ".csv", out);
+  app::write_file_atomic(dir + "/" + name + ".csv", out);
   std::cerr << name << ": " << rows.size() << " points\n";
   return rows;
 }
@@ -312,9 +307,9 @@ int main(int argc, char** argv) {
                                   {"worst_case_lqr_gap", chosen->worst_gap}, {"best_worst_case_peak_rad", best}};
   // Are the shipped defaults the choices of this sweep (the sweep ran with them)?
   {
-    const std::vector<ControllerFactory> catalog = builtin_controllers();
+    const engine::Catalog catalog = app::controller_catalog({});
     const auto kf = std::find_if(catalog.begin(), catalog.end(), [](const ControllerFactory& f) { return f.name == "kfmpc"; });
-    const YAML::Node def = sim::controller_defaults(*kf, "");
+    const YAML::Node def = engine::controller_defaults(*kf, "");
     const double q2 = def["estimator"]["Q2"].as<double>();
     bool same = !q2_choice.empty() && std::abs(q2 - std::stod(q2_choice)) <= 1e-9 * q2;
     if (chosen)
@@ -332,8 +327,8 @@ int main(int argc, char** argv) {
   for (const auto& r : per_rows) pj.push_back(row_json(r));
   summary["period"] = pj;
   summary["elapsed_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary["provenance"] = sim::provenance_json();
-  sim::write_file_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+  summary["provenance"] = app::provenance_json();
+  app::write_file_atomic(dir + "/summary.json", summary.dump(2) + "\n");
   std::cerr << "wrote " << dir << " in " << fmt(summary["elapsed_s"].get<double>()) << " s\n";
   return 0;
 }

@@ -14,8 +14,9 @@
 #include <mutex>
 #include <thread>
 
-#include "sim/app.hpp"
-#include "sim/outputs.hpp"
+#include "app/catalog.hpp"
+#include "app/writers.hpp"
+#include "engine/work_pool.hpp"
 
 namespace ipbench::render {
 namespace fs = std::filesystem;
@@ -25,32 +26,6 @@ namespace {
 bool ends_with(std::string s, const std::string& suffix) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-// Scalars become numbers or booleans where YAML would read them so, strings otherwise.
-nlohmann::json yaml_json(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return nullptr;
-  if (n.IsSequence()) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& item : n) a.push_back(yaml_json(item));
-    return a;
-  }
-  if (n.IsMap()) {
-    nlohmann::json o = nlohmann::json::object();
-    for (const auto& kv : n) o[kv.first.as<std::string>()] = yaml_json(kv.second);
-    return o;
-  }
-  const std::string& s = n.Scalar();
-  if (s == "true" || s == "false") return s == "true";
-  try {
-    size_t used = 0;
-    const long long i = std::stoll(s, &used);
-    if (used == s.size()) return i;
-    const double d = std::stod(s, &used);
-    if (used == s.size()) return d;
-  } catch (const std::exception&) {
-  }
-  return s;
 }
 
 std::string flow_yaml(const YAML::Node& n) {
@@ -186,44 +161,30 @@ WrittenVideo write_video(const VideoPlan& plan, const std::string& path, std::os
 }
 
 int command_render(const RenderOptions& o, std::ostream& log) {
-  const sim::Scenario s = sim::load_scenario(o.scenario_path, o.overrides);
-  const VideoOptions v = video_options(s, o.video);
+  sim::Scenario loaded = sim::load_scenario(o.scenario_path, o.overrides);
+  const VideoOptions v = video_options(loaded, o.video);
   if (!o.out.empty() && !ends_with(o.out, ".mp4"))
     throw ConfigError("--out " + o.out + ": expected a file name ending in .mp4");
   if (!o.gif.empty() && !ends_with(o.gif, ".gif"))
     throw ConfigError("--gif " + o.gif + ": expected a file name ending in .gif");
-  const std::string path = o.out.empty() ? (fs::path(v.out_dir) / (s.name + ".mp4")).string() : o.out;
-  const auto catalog = sim::scenario_catalog(s, o.plugins);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  const ControllerContext context = sim::make_context(s, model);
-  // Configure everything first: a bad block must fail before any run starts or any file is written.
-  std::vector<sim::ConfiguredController> configured;
-  for (const auto& e : s.controllers) configured.push_back(sim::configure_controller(s, e, catalog, context));
+  const std::string path = o.out.empty() ? (fs::path(v.out_dir) / (loaded.name + ".mp4")).string() : o.out;
+  const engine::Experiment ex = app::prepare_experiment(std::move(loaded), o.plugins);
+  const sim::Scenario& s = ex.scenario();
+  const plant::CartPoleModel& model = ex.model();
 
   // One run per controller: the frames and the metrics below both come from these traces.
-  std::vector<sim::RunResult> runs;
+  const std::vector<sim::RunResult> runs = engine::map_work<sim::RunResult>(
+      ex.size(), [&](std::size_t i) { return engine::Experiment::run(*ex.controller(i).controller, s, model); },
+      {.jobs = v.jobs});
   bool any_failed = false;
   nlohmann::json metrics = nlohmann::json::object();
-  for (auto& cc : configured) {
-    sim::ClosedLoop loop(model, s, *cc.controller);
-    runs.push_back(loop.run());
-    const sim::RunResult& r = runs.back();
-    nlohmann::json m = sim::metrics_json(r);
-    m["type"] = cc.entry.type;
-    metrics[cc.entry.name] = m;
-    if (r.failure != sim::FailureReason::none) {
-      any_failed = true;
-      log << fmt::format("{}: FAILED at t = {:.3f} s: {}\n", cc.entry.name, r.failure_time_s,
-                         sim::failure_reason_name(r.failure));
-    } else {
-      log << fmt::format("{}: max |theta| = {:.4f} rad, settling {}, max |u| = {:.3f} N\n", cc.entry.name,
-                         r.metrics.max_abs_theta_rad,
-                         r.metrics.settled ? fmt::format("{:.3f} s", r.metrics.settling_time_s) : "not settled",
-                         r.metrics.max_abs_u_N);
-    }
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    metrics[ex.controller(i).entry.name] = app::controller_metrics_json(runs[i], ex.controller(i));
+    any_failed = any_failed || runs[i].failure != sim::FailureReason::none;
+    log << app::run_summary_line(ex.controller(i).entry.name, runs[i]) << "\n";
   }
   std::vector<Track> tracks;
-  for (std::size_t i = 0; i < configured.size(); ++i) tracks.push_back({configured[i].entry.name, &runs[i]});
+  for (std::size_t i = 0; i < ex.size(); ++i) tracks.push_back({ex.controller(i).entry.name, &runs[i]});
   const VideoPlan plan(s, model, v, tracks);
   const cv::Size size = plan.frame_size();
   log << fmt::format("render: {} frames of {}x{} ({}x{} tiles of {}x{}{}), {} fps, camera {} at {:.2f} m\n",
@@ -252,15 +213,15 @@ int command_render(const RenderOptions& o, std::ostream& log) {
                          {"gl_renderer", w.gl_renderer},
                          {"gl_version", w.gl_version},
                          {"opencv_version", CV_VERSION},
-                         {"render", yaml_json(v.resolved)},
+                         {"render", app::yaml_json(v.resolved)},
                          {"scenario", s.name},
                          {"scenario_file", s.file},
                          {"preset", s.preset},
                          {"disturbance", s.disturbances.describe()},
                          {"controllers", metrics},
-                         {"provenance", sim::provenance_json()}};
+                         {"provenance", app::provenance_json()}};
   const std::string side_path = (fs::path(path).replace_extension(".json")).string();
-  sim::write_file_atomic(side_path, side.dump(2) + "\n");
+  app::write_file_atomic(side_path, side.dump(2) + "\n");
   log << "wrote " << side_path << "\n";
   if (!o.gif.empty()) {
     const int delay_cs = std::max(2, static_cast<int>(std::lround(100.0 * every / v.fps)));

@@ -10,7 +10,7 @@
 
 #include "control/frequency.hpp"
 #include "control/lti.hpp"
-#include "sim/app.hpp"
+#include "engine/experiment.hpp"
 
 namespace ipbench::report {
 namespace fs = std::filesystem;
@@ -175,7 +175,7 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     for (const auto& c : in.controllers) {
       const DesignReport r = in.design(c);
       if (!r.state_space) continue;
-      const control::StateSpace p = sim::plant_seen_by(in.context, r);
+      const control::StateSpace p = engine::plant_seen_by(in.context, r);
       const Eigen::VectorXcd cl = control::sorted_eigenvalues(control::closed_loop_matrix(p, *r.state_space));
       Series s;
       s.label = c;
@@ -202,7 +202,7 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     for (const auto& c : in.controllers) {
       const DesignReport r = in.design(c);
       if (!r.state_space) continue;
-      const control::StateSpace p = sim::plant_seen_by(in.context, r);
+      const control::StateSpace p = engine::plant_seen_by(in.context, r);
       systems.emplace_back("with " + c, control::closed_loop_system(p, *r.state_space, Bw, Cz));
     }
     std::vector<Series> mag, phase;

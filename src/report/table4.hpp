@@ -1,5 +1,5 @@
 #pragma once
-// `ipbench table4`: every registered controller on the same plant, forces, noise and seeds, with the paper's
+// `ipbench table4` and `ipbench merge`: every registered controller on the same plant, forces, noise and seeds, with the paper's
 // Table 4 values beside ours, and the paper's figures. Work is a deterministic list of items run by a worker
 // pool; results depend only on the items, so --jobs and --shard change nothing in the outputs.
 #include <nlohmann/json.hpp>

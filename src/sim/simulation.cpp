@@ -2,6 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <exception>
 
 namespace ipbench::sim {
 
@@ -42,10 +46,16 @@ void ClosedLoop::reset() {
   ticks_ = 0;
   failure_ = FailureReason::none;
   failure_time_s_ = 0.0;
+  failure_detail_[0] = '\0';
   done_ = false;
 }
 
-void ClosedLoop::fail(FailureReason reason) {
+void ClosedLoop::fail(FailureReason reason, const char* format, ...) {
+  // Formatted into a fixed buffer: the hot loop allocates nothing, even on the step that fails.
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(failure_detail_.data(), failure_detail_.size(), format, args);
+  va_end(args);
   failure_ = reason;
   failure_time_s_ = static_cast<double>(step_) * dt_s_;
   done_ = true;
@@ -75,19 +85,22 @@ bool ClosedLoop::step() {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       status = controller_.compute(in, u);
+    } catch (const std::exception& e) {
+      fail(FailureReason::controller_exception, "compute() threw: %s", e.what());
+      return false;
     } catch (...) {
-      fail(FailureReason::controller_exception);
+      fail(FailureReason::controller_exception, "compute() threw an exception that is not a std::exception");
       return false;
     }
     const auto t1 = std::chrono::steady_clock::now();
     if (ticks_ < step_cost_ns_.size())
       step_cost_ns_[ticks_++] = static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
     if (status != StepStatus::ok) {
-      fail(FailureReason::controller_failed);
+      fail(FailureReason::controller_failed, "compute() returned StepStatus::failed");
       return false;
     }
     if (!std::isfinite(u)) {
-      fail(FailureReason::controller_nan);
+      fail(FailureReason::controller_nan, "compute() returned u = %g N", u);
       return false;
     }
     u_hold_N_ = saturate_force_N(u, scenario_.u_max_N);
@@ -108,17 +121,20 @@ bool ClosedLoop::step() {
   const bool ok = data_.step();
   ++step_;
   if (!ok) {
-    fail(FailureReason::plant_diverged);
+    fail(FailureReason::plant_diverged, "MuJoCo's state became non-finite or unstable under F + u = %g N",
+         u_hold_N_ + F);
     return false;
   }
   const std::array<double, 4> after = data_.state();
   if (std::abs(after[2]) > scenario_.failure.max_abs_theta_rad) {
-    fail(FailureReason::theta_limit);
+    fail(FailureReason::theta_limit, "abs(theta) = %.4g rad beyond failure.max_abs_theta_rad = %g rad",
+         std::abs(after[2]), scenario_.failure.max_abs_theta_rad);
     return false;
   }
   if (after[0] >= model_.rail_max_m() - scenario_.failure.rail_margin_m - 1e-9 ||
       after[0] <= model_.rail_min_m() + scenario_.failure.rail_margin_m + 1e-9) {
-    fail(FailureReason::rail_end);
+    fail(FailureReason::rail_end, "x = %.4g m reached the rail end (rail [%g, %g] m, failure.rail_margin_m = %g m)",
+         after[0], model_.rail_min_m(), model_.rail_max_m(), scenario_.failure.rail_margin_m);
     return false;
   }
   if (step_ >= total_steps_) {
@@ -149,6 +165,7 @@ RunResult ClosedLoop::finish() {
   r.metrics.step_cost_ns = median_in_place(costs);
   r.failure = failure_;
   r.failure_time_s = failure_time_s_;
+  if (failure_ != FailureReason::none) r.failure_detail = failure_detail_.data();
   return r;
 }
 

@@ -28,7 +28,7 @@ struct RunResult {
   Metrics metrics;
   FailureReason failure = FailureReason::none;
   double failure_time_s = 0.0;
-  std::string failure_detail;
+  std::string failure_detail;         ///< one line on why, with values (empty for none)
 };
 
 /// One closed loop of a scenario with one controller. The plant model, scenario and controller must outlive it.
@@ -49,7 +49,7 @@ class ClosedLoop {
   RunResult finish();
 
  private:
-  void fail(FailureReason reason);
+  void fail(FailureReason reason, const char* format, ...) __attribute__((format(printf, 3, 4)));
   const plant::CartPoleModel& model_;
   const Scenario& scenario_;
   Controller& controller_;
@@ -67,6 +67,7 @@ class ClosedLoop {
   std::normal_distribution<double> normal_{0.0, 1.0};
   FailureReason failure_ = FailureReason::none;
   double failure_time_s_ = 0.0;
+  std::array<char, 256> failure_detail_{};  // why the run failed, one line
   bool done_ = false;
 };
 

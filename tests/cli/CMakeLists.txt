@@ -4,6 +4,10 @@ set(IPBENCH_EXAMPLE_BUILD ${CMAKE_BINARY_DIR}/example-plugin-build)
 
 add_test(NAME sdk_install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${IPBENCH_TEST_PREFIX})
 set_tests_properties(sdk_install PROPERTIES FIXTURES_SETUP sdk)
+string(REPLACE ";" "," IPBENCH_PUBLIC_HEADERS_CSV "${IPBENCH_PUBLIC_HEADERS}")
+add_test(NAME sdk_headers COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${IPBENCH_TEST_PREFIX}/include/ipbench
+         -DPUBLIC=${IPBENCH_PUBLIC_HEADERS_CSV} -P ${PROJECT_SOURCE_DIR}/cmake/check_sdk_headers.cmake)
+set_tests_properties(sdk_headers PROPERTIES FIXTURES_REQUIRED sdk)
 add_test(NAME example_plugin_configure COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/examples/plugin_controller
          -B ${IPBENCH_EXAMPLE_BUILD} -DCMAKE_PREFIX_PATH=${IPBENCH_TEST_PREFIX} -DCMAKE_BUILD_TYPE=Release
          -DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS})

@@ -3,57 +3,41 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <deque>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "experiment.hpp"
 
 namespace ipbench::test {
 
 /// Configures controller `type` (instance name = type) from a YAML block on a preset plant.
 /// `scenario_extra` is YAML merged at the top of the scenario (e.g. "control: {u_max_N: 1}").
-inline sim::ConfiguredController configure(const std::string& type, const std::string& preset,
-                                           const std::string& block_yaml = "{}", std::vector<std::string> sets = {},
-                                           const std::string& scenario_extra = "") {
-  auto src = std::make_shared<ConfigSource>();
-  src->file = type + "_test.yaml";
+inline TestController configure(const std::string& type, const std::string& preset, const std::string& block_yaml = "{}",
+                                std::vector<std::string> sets = {}, const std::string& scenario_extra = "") {
   sim::ScenarioOverrides o;
   o.preset = preset;
   o.set = std::move(sets);
   const std::string yaml = "name: t\nplant: {preset: paper}\n" + scenario_extra + "\ncontrollers:\n  " + type + ": " +
                            block_yaml + "\n";
-  const sim::Scenario s = sim::parse_scenario(load_yaml_string(yaml, src->file), src, o);
-  static std::deque<plant::CartPoleModel> models;  // controllers keep no reference, but keep models alive anyway
-  models.push_back(sim::load_plant(s));
-  return sim::configure_controller(s, s.controllers[0], builtin_controllers(), sim::make_context(s, models.back()));
+  return first_controller(prepare_yaml(yaml, type + "_test.yaml", o));
 }
 
 /// Runs scenarios/<file> with one controller on a preset (plus --set style overrides).
 inline sim::RunResult run_scenario(const std::string& file, const std::string& type, const std::string& preset,
                                    std::vector<std::string> sets = {}) {
-  sim::ScenarioOverrides o;
-  o.preset = preset;
-  o.controllers = {type};
-  o.set = std::move(sets);
-  const sim::Scenario s = sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/" + file, o);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
-  sim::ClosedLoop loop(model, s, *cc.controller);
-  return loop.run();
+  return run_shipped(file, type, preset, std::move(sets));
 }
 
-inline Eigen::MatrixXd gain(const sim::ConfiguredController& cc, const std::string& name) {
+inline Eigen::MatrixXd gain(const TestController& cc, const std::string& name) {
   for (const auto& [n, m] : cc.controller->design_report().gains)
     if (n == name) return m;
   ADD_FAILURE() << "no gain " << name;
   return Eigen::MatrixXd();
 }
 
-inline double scalar(const sim::ConfiguredController& cc, const std::string& name) {
+inline double scalar(const TestController& cc, const std::string& name) {
   for (const auto& [n, v] : cc.controller->design_report().scalars)
     if (n == name) return v;
   ADD_FAILURE() << "no scalar " << name;

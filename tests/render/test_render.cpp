@@ -17,7 +17,7 @@
 
 #include "render/render.hpp"
 #include "run_binary.hpp"
-#include "sim/app.hpp"
+#include "app/commands.hpp"
 
 namespace fs = std::filesystem;
 using namespace ipbench;
@@ -94,22 +94,15 @@ double pole_angle_from_pixels(const cv::Mat& tile_bgr, int* rows_used = nullptr)
 
 // A scenario from tests/render/data run once with its first controller, as `ipbench render` would run it.
 struct FirstRun {
-  sim::Scenario scenario;
-  std::unique_ptr<plant::CartPoleModel> model;
+  std::shared_ptr<engine::Experiment> experiment;
+  const sim::Scenario& scenario;
+  const plant::CartPoleModel* model;
   sim::RunResult run;
 };
 
 FirstRun run_first_controller(const std::string& name) {
-  sim::ScenarioOverrides none;
-  FirstRun r{sim::load_scenario(data(name), none), nullptr, {}};
-  const auto catalog = sim::scenario_catalog(r.scenario, {});
-  r.model = std::make_unique<plant::CartPoleModel>(sim::load_plant(r.scenario));
-  const ControllerContext context = sim::make_context(r.scenario, *r.model);
-  sim::ConfiguredController cc =
-      sim::configure_controller(r.scenario, r.scenario.controllers.front(), catalog, context);
-  sim::ClosedLoop loop(*r.model, r.scenario, *cc.controller);
-  r.run = loop.run();
-  return r;
+  const auto ex = std::make_shared<engine::Experiment>(app::load_experiment(data(name), {}));
+  return FirstRun{ex, ex->scenario(), &ex->model(), ex->run(0)};
 }
 
 }  // namespace

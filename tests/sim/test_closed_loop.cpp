@@ -3,8 +3,7 @@
 
 #include <cmath>
 
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "experiment.hpp"
 #include "test_helpers.hpp"
 
 using namespace ipbench;
@@ -12,22 +11,22 @@ using ipbench::test::scenario_from;
 
 namespace {
 
+// A test double on the scenario's plant (the scenario's own controllers are not configured).
 sim::RunResult run_with(const sim::Scenario& s, Controller& c) {
-  const plant::CartPoleModel model = sim::load_plant(s);
-  sim::ClosedLoop loop(model, s, c);
-  return loop.run();
+  return engine::Experiment::plant_only(s).run(c);
 }
 
-sim::RunResult run_named(const sim::Scenario& s, const std::string& name = "lqr") {
-  const plant::CartPoleModel model = sim::load_plant(s);
-  const ControllerContext ctx = sim::make_context(s, model);
+// The scenario prepared with only the built-in `name` (its block from the scenario when it lists one).
+engine::Experiment prepare_named(const sim::Scenario& s, const std::string& name = "lqr") {
   sim::ControllerEntry e{name, name, YAML::Node()};
   for (const auto& c : s.controllers)
     if (c.name == name) e = c;
-  sim::ConfiguredController cc = sim::configure_controller(s, e, builtin_controllers(), ctx);
-  sim::ClosedLoop loop(model, s, *cc.controller);
-  return loop.run();
+  sim::Scenario one = s;
+  one.controllers = {e};
+  return app::prepare_experiment(std::move(one));
 }
+
+sim::RunResult run_named(const sim::Scenario& s, const std::string& name = "lqr") { return prepare_named(s, name).run(0); }
 
 // Test doubles for failure handling.
 class ConstantController : public Controller {
@@ -90,11 +89,9 @@ TEST(ClosedLoop, IdealFullStateLqrMatchesTheLinearPrediction) {
   const sim::Scenario s = scenario_from(ipbench::test::kImpulseYaml, o);
   const sim::RunResult r = run_named(s);
   ASSERT_EQ(r.failure, sim::FailureReason::none);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  const control::StateSpace lin = control::analytic_cartpole(model.parameters());
-  sim::ControllerEntry e{"lqr", "lqr", s.controllers[0].block};
-  auto cc = sim::configure_controller(s, e, builtin_controllers(), sim::make_context(s, model));
-  const Eigen::MatrixXd K = cc.controller->design_report().gains[0].second;
+  const engine::Experiment ex = prepare_named(s);
+  const control::StateSpace lin = control::analytic_cartpole(ex.model().parameters());
+  const Eigen::MatrixXd K = ex.controller(0).controller->design_report().gains[0].second;
   const Eigen::MatrixXd Acl = lin.A - lin.B * K;
   Eigen::Vector4d x = Eigen::Vector4d::Zero();
   double peak = 0;

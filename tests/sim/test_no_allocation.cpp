@@ -2,8 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "experiment.hpp"
 #include "test_helpers.hpp"
 
 using namespace ipbench;
@@ -12,11 +11,10 @@ namespace {
 // Steps a configured closed loop to its end while counting allocations.
 long allocations_while_stepping(const sim::Scenario& s, const std::string& type, const std::vector<std::string>& sets,
                                 bool* failed) {
-  const plant::CartPoleModel model = sim::load_plant(s);
-  YAML::Node block = sets.empty() ? YAML::Node() : YAML::Load(sets.front());
-  sim::ControllerEntry e{type, type, block};
-  auto cc = sim::configure_controller(s, e, builtin_controllers(), sim::make_context(s, model));
-  sim::ClosedLoop loop(model, s, *cc.controller);
+  sim::Scenario with_controller = s;
+  with_controller.controllers = {sim::ControllerEntry{type, type, sets.empty() ? YAML::Node() : YAML::Load(sets.front())}};
+  const engine::Experiment ex = app::prepare_experiment(std::move(with_controller));
+  sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
   loop.reset();
   test::start_counting_allocations();
   while (loop.step()) {
@@ -59,10 +57,10 @@ TEST(NoAllocation, ClosedLoopStepWithLqrAndKalmanAllocatesNothing) {
   o.set = {"disturbances=[{type: pulse, start_s: 0.1, duration_s: 0.1, amplitude_N: 1.0}, "
            "{type: stochastic, intensity_N2ps: 0.01}, {type: impulse, time_s: 0.3, impulse_Ns: 0.01}]"};
   const sim::Scenario s = ipbench::test::scenario_from(ipbench::test::kImpulseYaml, o);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  sim::ControllerEntry e{"lqr", "lqr", YAML::Node()};
-  auto cc = sim::configure_controller(s, e, builtin_controllers(), sim::make_context(s, model));
-  sim::ClosedLoop loop(model, s, *cc.controller);
+  sim::Scenario with_lqr = s;
+  with_lqr.controllers = {sim::ControllerEntry{"lqr", "lqr", YAML::Node()}};
+  const engine::Experiment ex = app::prepare_experiment(std::move(with_lqr));
+  sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
   loop.reset();
   test::start_counting_allocations();
   std::size_t steps = 0;

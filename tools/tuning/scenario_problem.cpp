@@ -1,4 +1,4 @@
-#include "sim/app.hpp"
+#include "engine/experiment.hpp"
 #include "tools/tuning/sampled_lq.hpp"
 
 namespace ipbench::tuning {
@@ -7,9 +7,9 @@ LqProblem problem_from_scenario(const std::string& scenario_path, const std::str
   sim::ScenarioOverrides o;
   o.preset = preset;
   o.require_controllers = false;
-  const sim::Scenario s = sim::load_scenario(scenario_path, o);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  const ControllerContext ctx = sim::make_context(s, model);
+  const engine::Experiment ex = engine::Experiment::plant_only(sim::load_scenario(scenario_path, o));
+  const sim::Scenario& s = ex.scenario();
+  const ControllerContext& ctx = ex.context();
   if (ctx.output_names != std::vector<std::string>{"x", "theta"})
     throw ConfigError(scenario_path + ": the tuning cost expects sensors.outputs [x, theta]");
   LqProblem p;

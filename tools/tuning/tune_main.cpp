@@ -18,8 +18,8 @@
 #include "controllers/fsmc/fsmc_law.hpp"
 #include "controllers/fuzzy/fuzzy.hpp"
 #include "controllers/pid/pid_law.hpp"
-#include "sim/app.hpp"
-#include "sim/outputs.hpp"
+#include "app/commands.hpp"
+#include "app/writers.hpp"
 #include "tools/tuning/nelder_mead.hpp"
 #include "tools/tuning/sampled_lq.hpp"
 
@@ -27,12 +27,6 @@ using namespace ipbench;
 namespace fs = std::filesystem;
 
 namespace {
-
-nlohmann::json poles_json(const Eigen::VectorXcd& p) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < p.size(); ++i) j.push_back({p(i).real(), p(i).imag()});
-  return j;
-}
 
 nlohmann::json cost_json(const tuning::LqCost& c) {
   return {{"total", c.total},
@@ -243,9 +237,8 @@ int main(int argc, char** argv) {
     sim::ScenarioOverrides o;
     o.preset = preset;
     o.require_controllers = false;
-    const sim::Scenario s = sim::load_scenario(scenario_path, o);
-    const plant::CartPoleModel model = sim::load_plant(s);
-    const ControllerContext ctx = sim::make_context(s, model);
+    const engine::Experiment ex = engine::Experiment::plant_only(sim::load_scenario(scenario_path, o));
+    const ControllerContext& ctx = ex.context();
     const control::LqrDesign lqr = control::design_lqr(p.plant.A, p.plant.B, p.Q, Eigen::MatrixXd::Constant(1, 1, p.R));
     const Eigen::RowVector4d K = lqr.K.row(0);
 
@@ -313,17 +306,17 @@ int main(int argc, char** argv) {
                           {"control_period_s", p.period_s},
                           {"design_model", ctx.design_model},
                           {"lqr_K", std::vector<double>{K(0), K(1), K(2), K(3)}},
-                          {"lqr_poles", poles_json(lqr.care.closed_loop_poles)},
+                          {"lqr_poles", app::complex_json(lqr.care.closed_loop_poles)},
                           {"initial_cost", cost_json(t.initial)},
                           {"final_cost", cost_json(t.final)},
                           {"evaluations", t.evaluations},
                           {"result", t.params},
-                          {"sampled_closed_loop_poles_continuous_equivalent", poles_json(t.poles)},
+                          {"sampled_closed_loop_poles_continuous_equivalent", app::complex_json(t.poles)},
                           {"default_yaml", t.yaml},
-                          {"provenance", sim::provenance_json()}};
+                          {"provenance", app::provenance_json()}};
     fs::create_directories(out_dir);
     const std::string path = (fs::path(out_dir) / (controller + "_" + preset + ".json")).string();
-    sim::write_file_atomic(path, out.dump(2) + "\n");
+    app::write_file_atomic(path, out.dump(2) + "\n");
     std::cout << fmt::format("{} {}: J {:.6g} -> {:.6g} (pulse+bias {:.6g}, noise {:.6g}), {} evaluations\n",
                              controller, preset, t.initial.total, t.final.total, t.final.deterministic,
                              t.final.noise, t.evaluations);

@@ -7,16 +7,17 @@
 #include <string>
 #include <vector>
 
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "app/commands.hpp"
+#include "experiment.hpp"
 
 namespace ipbench::test {
 
-/// A scenario, its plant model and one configured controller (the model outlives the controller's loop).
+/// A prepared experiment and its one configured controller (a copy shares the experiment).
 struct Configured {
-  sim::Scenario scenario;
-  std::unique_ptr<plant::CartPoleModel> model;
-  sim::ConfiguredController cc;
+  std::shared_ptr<engine::Experiment> experiment;
+  const sim::Scenario& scenario;
+  const plant::CartPoleModel* model;
+  TestController cc;
   DesignReport report() const { return cc.controller->design_report(); }
 };
 
@@ -24,8 +25,6 @@ struct Configured {
 /// with extra --set assignments.
 inline Configured configure(const std::string& name, const std::string& preset, const std::string& block_yaml = "{}",
                             std::vector<std::string> sets = {}) {
-  auto src = std::make_shared<ConfigSource>();
-  src->file = name + "_test.yaml";
   sim::ScenarioOverrides o;
   o.preset = preset;
   o.set = std::move(sets);
@@ -35,26 +34,14 @@ inline Configured configure(const std::string& name, const std::string& preset, 
       "sensors: {outputs: [x, theta], noise_percent: 1, full_scale: {x: 0.1, theta: 0.05}}\n"
       "disturbances: [{type: pulse, start_s: 1.0, duration_s: 0.1, amplitude_N: 1.0}]\n"
       "controllers:\n  " + name + ": " + block_yaml + "\n";
-  Configured c;
-  c.scenario = sim::parse_scenario(load_yaml_string(yaml, src->file), src, o);
-  c.model = std::make_unique<plant::CartPoleModel>(sim::load_plant(c.scenario));
-  c.cc = sim::configure_controller(c.scenario, c.scenario.controllers[0], builtin_controllers(),
-                                   sim::make_context(c.scenario, *c.model));
-  return c;
+  const auto ex = prepare_yaml(yaml, name + "_test.yaml", o);
+  return Configured{ex, ex->scenario(), &ex->model(), first_controller(ex)};
 }
 
 /// The shipped scenarios/impulse_1N.yaml run with only `name`, on `preset`.
 inline sim::RunResult run_impulse(const std::string& name, const std::string& preset,
                                   std::vector<std::string> sets = {}) {
-  sim::ScenarioOverrides o;
-  o.preset = preset;
-  o.controllers = {name};
-  o.set = std::move(sets);
-  const sim::Scenario s = sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
-  sim::ClosedLoop loop(model, s, *cc.controller);
-  return loop.run();
+  return run_shipped("impulse_1N.yaml", name, preset, std::move(sets));
 }
 
 inline Eigen::MatrixXd gain(const DesignReport& r, const std::string& name) {
@@ -85,7 +72,7 @@ inline nlohmann::json linearize_json(const std::string& preset) {
   sim::ScenarioOverrides o;
   o.preset = preset;
   std::ostringstream out;
-  EXPECT_EQ(sim::command_linearize("", o, true, out), 0);
+  EXPECT_EQ(app::command_linearize("", o, true, out), 0);
   return nlohmann::json::parse(out.str());
 }
 

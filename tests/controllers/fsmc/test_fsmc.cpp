@@ -15,7 +15,7 @@ using ipbench::test::configure;
 
 namespace {
 
-controllers::FsmcController& fsmc(sim::ConfiguredController& cc) {
+controllers::FsmcController& fsmc(const test::TestController& cc) {
   return dynamic_cast<controllers::FsmcController&>(*cc.controller);
 }
 

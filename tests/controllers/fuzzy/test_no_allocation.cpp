@@ -3,8 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "experiment.hpp"
 
 using namespace ipbench;
 
@@ -19,10 +18,8 @@ TEST_P(NoAllocation, ClosedLoopStepsAllocateNothing) {
     o.set = {std::string("control.u_max_N=") + (preset == "paper" ? "1.0" : "2.0"),
              "disturbances=[{type: pulse, start_s: 0.5, duration_s: 0.1, amplitude_N: 1.0}, "
              "{type: pulse, start_s: 2.0, duration_s: 0.1, amplitude_N: -1.5}]"};
-    const sim::Scenario s = sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);
-    const plant::CartPoleModel model = sim::load_plant(s);
-    auto cc = sim::configure_controller(s, s.controllers.front(), builtin_controllers(), sim::make_context(s, model));
-    sim::ClosedLoop loop(model, s, *cc.controller);
+    const auto ex = test::prepare_file(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);
+    sim::ClosedLoop loop(ex->model(), ex->scenario(), *ex->controller(0).controller);
     loop.reset();
     test::start_counting_allocations();
     std::size_t steps = 0;

@@ -7,8 +7,8 @@
 
 #include "control/lti.hpp"
 #include "controllers/kfmpc/kfmpc.hpp"
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "experiment.hpp"
+#include "app/commands.hpp"
 
 using namespace ipbench;
 
@@ -17,9 +17,8 @@ namespace {
 const std::string kScenarios = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/";
 
 struct Loaded {
-  sim::Scenario scenario;
-  std::unique_ptr<plant::CartPoleModel> model;
-  sim::ConfiguredController cc;
+  std::shared_ptr<engine::Experiment> experiment;
+  test::TestController cc;
 };
 
 Loaded load(const std::string& file, const std::string& preset, std::vector<std::string> sets = {}) {
@@ -27,17 +26,11 @@ Loaded load(const std::string& file, const std::string& preset, std::vector<std:
   o.preset = preset;
   o.controllers = {"kfmpc"};
   o.set = std::move(sets);
-  Loaded l{sim::load_scenario(kScenarios + file, o), nullptr, {}};
-  l.model = std::make_unique<plant::CartPoleModel>(sim::load_plant(l.scenario));
-  l.cc = sim::configure_controller(l.scenario, l.scenario.controllers.front(), builtin_controllers(),
-                                   sim::make_context(l.scenario, *l.model));
-  return l;
+  const auto ex = test::prepare_file(kScenarios + file, o);
+  return Loaded{ex, test::first_controller(ex)};
 }
 
-sim::RunResult run(Loaded& l) {
-  sim::ClosedLoop loop(*l.model, l.scenario, *l.cc.controller);
-  return loop.run();
-}
+sim::RunResult run(Loaded& l) { return l.experiment->run(0); }
 
 std::string config_error(const std::string& preset, std::vector<std::string> sets) {
   try {
@@ -53,7 +46,7 @@ std::string config_error(const std::string& preset, std::vector<std::string> set
 TEST(KfmpcController, DesignJsonCarriesEverythingToRecomputeTheGains) {
   for (const std::string preset : {"paper", "ctms"}) {
     const Loaded l = load("impulse_1N.yaml", preset);
-    const nlohmann::json j = sim::design_json(l.cc);
+    const nlohmann::json j = app::design_json(l.cc);
     SCOPED_TRACE(preset);
     ASSERT_EQ(j["gains"]["K_mpc"].size(), 1u);
     ASSERT_EQ(j["gains"]["K_mpc"][0].size(), 6u);  // [dx_m/dt (4); y = x, theta]
@@ -284,7 +277,7 @@ TEST(KfmpcController, OutputsWithoutXWarnThatTheCartIsNotRegulated) {
   }
   EXPECT_TRUE(lost);
   EXPECT_TRUE(ignored);
-  EXPECT_EQ(sim::design_json(l.cc)["rank_report"]["plant_directions_lost"].get<int>(), 1);
+  EXPECT_EQ(app::design_json(l.cc)["rank_report"]["plant_directions_lost"].get<int>(), 1);
 }
 
 TEST(KfmpcController, IdealFullStateRunsTheRegulatorAlone) {
@@ -292,7 +285,7 @@ TEST(KfmpcController, IdealFullStateRunsTheRegulatorAlone) {
   const sim::RunResult r = run(l);
   EXPECT_EQ(r.failure, sim::FailureReason::none);
   EXPECT_LE(r.metrics.max_abs_theta_rad, 0.05);
-  const nlohmann::json j = sim::design_json(l.cc);
+  const nlohmann::json j = app::design_json(l.cc);
   for (const auto& pole : j["closed_loop_poles"]) EXPECT_LT(pole[0].get<double>(), 0.0);
   ASSERT_EQ(j["closed_loop_poles"].size(), 5u);  // plant + integrator: the augmented loop on the plant subspace
 }

@@ -4,28 +4,23 @@
 
 #include "control/lti.hpp"
 #include "control/riccati.hpp"
-#include "controllers/registry.hpp"
-#include "sim/app.hpp"
+#include "experiment.hpp"
+#include "app/commands.hpp"
 
 using namespace ipbench;
 
 namespace {
 
-sim::ConfiguredController configure(const std::string& preset, const std::string& block_yaml,
-                                    std::vector<std::string> sets = {}) {
-  auto src = std::make_shared<ConfigSource>();
-  src->file = "lqr_test.yaml";
+test::TestController configure(const std::string& preset, const std::string& block_yaml,
+                               std::vector<std::string> sets = {}) {
   sim::ScenarioOverrides o;
   o.preset = preset;
   o.set = std::move(sets);
-  const sim::Scenario s = sim::parse_scenario(
-      load_yaml_string("name: t\nplant: {preset: paper}\ncontrollers:\n  lqr: " + block_yaml + "\n", src->file), src, o);
-  static std::vector<plant::CartPoleModel> models;  // controllers keep no reference, but keep models alive anyway
-  models.push_back(sim::load_plant(s));
-  return sim::configure_controller(s, s.controllers[0], builtin_controllers(), sim::make_context(s, models.back()));
+  return test::first_controller(
+      test::prepare_yaml("name: t\nplant: {preset: paper}\ncontrollers:\n  lqr: " + block_yaml + "\n", "lqr_test.yaml", o));
 }
 
-Eigen::MatrixXd gain(const sim::ConfiguredController& cc, const std::string& name) {
+Eigen::MatrixXd gain(const test::TestController& cc, const std::string& name) {
   for (const auto& [n, m] : cc.controller->design_report().gains)
     if (n == name) return m;
   ADD_FAILURE() << "no gain " << name;
@@ -101,10 +96,10 @@ TEST(LqrController, PresetSectionOfDefaultsIsMerged) {
   ControllerFactory f;
   f.default_source = "x/default.yaml";
   f.default_yaml = "R: 1\nestimator: {a: 1, b: 2}\nby_preset:\n  ctms: {R: 5, estimator: {b: 3}}\n";
-  const YAML::Node ctms = sim::controller_defaults(f, "ctms");
+  const YAML::Node ctms = engine::controller_defaults(f, "ctms");
   EXPECT_EQ(ctms["R"].as<double>(), 5.0);
   EXPECT_EQ(ctms["estimator"]["a"].as<double>(), 1.0);
   EXPECT_EQ(ctms["estimator"]["b"].as<double>(), 3.0);
   EXPECT_FALSE(ctms["by_preset"]);
-  EXPECT_EQ(sim::controller_defaults(f, "paper")["R"].as<double>(), 1.0);
+  EXPECT_EQ(engine::controller_defaults(f, "paper")["R"].as<double>(), 1.0);
 }

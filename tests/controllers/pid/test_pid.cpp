@@ -20,11 +20,11 @@ namespace {
 
 constexpr double kT = 0.01;  // the scenarios' control period
 
-controllers::PidController& pid(sim::ConfiguredController& cc) {
+controllers::PidController& pid(const test::TestController& cc) {
   return dynamic_cast<controllers::PidController&>(*cc.controller);
 }
 
-double step(sim::ConfiguredController& cc, double x, double theta, double x_ref = 0.0) {
+double step(const test::TestController& cc, double x, double theta, double x_ref = 0.0) {
   const double y[2] = {x, theta};
   StepInput in;
   in.y = y;
@@ -109,13 +109,13 @@ TEST(PidController, ClosedLoopOfLinearizeAndDesignJsonIsStable) {
     std::ostringstream lin;
     sim::ScenarioOverrides o;
     o.preset = preset;
-    ASSERT_EQ(sim::command_linearize("", o, true, lin), 0);
+    ASSERT_EQ(app::command_linearize("", o, true, lin), 0);
     const nlohmann::json L = nlohmann::json::parse(lin.str());
     std::ostringstream des;
-    sim::RunOptions ro;
+    app::RunOptions ro;
     ro.scenario_path = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml";
     ro.overrides.preset = preset;
-    ASSERT_EQ(sim::command_design(ro, "pid", true, des), 0);
+    ASSERT_EQ(app::command_design(ro, "pid", true, des), 0);
     const nlohmann::json D = nlohmann::json::parse(des.str());
     ASSERT_FALSE(D["state_space"].is_null());
     auto mat = [](const nlohmann::json& j) {

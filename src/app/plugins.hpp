@@ -1,18 +1,14 @@
 #pragma once
 // Loads out-of-tree controllers from shared libraries through their versioned entry point.
 #include <string>
-#include <vector>
 
 #include "api/controller.hpp"
 
-namespace ipbench::sim {
+namespace ipbench::app {
 
 /// dlopen()s the library, checks the ABI version, layout fingerprint and ipbench version, and returns its
 /// factory. Throws ConfigError "PATH: ..." when the file is missing, lacks the entry point or is incompatible.
 /// The library stays loaded for the life of the process.
 ControllerFactory load_plugin(const std::string& path);
 
-/// Built-in controllers followed by those of the plugins, checking that names are unique.
-std::vector<ControllerFactory> controller_catalog(const std::vector<std::string>& plugin_paths);
-
-}  // namespace ipbench::sim
+}  // namespace ipbench::app

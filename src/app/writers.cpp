@@ -1,4 +1,4 @@
-#include "sim/outputs.hpp"
+#include "app/writers.hpp"
 
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
@@ -15,8 +15,10 @@
 #include <stdexcept>
 
 #include "api/config.hpp"
+#include "control/hinf.hpp"
+#include "control/lti.hpp"
 
-namespace ipbench::sim {
+namespace ipbench::app {
 namespace fs = std::filesystem;
 
 void write_file_atomic(const std::string& path, const std::string& content) {
@@ -87,7 +89,7 @@ nlohmann::json yaml_json(const YAML::Node& node) {
   }
 }
 
-std::string trace_csv(const RunResult& r, std::size_t every) {
+std::string trace_csv(const sim::RunResult& r, std::size_t every) {
   if (every == 0) every = 1;
   const std::size_t cols = r.columns.size();
   std::string out;
@@ -104,8 +106,8 @@ std::string trace_csv(const RunResult& r, std::size_t every) {
   return out;
 }
 
-nlohmann::json metrics_json(const RunResult& r) {
-  const Metrics& m = r.metrics;
+nlohmann::json metrics_json(const sim::RunResult& r) {
+  const sim::Metrics& m = r.metrics;
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"settling_time_s", num(m.settling_time_s)},
           {"settled", m.settled},
@@ -119,9 +121,79 @@ nlohmann::json metrics_json(const RunResult& r) {
           {"max_abs_u_N", m.max_abs_u_N},
           {"control_energy_N2s", m.control_energy_N2s},
           {"total_variation_u_N", m.total_variation_u_N},
-          {"failed", r.failure != FailureReason::none},
-          {"failure_reason", failure_reason_name(r.failure)},
-          {"failure_time_s", r.failure != FailureReason::none ? nlohmann::json(r.failure_time_s) : nlohmann::json(nullptr)}};
+          {"failed", r.failure != sim::FailureReason::none},
+          {"failure_reason", sim::failure_reason_name(r.failure)},
+          {"failure_time_s", r.failure != sim::FailureReason::none ? nlohmann::json(r.failure_time_s) : nlohmann::json(nullptr)},
+          {"failure_detail", r.failure != sim::FailureReason::none ? nlohmann::json(r.failure_detail) : nlohmann::json(nullptr)}};
+}
+
+std::string run_summary_line(const std::string& name, const sim::RunResult& r) {
+  if (r.failure != sim::FailureReason::none)
+    return fmt::format("{}: FAILED at t = {:.3f} s: {}{}", name, r.failure_time_s, sim::failure_reason_name(r.failure),
+                       r.failure_detail.empty() ? "" : " (" + r.failure_detail + ")");
+  return fmt::format("{}: max |theta| = {:.4f} rad, settling {}, max |u| = {:.3f} N", name, r.metrics.max_abs_theta_rad,
+                     r.metrics.settled ? fmt::format("{:.3f} s", r.metrics.settling_time_s) : "not settled",
+                     r.metrics.max_abs_u_N);
+}
+
+std::string yaml_text(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << node;
+  return std::string(e.c_str()) + "\n";
+}
+
+nlohmann::json controller_metrics_json(const sim::RunResult& r, const engine::ConfiguredController& cc) {
+  nlohmann::json m = metrics_json(r);
+  m["type"] = cc.entry.type;
+  const RunStatistics stats = cc.controller->run_statistics();
+  if (!stats.empty()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [name, v] : stats) j[name] = v;
+    m["controller_statistics"] = j;
+  }
+  return m;
+}
+
+nlohmann::json design_json(const engine::Experiment& ex, const engine::ConfiguredController& cc) {
+  const DesignReport r = cc.controller->design_report();
+  const ControllerContext& context = ex.context();
+  nlohmann::json j;
+  j["controller"] = cc.entry.name;
+  j["type"] = cc.entry.type;
+  nlohmann::json gains = nlohmann::json::object();
+  for (const auto& [name, m] : r.gains) gains[name] = matrix_json(m);
+  j["gains"] = gains;
+  nlohmann::json scalars = nlohmann::json::object();
+  for (const auto& [name, v] : r.scalars) scalars[name] = v;
+  j["scalars"] = scalars;
+  j["design_model"] = context.design_model;
+  j["open_loop_poles"] = complex_json(control::sorted_eigenvalues(context.plant.A));
+  if (r.state_space) {
+    const control::StateSpace& k = *r.state_space;
+    j["state_space"] = {{"A", matrix_json(k.A)}, {"B", matrix_json(k.B)}, {"C", matrix_json(k.C)},
+                        {"D", matrix_json(k.D)}};
+    j["state_space_input"] = r.reads_true_state ? nlohmann::json(control::kStateNames)
+                                                : nlohmann::json(context.output_names);
+    const control::StateSpace plant = engine::plant_seen_by(context, r);
+    j["closed_loop_poles"] = complex_json(control::sorted_eigenvalues(control::closed_loop_matrix(plant, k)));
+    // H-infinity norm from the cart force F (entering like u) to theta of that loop; null when it is unstable.
+    const control::HinfNorm h = control::hinf_norm(control::disturbance_to_state(plant, k, 2));
+    j["hinf_norm_F_to_theta"] = h.stable ? nlohmann::json(h.value) : nlohmann::json(nullptr);
+    j["hinf_norm_F_to_theta_peak_rad_s"] = h.stable ? nlohmann::json(h.peak_frequency_rad_s) : nlohmann::json(nullptr);
+  } else {
+    j["state_space"] = nullptr;
+    j["closed_loop_poles"] = nullptr;
+    j["hinf_norm_F_to_theta"] = nullptr;
+    j["hinf_norm_F_to_theta_peak_rad_s"] = nullptr;
+  }
+  j["warnings"] = r.warnings;
+  // Controller-specific sections (kfmpc: parameters, rank_report, quadrature, ...), never replacing the above.
+  if (r.details.IsMap())
+    for (const auto& kv : r.details) {
+      const std::string key = kv.first.as<std::string>();
+      if (!j.contains(key)) j[key] = yaml_json(kv.second);
+    }
+  return j;
 }
 
 namespace {
@@ -170,4 +242,4 @@ nlohmann::json provenance_json() {
                                         NLOHMANN_JSON_VERSION_PATCH)}};
 }
 
-}  // namespace ipbench::sim
+}  // namespace ipbench::app

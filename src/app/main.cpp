@@ -1,4 +1,4 @@
-// ipbench command line: run, list, linearize, design. Exit codes: 0 ok, 1 a run failed, 2 bad input.
+// ipbench command line: run, list, linearize, design, table4, merge, render. Exit codes: 0 ok, 1 a run failed, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 #include "plant/cartpole_plant.hpp"
 #include "render/render.hpp"
 #include "report/table4.hpp"
-#include "sim/app.hpp"
+#include "app/commands.hpp"
 
 namespace {
 
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> plugins;
   app.add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
 
-  ipbench::sim::RunOptions run;
+  ipbench::app::RunOptions run;
   std::string preset;
   bool json = false;
   std::string model, design_controller;
@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", run.scenario_path, "scenario YAML file")->required();
   run_cmd->add_option("--controller", run.overrides.controllers, "run only this controller (repeatable)");
   run_cmd->add_option("--out", run.out_dir, "output folder (default results/<scenario name>)");
+  run_cmd->add_option("--jobs", run.jobs, "runs in parallel (default: one per core; results do not depend on it)")
+      ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(run_cmd, run.overrides, preset);
 
@@ -100,7 +102,7 @@ int main(int argc, char** argv) {
   }
   run.plugins = plugins;
   try {
-    if (*run_cmd) return ipbench::sim::command_run(run, std::cerr);
+    if (*run_cmd) return ipbench::app::command_run(run, std::cerr);
     if (*render_cmd) {
       render.plugins = plugins;
       if (render_fps > 0) render.video.fps = render_fps;
@@ -108,9 +110,9 @@ int main(int argc, char** argv) {
       if (!render_layout.empty()) render.video.layout = render_layout;
       return ipbench::render::command_render(render, std::cerr);
     }
-    if (*list_cmd) return ipbench::sim::command_list(plugins, std::cout);
-    if (*lin_cmd) return ipbench::sim::command_linearize(model, lin_overrides, json, std::cout);
-    if (*design_cmd) return ipbench::sim::command_design(run, design_controller, json, std::cout);
+    if (*list_cmd) return ipbench::app::command_list(plugins, std::cout);
+    if (*lin_cmd) return ipbench::app::command_linearize(model, lin_overrides, json, std::cout);
+    if (*design_cmd) return ipbench::app::command_design(run, design_controller, json, std::cout);
     if (*table_cmd || *merge_cmd) {
       table.plugins = plugins;
       if (table_preset != "all") table.presets = {table_preset};

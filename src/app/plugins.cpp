@@ -1,13 +1,12 @@
-#include "sim/plugin_loader.hpp"
+#include "app/plugins.hpp"
 
 #include <dlfcn.h>
 
 #include <filesystem>
 
 #include "api/plugin.hpp"
-#include "controllers/registry.hpp"
 
-namespace ipbench::sim {
+namespace ipbench::app {
 
 ControllerFactory load_plugin(const std::string& path) {
   if (!std::filesystem::exists(path)) throw ConfigError(path + ": plugin file not found");
@@ -42,17 +41,4 @@ ControllerFactory load_plugin(const std::string& path) {
   return f;
 }
 
-std::vector<ControllerFactory> controller_catalog(const std::vector<std::string>& plugin_paths) {
-  std::vector<ControllerFactory> all = builtin_controllers();
-  for (const auto& p : plugin_paths) {
-    ControllerFactory f = load_plugin(p);
-    for (const auto& existing : all)
-      if (existing.name == f.name)
-        throw ConfigError(p + ": plugin controller name '" + f.name + "' is already registered (by " +
-                          existing.default_source + ")");
-    all.push_back(std::move(f));
-  }
-  return all;
-}
-
-}  // namespace ipbench::sim
+}  // namespace ipbench::app

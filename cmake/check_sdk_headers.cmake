@@ -1,0 +1,20 @@
+# Checks an installed SDK include tree: it holds exactly the public headers (PUBLIC, comma-separated, relative
+# to INCLUDE_DIR), and every quoted #include in them names another installed header, so a plugin never needs
+# an internal one. Usage: cmake -DINCLUDE_DIR=... -DPUBLIC=a.hpp,b/c.hpp -P check_sdk_headers.cmake
+string(REPLACE "," ";" public "${PUBLIC}")
+list(SORT public)
+file(GLOB_RECURSE installed RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/*)
+list(SORT installed)
+if(NOT installed STREQUAL public)
+  message(FATAL_ERROR "installed SDK headers differ from the public list\n  installed: ${installed}\n  public:    ${public}")
+endif()
+foreach(h ${installed})
+  file(STRINGS ${INCLUDE_DIR}/${h} lines REGEX "^#include \"")
+  foreach(line ${lines})
+    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" inc "${line}")
+    if(NOT EXISTS ${INCLUDE_DIR}/${inc})
+      message(FATAL_ERROR "${h} includes \"${inc}\", which is not a public SDK header")
+    endif()
+  endforeach()
+endforeach()
+message(STATUS "SDK headers: ${installed}")

@@ -1,0 +1,27 @@
+#pragma once
+// Which controllers a command can use: the built-ins (the only place outside controllers/ that knows them)
+// and the plugins named on the command line or in the scenario. Also the one way a command prepares a
+// scenario file: load, pick the catalog, hand both to the engine.
+#include <string>
+#include <vector>
+
+#include "engine/experiment.hpp"
+
+namespace ipbench::app {
+
+/// Built-in controllers followed by those of the plugins, checking that names are unique.
+engine::Catalog controller_catalog(const std::vector<std::string>& plugin_paths);
+
+/// The controllers a scenario can use: the built-ins, the command line's plugins, then the scenario's `plugins:`;
+/// errors in the scenario's name the scenario file and key.
+engine::Catalog scenario_catalog(const sim::Scenario& scenario, const std::vector<std::string>& cli_plugins);
+
+/// Loads a scenario file with the overrides and prepares it (plant, context, every controller configured)
+/// with the catalog of scenario_catalog(). Throws ConfigError (or PlantError) on bad input.
+engine::Experiment load_experiment(const std::string& path, const sim::ScenarioOverrides& overrides,
+                                   const std::vector<std::string>& cli_plugins = {});
+
+/// The same for a scenario already parsed (tests, programmatic use).
+engine::Experiment prepare_experiment(sim::Scenario scenario, const std::vector<std::string>& cli_plugins = {});
+
+}  // namespace ipbench::app

@@ -1,0 +1,114 @@
+#include "app/commands.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "app/catalog.hpp"
+#include "app/writers.hpp"
+#include "control/lti.hpp"
+#include "engine/work_pool.hpp"
+
+namespace ipbench::app {
+namespace fs = std::filesystem;
+
+int command_list(const std::vector<std::string>& plugins, std::ostream& out) {
+  for (const auto& f : controller_catalog(plugins)) out << f.name << "\n";
+  return 0;
+}
+
+int command_run(const RunOptions& o, std::ostream& log) {
+  // Configures everything first: a bad block fails before any run starts or any file is written.
+  engine::Experiment ex = load_experiment(o.scenario_path, o.overrides, o.plugins);
+  const sim::Scenario& s = ex.scenario();
+  const std::string out_dir = o.out_dir.empty() ? (fs::path("results") / s.name).string() : o.out_dir;
+  const std::vector<sim::RunResult> runs = engine::map_work<sim::RunResult>(
+      ex.size(), [&](std::size_t i) { return ex.run(i); }, {.jobs = o.jobs});
+
+  nlohmann::json metrics = {{"scenario", s.name},
+                            {"scenario_file", s.file},
+                            {"description", s.description},
+                            {"preset", s.preset},
+                            {"seed", s.seed},
+                            {"disturbance", s.disturbances.describe()},
+                            {"reference", s.reference.describe()},
+                            {"design_model", s.design_model},
+                            {"controllers", nlohmann::json::object()}};
+  std::vector<std::pair<std::string, std::string>> files;
+  // Wall time changes on every run, so it goes to timing.csv (gitignored) and metrics.json stays reproducible.
+  std::string timing_csv = "controller,step_cost_ns_median\n";
+  const auto every = static_cast<std::size_t>(std::llround(s.trace_period_s / ex.model().timestep_s()));
+  bool any_failed = false;
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    const engine::ConfiguredController& cc = ex.controller(i);
+    const sim::RunResult& r = runs[i];
+    metrics["controllers"][cc.entry.name] = controller_metrics_json(r, cc);
+    timing_csv += fmt::format("{},{}\n", cc.entry.name, r.metrics.step_cost_ns);
+    files.emplace_back((fs::path(out_dir) / cc.entry.name / "trace.csv").string(), trace_csv(r, every));
+    any_failed = any_failed || r.failure != sim::FailureReason::none;
+    log << run_summary_line(cc.entry.name, r) << "\n";
+  }
+  metrics["provenance"] = provenance_json();
+  files.emplace_back((fs::path(out_dir) / "metrics.json").string(), metrics.dump(2) + "\n");
+  files.emplace_back((fs::path(out_dir) / "timing.csv").string(), timing_csv);
+  files.emplace_back((fs::path(out_dir) / "resolved_scenario.yaml").string(),
+                     "# Resolved from " + s.file + " by ipbench run: every default filled in.\n" +
+                         yaml_text(ex.resolved_with_controllers()));
+  for (const auto& [path, content] : files) write_file_atomic(path, content);
+  log << "wrote " << out_dir << "/metrics.json\n";
+  return any_failed ? 1 : 0;
+}
+
+int command_linearize(const std::string& model_path, const sim::ScenarioOverrides& overrides, bool json, std::ostream& out) {
+  YAML::Node root(YAML::NodeType::Map);
+  root["plant"]["model"] = model_path.empty() ? std::string("builtin") : model_path;
+  auto source = std::make_shared<ConfigSource>();
+  source->file = model_path.empty() ? "<builtin model>" : model_path;
+  sim::ScenarioOverrides o = overrides;
+  o.require_controllers = false;
+  const engine::Experiment ex = engine::Experiment::plant_only(sim::parse_scenario(root, source, o));
+  const sim::Scenario& s = ex.scenario();
+  const plant::CartPoleModel& model = ex.model();
+  const control::CartPoleParameters p = model.parameters();
+  const control::StateSpace analytic = control::analytic_cartpole(p);
+  const control::StateSpace numeric = model.linearize();
+  nlohmann::json j = {
+      {"state_order", control::kStateNames},
+      {"preset", s.preset},
+      {"parameters",
+       {{"cart_mass_kg", p.cart_mass_kg}, {"pole_mass_kg", p.pole_mass_kg}, {"pole_inertia_kgm2", p.pole_inertia_kgm2},
+        {"pole_com_length_m", p.pole_com_length_m}, {"cart_damping_Nspm", p.cart_damping_Nspm},
+        {"gravity_mps2", p.gravity_mps2}}},
+      {"analytic", {{"A", matrix_json(analytic.A)}, {"B", matrix_json(analytic.B)},
+                    {"poles", complex_json(control::sorted_eigenvalues(analytic.A))}}},
+      {"mujoco", {{"A", matrix_json(numeric.A)}, {"B", matrix_json(numeric.B)},
+                  {"poles", complex_json(control::sorted_eigenvalues(numeric.A))}}}};
+  if (json) {
+    out << j.dump(2) << "\n";
+  } else {
+    Eigen::IOFormat fmt(6, 0, "  ", "\n", "  [", "]");
+    out << "analytic A:\n" << analytic.A.format(fmt) << "\nanalytic B:\n" << analytic.B.transpose().format(fmt)
+        << "\nmujoco A:\n" << numeric.A.format(fmt) << "\nmujoco B:\n" << numeric.B.transpose().format(fmt) << "\n";
+  }
+  return 0;
+}
+
+int command_design(const RunOptions& o, const std::string& controller, bool json, std::ostream& out) {
+  sim::ScenarioOverrides overrides = o.overrides;
+  overrides.controllers = {controller};
+  const engine::Experiment ex = load_experiment(o.scenario_path, overrides, o.plugins);
+  const engine::ConfiguredController& cc = ex.controller(0);
+  const nlohmann::json j = design_json(ex, cc);
+  if (json) {
+    out << j.dump(2) << "\n";
+  } else {
+    out << "controller " << cc.entry.name << " (" << cc.entry.type << ")\n";
+    for (const auto& [k, v] : j["gains"].items()) out << "  " << k << " = " << v.dump() << "\n";
+    out << "  closed-loop poles: " << j["closed_loop_poles"].dump() << "\n";
+    for (const auto& w : j["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace ipbench::app

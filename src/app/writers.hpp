@@ -1,0 +1,49 @@
+#pragma once
+// What results are written as: files written atomically (a temporary name, then rename, so a reader never sees
+// half a file), matrices, traces, metrics, design reports and provenance as JSON or CSV.
+#include <nlohmann/json.hpp>
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Dense>
+#include <string>
+
+#include "engine/experiment.hpp"
+#include "sim/simulation.hpp"
+
+namespace ipbench::app {
+
+/// Writes content to path atomically (temporary file in the same folder, then rename). Creates parent folders.
+void write_file_atomic(const std::string& path, const std::string& content);
+
+/// Matrix as nested JSON lists (rows).
+nlohmann::json matrix_json(const Eigen::MatrixXd& m);
+/// Complex vector as [[re, im], ...].
+nlohmann::json complex_json(const Eigen::VectorXcd& v);
+
+/// A YAML tree as JSON: maps, lists, true/false, integers and finite numbers typed; other scalars (.inf too) as text.
+nlohmann::json yaml_json(const YAML::Node& node);
+
+/// CSV of the trace, one row every `every` physics steps, numbers with 9 significant digits.
+std::string trace_csv(const sim::RunResult& result, std::size_t every);
+
+/// The metrics of one run in the metrics.json schema.
+nlohmann::json metrics_json(const sim::RunResult& result);
+
+/// How results were made: ipbench version, the last git revision that changed anything outside results/ and README.md,
+/// whether that tree had uncommitted changes, library versions.
+nlohmann::json provenance_json();
+
+/// One log line about a finished run: its peak angle, settling and peak force, or why and when it failed.
+std::string run_summary_line(const std::string& controller, const sim::RunResult& result);
+
+/// A YAML tree as block-style text with a final newline.
+std::string yaml_text(const YAML::Node& node);
+
+/// The metrics of one run as metrics.json writes them, plus the controller's type and run statistics.
+nlohmann::json controller_metrics_json(const sim::RunResult& result, const engine::ConfiguredController& configured);
+
+/// The design report of a configured controller of `experiment` as JSON (gains, poles, state_space, warnings).
+nlohmann::json design_json(const engine::Experiment& experiment, const engine::ConfiguredController& configured);
+
+}  // namespace ipbench::app

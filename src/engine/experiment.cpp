@@ -1,0 +1,131 @@
+#include "engine/experiment.hpp"
+
+#include <algorithm>
+
+namespace ipbench::engine {
+
+namespace {
+
+std::string controller_names(const Catalog& catalog) {
+  std::string s;
+  for (const auto& f : catalog) s += (s.empty() ? "" : ", ") + f.name;
+  return s;
+}
+
+// Recursively overlays `over` onto `base` (maps merge key by key, anything else replaces).
+void deep_merge(YAML::Node base, const YAML::Node& over) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& cbase = base;
+    if (kv.second.IsMap() && cbase[key] && cbase[key].IsMap())
+      deep_merge(base[key], kv.second);
+    else
+      base[key] = YAML::Clone(kv.second);
+  }
+}
+
+}  // namespace
+
+YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset) {
+  YAML::Node defaults = YAML::Clone(load_yaml_string(factory.default_yaml, factory.default_source));
+  if (!defaults.IsDefined() || defaults.IsNull()) return YAML::Node(YAML::NodeType::Map);
+  if (!defaults.IsMap()) throw ConfigError(factory.default_source + ":1: expected a mapping of default keys");
+  const YAML::Node& cdef = defaults;
+  if (cdef["by_preset"]) {
+    const YAML::Node by_preset = YAML::Clone(cdef["by_preset"]);
+    defaults.remove("by_preset");
+    if (!by_preset.IsMap())
+      throw ConfigError(factory.default_source + ":" + std::to_string(by_preset.Mark().line + 1) +
+                        ": by_preset: expected a mapping of preset names to default overrides");
+    const YAML::Node& cbp = by_preset;
+    if (!preset.empty() && cbp[preset]) deep_merge(defaults, cbp[preset]);
+  }
+  return defaults;
+}
+
+ControllerContext make_context(const sim::Scenario& s, const plant::CartPoleModel& model) {
+  ControllerContext c;
+  c.design_model = s.design_model;
+  try {
+    c.plant = s.design_model == "analytic" ? control::analytic_cartpole(model.parameters()) : model.linearize();
+  } catch (const std::exception& e) {
+    throw ConfigError(s.file + ": plant.design_model: cannot build the " + s.design_model + " model: " + e.what());
+  }
+  c.output_names = s.sensors.outputs;
+  c.output_matrix = control::output_matrix(s.sensors.outputs);
+  c.noise_std = s.sensors.noise_std;
+  c.control_period_s = s.control_period_s;
+  c.u_max_N = s.u_max_N;
+  c.reference_preview_s = s.reference_preview_s;
+  c.x_ref_preview_samples = sim::preview_samples(s);
+  c.preset = s.preset == "none" ? "" : s.preset;
+  return c;
+}
+
+ConfiguredController configure_controller(const sim::Scenario& s, const sim::ControllerEntry& entry,
+                                          const Catalog& catalog, const ControllerContext& context) {
+  auto it = std::find_if(catalog.begin(), catalog.end(), [&](const ControllerFactory& f) { return f.name == entry.type; });
+  if (it == catalog.end())
+    throw ConfigError(s.file + ": controllers." + entry.name + ": unknown controller type '" + entry.type +
+                      "'; registered: " + controller_names(catalog));
+  auto defaults_source = std::make_shared<ConfigSource>();
+  defaults_source->file = it->default_source;
+  const YAML::Node defaults = controller_defaults(*it, context.preset);
+  ConfigBlock block(entry.block, s.source, "controllers." + entry.name, defaults, defaults_source);
+  block.get_string("type", entry.type);
+  ConfiguredController cc{entry, it->create(), {}};
+  if (!cc.controller) throw ConfigError(it->default_source + ": controller factory of '" + entry.type + "' returned null");
+  try {
+    cc.controller->configure(block, context);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ConfigError(s.file + ": controllers." + entry.name + ": design failed: " + e.what());
+  }
+  cc.resolved_block = block.resolved();
+  return cc;
+}
+
+control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report) {
+  control::StateSpace plant = context.plant;
+  plant.C = report.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : context.output_matrix;
+  plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
+  return plant;
+}
+
+Experiment Experiment::load(const std::string& path, const sim::ScenarioOverrides& overrides, Catalog catalog) {
+  return Experiment(sim::load_scenario(path, overrides), std::move(catalog));
+}
+
+Experiment::Experiment(sim::Scenario scenario, Catalog catalog)
+    : scenario_(std::make_unique<sim::Scenario>(std::move(scenario))), catalog_(std::move(catalog)) {
+  model_ = std::make_unique<plant::CartPoleModel>(sim::load_plant(*scenario_));
+  context_ = std::make_unique<ControllerContext>(make_context(*scenario_, *model_));
+  controllers_.reserve(scenario_->controllers.size());
+  for (const auto& e : scenario_->controllers) controllers_.push_back(configure(e));
+}
+
+Experiment Experiment::plant_only(sim::Scenario scenario) {
+  scenario.controllers.clear();
+  return Experiment(std::move(scenario), {});
+}
+
+ConfiguredController Experiment::configure(const sim::ControllerEntry& entry) const {
+  return configure_controller(*scenario_, entry, catalog_, *context_);
+}
+
+YAML::Node Experiment::resolved_with_controllers() const {
+  YAML::Node resolved = YAML::Clone(scenario_->resolved);
+  for (const auto& cc : controllers_) {
+    resolved["controllers"][cc.entry.name] = YAML::Clone(cc.resolved_block);
+    resolved["controllers"][cc.entry.name]["type"] = cc.entry.type;
+  }
+  return resolved;
+}
+
+sim::RunResult Experiment::run(Controller& controller, const sim::Scenario& scenario, const plant::CartPoleModel& model) {
+  sim::ClosedLoop loop(model, scenario, controller);
+  return loop.run();
+}
+
+}  // namespace ipbench::engine

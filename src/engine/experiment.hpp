@@ -1,0 +1,102 @@
+#pragma once
+// A prepared experiment: the resolved scenario, its plant model, the design context and the scenario's
+// controllers configured, all owned by one object. Every command (run, design, render, table4), the tools, the
+// benchmarks and the tests build runs through it, so the load -> plant -> context -> configure sequence is
+// written once, here. The engine knows controllers only through the catalog it is handed: it never includes
+// the list of built-ins (src/app does).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "api/controller.hpp"
+#include "plant/cartpole_plant.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulation.hpp"
+
+namespace ipbench::engine {
+
+/// The controller types an experiment may use (built-ins and plugins, in listing order).
+using Catalog = std::vector<ControllerFactory>;
+
+/// A configured controller with the resolved YAML block (user keys over the type's defaults) it was built from.
+struct ConfiguredController {
+  sim::ControllerEntry entry;
+  ControllerPtr controller;
+  YAML::Node resolved_block;
+};
+
+/// A controller's default YAML with its `by_preset: {PRESET: {...}}` section merged in for this preset.
+YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset);
+
+/// The linear design model of a scenario's plant (analytic or MuJoCo, as the scenario says) and what the
+/// controllers are told about sensors, period, saturation and preview.
+ControllerContext make_context(const sim::Scenario& scenario, const plant::CartPoleModel& model);
+
+/// Creates and configures one controller; ConfigError naming the scenario file and key on a bad block,
+/// an unknown type or a failed design.
+ConfiguredController configure_controller(const sim::Scenario& scenario, const sim::ControllerEntry& entry,
+                                          const Catalog& catalog, const ControllerContext& context);
+
+/// The design model as the controller sees it: outputs are the measured ones, or the full state when the
+/// controller reads the true state; D = 0. Pair it with the report's state_space for closed-loop analysis.
+control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report);
+
+/// A scenario made ready to run. Movable, not copyable; the model and context stay at fixed addresses, so
+/// references handed out live as long as the experiment.
+class Experiment {
+ public:
+  /// Reads the scenario file with the overrides, then prepares it as the constructor does.
+  static Experiment load(const std::string& path, const sim::ScenarioOverrides& overrides, Catalog catalog);
+  /// Loads the scenario's plant, builds the design context and configures every controller the scenario lists
+  /// (all before anything runs, so a bad block fails before any run or file). Throws ConfigError.
+  Experiment(sim::Scenario scenario, Catalog catalog);
+  /// The scenario's plant and design context only: its controller list is dropped and none is configured
+  /// (for commands and items that bring their own controllers, or none).
+  static Experiment plant_only(sim::Scenario scenario);
+
+  const sim::Scenario& scenario() const { return *scenario_; }
+  const plant::CartPoleModel& model() const { return *model_; }
+  const ControllerContext& context() const { return *context_; }
+  const Catalog& catalog() const { return catalog_; }
+
+  /// The configured controllers, in the scenario's order.
+  std::size_t size() const { return controllers_.size(); }
+  ConfiguredController& controller(std::size_t i) { return controllers_.at(i); }
+  const ConfiguredController& controller(std::size_t i) const { return controllers_.at(i); }
+  /// The resolved scenario with every controller's resolved block and type added (what runs write beside results).
+  YAML::Node resolved_with_controllers() const;
+
+  /// A new, independently configured instance of a controller type or scenario entry against this experiment's
+  /// scenario and design context (for work run in parallel: one instance per run).
+  ConfiguredController configure(const sim::ControllerEntry& entry) const;
+  ConfiguredController configure(const std::string& type) const { return configure({type, type, YAML::Node()}); }
+
+  /// Runs controller i of the scenario once from t = 0 (closed loop on this experiment's plant and scenario).
+  sim::RunResult run(std::size_t i) { return run(*controllers_.at(i).controller); }
+  /// Runs any controller on this experiment's plant and scenario.
+  sim::RunResult run(Controller& controller) const { return run(controller, *scenario_, *model_); }
+  /// Runs a controller on a variant of the scenario and, optionally, another plant model (Monte Carlo);
+  /// the controller was designed on this experiment's context.
+  static sim::RunResult run(Controller& controller, const sim::Scenario& scenario, const plant::CartPoleModel& model);
+
+ private:
+  std::unique_ptr<sim::Scenario> scenario_;
+  std::unique_ptr<plant::CartPoleModel> model_;
+  std::unique_ptr<ControllerContext> context_;
+  Catalog catalog_;
+  std::vector<ConfiguredController> controllers_;
+};
+
+/// The uncontrolled plant (u = 0): a controller with no design, for open-loop runs and tests.
+class ZeroController final : public Controller {
+ public:
+  void configure(ConfigBlock&, const ControllerContext&) override {}
+  void reset() override {}
+  StepStatus compute(const StepInput&, double& u_N) override {
+    u_N = 0.0;
+    return StepStatus::ok;
+  }
+  DesignReport design_report() const override { return {}; }
+};
+
+}  // namespace ipbench::engine

@@ -1,0 +1,191 @@
+#include "report/table4_plan.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "app/writers.hpp"
+#include "control/frequency.hpp"
+#include "control/lti.hpp"
+
+namespace ipbench::report {
+using nlohmann::json;
+
+namespace {
+
+std::string num(double v) { return fmt::format("{:.17g}", v); }
+
+// The paper's Table 4 columns, in its order.
+const char* const kPaperOrder[] = {"pid", "fuzzy", "lqr", "hinf", "fsmc", "blqg", "kfmpc"};
+
+// Largest value in (0, max] for which ok() holds, assuming ok is monotone: expand by doubling, then bisect.
+template <class Ok>
+json bisect(Ok ok, double first, double max, double tolerance) {
+  double lo = 0.0, hi = first;
+  int runs = 0;
+  while (hi < max && (++runs, ok(hi))) {
+    lo = hi;
+    hi = std::min(2.0 * hi, max);
+  }
+  if (hi >= max && lo < max && (++runs, ok(max))) lo = hi = max;
+  while (lo < hi && hi - lo > tolerance * std::max(lo, first * tolerance)) {
+    const double mid = 0.5 * (lo + hi);
+    ++runs;
+    if (ok(mid)) lo = mid;
+    else hi = mid;
+  }
+  return {{"largest_passing", lo}, {"first_failing", lo >= max ? json(nullptr) : json(hi)}, {"runs", runs},
+          {"capped", lo >= max}};
+}
+
+}  // namespace
+
+const char* task_name(Task t) {
+  switch (t) {
+    case Task::nominal: return "nominal";
+    case Task::noise: return "noise";
+    case Task::pulse: return "pulse";
+    case Task::angle: return "angle";
+    case Task::monte_carlo: return "monte_carlo";
+    case Task::linear: return "linear";
+  }
+  return "";
+}
+
+std::string Item::id() const { return fmt::format("{}/{}/{}/{}", preset, controller, task_name(task), index); }
+
+std::vector<std::string> column_order(const engine::Catalog& catalog) {
+  std::vector<std::string> out;
+  auto listed = [&](const std::string& name) {
+    return std::any_of(catalog.begin(), catalog.end(), [&](const ControllerFactory& f) { return f.name == name; });
+  };
+  for (const char* name : kPaperOrder)
+    if (listed(name)) out.push_back(name);
+  for (const auto& f : catalog)
+    if (std::find(out.begin(), out.end(), f.name) == out.end()) out.push_back(f.name);
+  return out;
+}
+
+Table4Plan make_plan(Table4Spec spec, engine::Catalog catalog, std::vector<std::string> presets) {
+  Table4Plan p{std::move(spec), std::move(catalog), {}, std::move(presets), {}};
+  p.controllers = column_order(p.catalog);
+  for (const auto& preset : p.presets)
+    for (const auto& c : p.controllers) {
+      p.items.push_back({preset, c, Task::nominal, 0});
+      for (size_t i = 0; i < p.spec.noise_levels.size(); ++i) p.items.push_back({preset, c, Task::noise, int(i)});
+      p.items.push_back({preset, c, Task::pulse, 0});
+      p.items.push_back({preset, c, Task::angle, 0});
+      p.items.push_back({preset, c, Task::linear, 0});
+      for (int k = 0; k < p.spec.mc_plants; ++k) p.items.push_back({preset, c, Task::monte_carlo, k});
+    }
+  return p;
+}
+
+Table4Runner::Table4Runner(const Table4Plan& plan) : spec_(plan.spec) {
+  for (const auto& preset : plan.presets) presets_.emplace(preset, engine::Experiment(variant(preset, {}), plan.catalog));
+}
+
+sim::Scenario Table4Runner::variant(const std::string& preset, std::vector<std::string> sets) const {
+  sim::ScenarioOverrides o;
+  o.preset = preset;
+  o.set = std::move(sets);
+  o.require_controllers = false;
+  o.controllers = {"none"};
+  sim::Scenario s = sim::load_scenario(spec_.base_scenario, o);
+  s.controllers.clear();  // items configure their own controllers
+  return s;
+}
+
+sim::RunResult Table4Runner::simulate(const std::string& preset, const std::string& name, const sim::Scenario& s,
+                                      const plant::CartPoleModel* model) const {
+  const engine::Experiment& ex = presets_.at(preset);
+  engine::ConfiguredController cc = ex.configure(name);
+  return engine::Experiment::run(*cc.controller, s, model ? *model : ex.model());
+}
+
+bool Table4Runner::pulse_ok(const std::string& preset, const std::string& name, double amplitude) const {
+  const sim::Scenario s = variant(preset, {fmt::format("disturbances=[{{type: pulse, start_s: {}, duration_s: {}, "
+                                                       "amplitude_N: {}}}]",
+                                                       num(spec_.pulse_start_s), num(spec_.pulse_duration_s),
+                                                       num(amplitude)),
+                                           "sensors.noise_percent=" + num(spec_.pulse_noise_percent)});
+  const sim::RunResult r = simulate(preset, name, s);
+  return r.failure == sim::FailureReason::none && r.metrics.max_abs_theta_rad <= spec_.stable_range_rad;
+}
+
+bool Table4Runner::angle_ok(const std::string& preset, const std::string& name, double theta0) const {
+  const sim::Scenario s = variant(preset, {"disturbances=[]", "sensors.noise_percent=0",
+                                           "plant.initial_state.theta=" + num(theta0),
+                                           "duration_s=" + num(spec_.angle_duration_s),
+                                           "failure.max_abs_theta_rad=" + num(std::max(1.5, 1.25 * spec_.angle_max_rad))});
+  const sim::RunResult r = simulate(preset, name, s);
+  return r.failure == sim::FailureReason::none && r.metrics.settled;
+}
+
+json Table4Runner::linear_json(const std::string& preset, const std::string& name) const {
+  const engine::Experiment& ex = presets_.at(preset);
+  const DesignReport r = ex.configure(name).controller->design_report();
+  if (!r.state_space) return {{"linear", false}};
+  const control::StateSpace plant = engine::plant_seen_by(ex.context(), r);
+  const Eigen::VectorXcd poles = control::sorted_eigenvalues(control::closed_loop_matrix(plant, *r.state_space));
+  double max_re = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < poles.size(); ++i) max_re = std::max(max_re, poles(i).real());
+  const control::LoopMargins m = control::loop_margins(plant, *r.state_space);
+  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"linear", true},
+          {"max_real_pole", max_re},
+          {"closed_loop_poles", app::complex_json(poles)},
+          {"gain_margin_dB", finite(m.gain_margin_dB)},
+          {"gain_margin_freq_rad_s", m.gain_margin_freq_rad_s},
+          {"phase_margin_deg", finite(m.phase_margin_deg)},
+          {"phase_margin_freq_rad_s", m.phase_margin_freq_rad_s}};
+}
+
+// The perturbed plant parameters of Monte Carlo sample k: one stream per sample, independent of sharding.
+std::vector<std::string> Table4Runner::monte_carlo_sets(const std::string& preset, int k) const {
+  std::mt19937_64 rng(spec_.mc_seed * 1000003ULL + static_cast<std::uint64_t>(k));
+  std::uniform_real_distribution<double> u(1.0 - spec_.mc_uncertainty, 1.0 + spec_.mc_uncertainty);
+  const control::CartPoleParameters p = presets_.at(preset).model().parameters();
+  const double factors[5] = {u(rng), u(rng), u(rng), u(rng), u(rng)};
+  return {"plant.cart_mass_kg=" + num(p.cart_mass_kg * factors[0]),
+          "plant.pole_mass_kg=" + num(p.pole_mass_kg * factors[1]),
+          "plant.pole_inertia_kgm2=" + num(p.pole_inertia_kgm2 * factors[2]),
+          "plant.pole_com_length_m=" + num(p.pole_com_length_m * factors[3]),
+          "plant.cart_damping_Nspm=" + num(p.cart_damping_Nspm * factors[4])};
+}
+
+json Table4Runner::run(const Item& it, double* step_cost_ns) const {
+  // Wall time (step cost) is not in the JSON: results stay deterministic.
+  switch (it.task) {
+    case Task::nominal: {
+      const sim::RunResult r = simulate(it.preset, it.controller, presets_.at(it.preset).scenario());
+      if (step_cost_ns) *step_cost_ns = r.metrics.step_cost_ns;
+      return app::metrics_json(r);
+    }
+    case Task::noise: {
+      const double level = spec_.noise_levels.at(static_cast<size_t>(it.index));
+      return app::metrics_json(simulate(it.preset, it.controller, variant(it.preset, {"sensors.noise_percent=" + num(level)})));
+    }
+    case Task::pulse:
+      return bisect([&](double a) { return pulse_ok(it.preset, it.controller, a); }, 1.0, spec_.pulse_max_N,
+                    spec_.pulse_tolerance);
+    case Task::angle:
+      return bisect([&](double a) { return angle_ok(it.preset, it.controller, a); }, 0.05, spec_.angle_max_rad,
+                    spec_.angle_tolerance);
+    case Task::monte_carlo: {
+      const sim::Scenario s = variant(it.preset, monte_carlo_sets(it.preset, it.index));
+      const plant::CartPoleModel perturbed = sim::load_plant(s);
+      json j = app::metrics_json(simulate(it.preset, it.controller, s, &perturbed));
+      j["within_stable_range"] = !j["failed"].get<bool>() && j["max_abs_theta_rad"].get<double>() <= spec_.stable_range_rad;
+      return j;
+    }
+    case Task::linear:
+      return linear_json(it.preset, it.controller);
+  }
+  return {};
+}
+
+}  // namespace ipbench::report

@@ -1,0 +1,71 @@
+#pragma once
+// Table 4's work: a deterministic list of items (preset x controller x task x index), each run on its own from
+// the preset's prepared experiment, so results depend only on the item and never on --jobs or --shard.
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/experiment.hpp"
+#include "report/table4_spec.hpp"
+
+namespace ipbench::report {
+
+enum class Task { nominal, noise, pulse, angle, monte_carlo, linear };
+/// Stable lowercase name, part of an item's id.
+const char* task_name(Task task);
+
+/// One unit of work; `index` is the noise level or the Monte Carlo plant.
+struct Item {
+  std::string preset;
+  std::string controller;
+  Task task = Task::nominal;
+  int index = 0;
+  /// "preset/controller/task/index": the key of its result in shard files.
+  std::string id() const;
+};
+
+/// What a table4 run computes: the spec, the controllers in column order and every item.
+struct Table4Plan {
+  Table4Spec spec;
+  engine::Catalog catalog;
+  std::vector<std::string> controllers;
+  std::vector<std::string> presets;
+  std::vector<Item> items;
+};
+
+/// The paper's column order, then the other controllers of the catalog in listing order.
+std::vector<std::string> column_order(const engine::Catalog& catalog);
+
+/// Every item of the spec for these presets and the catalog's controllers.
+Table4Plan make_plan(Table4Spec spec, engine::Catalog catalog, std::vector<std::string> presets);
+
+/// Runs items: one prepared experiment per preset (base scenario, plant, design context), shared read-only by
+/// the workers; every item configures its own controller instance.
+class Table4Runner {
+ public:
+  Table4Runner(const Table4Plan& plan);
+  /// The item's result as JSON (run metrics, bisection result or linear analysis); the nominal run's median
+  /// step cost goes to *step_cost_ns when given. Throws ConfigError on bad input.
+  nlohmann::json run(const Item& item, double* step_cost_ns = nullptr) const;
+
+  /// The preset's base experiment (no controllers configured).
+  const engine::Experiment& preset(const std::string& preset) const { return presets_.at(preset); }
+  /// The base scenario of a preset with --set style overrides.
+  sim::Scenario variant(const std::string& preset, std::vector<std::string> sets) const;
+  /// Controller `name` designed on the preset's nominal plant, run on `scenario` (and `model` when given).
+  sim::RunResult simulate(const std::string& preset, const std::string& name, const sim::Scenario& scenario,
+                          const plant::CartPoleModel* model = nullptr) const;
+
+ private:
+  bool pulse_ok(const std::string& preset, const std::string& name, double amplitude_N) const;
+  bool angle_ok(const std::string& preset, const std::string& name, double theta0_rad) const;
+  nlohmann::json linear_json(const std::string& preset, const std::string& name) const;
+  std::vector<std::string> monte_carlo_sets(const std::string& preset, int k) const;
+
+  const Table4Spec& spec_;
+  std::map<std::string, engine::Experiment> presets_;
+};
+
+}  // namespace ipbench::report

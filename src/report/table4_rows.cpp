@@ -1,0 +1,166 @@
+#include "report/table4_rows.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "api/config.hpp"
+
+namespace ipbench::report {
+using nlohmann::json;
+
+namespace {
+
+const std::vector<std::pair<std::string, std::string>> kPaperColumns = {
+    {"pid", "PID [5]"},   {"fuzzy", "Fuzzy [7]"}, {"lqr", "LQR [9]"},           {"hinf", "Hinf [15]"},
+    {"fsmc", "FSM [18]"}, {"blqg", "BLQG [19]"},  {"kfmpc", "KFMPC (proposed)"}};
+
+// The force the base scenario applies: the largest pulse, step or sine amplitude [N]; null when it has none.
+json applied_force(const sim::Scenario& base) {
+  double peak = 0.0;
+  bool any = false;
+  for (const auto& d : base.disturbances.items())
+    if (d.type == sim::DisturbanceType::pulse || d.type == sim::DisturbanceType::step ||
+        d.type == sim::DisturbanceType::sine) {
+      peak = std::max(peak, std::abs(d.amplitude_N));
+      any = true;
+    }
+  return any ? json(peak) : json(nullptr);
+}
+
+const char* state_unit(const std::string& state) {
+  if (state == "theta") return "rad";
+  if (state == "theta_dot") return "rad/s";
+  if (state == "x_dot") return "m/s";
+  return "m";
+}
+
+}  // namespace
+
+std::string paper_column(const std::string& controller) {
+  for (const auto& [name, col] : kPaperColumns)
+    if (name == controller) return col;
+  return "";
+}
+
+std::string paper_value(const PaperValues& paper, const Row& row, const std::string& controller) {
+  const std::string col = paper_column(controller);
+  if (row.paper_key.empty() || col.empty()) return "";
+  const auto r = paper.find(row.paper_key);
+  if (r == paper.end()) return "";
+  const auto c = r->second.find(col);
+  return c == r->second.end() ? "" : c->second;
+}
+
+PaperValues load_paper_values(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the paper's Table 4 values");
+  PaperValues out;
+  std::string line;
+  std::vector<std::string> header;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    return cells;
+  };
+  if (std::getline(in, line)) header = split(line);
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    if (cells.empty()) continue;
+    for (size_t i = 1; i < cells.size() && i < header.size(); ++i) out[cells[0]][header[i]] = cells[i];
+  }
+  return out;
+}
+
+std::string table_caption(const sim::Scenario& base, const std::string& preset) {
+  std::string scales;
+  for (size_t i = 0; i < base.sensors.outputs.size() && i < base.sensors.full_scale.size(); ++i)
+    scales += fmt::format("{}{} {:g} {}", scales.empty() ? "" : ", ", base.sensors.outputs[i],
+                          base.sensors.full_scale[i], state_unit(base.sensors.outputs[i]));
+  return fmt::format(
+      "Plant: MuJoCo cart-pole, preset `{}`. Disturbance: {}. Sensor noise: {} (std = level/100 x full scale: {}), "
+      "seed {}. Metrics on the true state: settling band max({:g} % of peak, {:g} rad); overshoot = largest "
+      "abs(theta) on the side of the first excursion, undershoot = the other side; steady-state error = mean "
+      "abs(theta) over the last {:g} s. Cells read paper / ours; '-' = not given or did not settle.",
+      preset, base.disturbances.describe(),
+      base.sensors.noise_percent ? fmt::format("{:g} %", *base.sensors.noise_percent) : std::string("absolute"), scales,
+      base.seed, 100.0 * base.metrics.band_fraction, base.metrics.band_floor_rad, base.metrics.steady_window_s);
+}
+
+std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, const std::string& preset,
+                            const std::vector<std::string>& controllers, const std::map<std::string, json>& results) {
+  auto get = [&](const std::string& c, Task t, int i) -> const json& {
+    return results.at(Item{preset, c, t, i}.id());
+  };
+  std::vector<Row> rows;
+  auto add = [&](std::string key, std::string label, std::string unit, std::string paper_key, auto fn) {
+    Row r{std::move(key), std::move(label), std::move(unit), std::move(paper_key), {}};
+    for (const auto& c : controllers) r.values[c] = fn(c);
+    rows.push_back(std::move(r));
+  };
+  auto metric = [&](Task t, int i, const char* k) { return [&, t, i, k](const std::string& c) { return get(c, t, i)[k]; }; };
+  const std::string range = fmt::format("{:g} rad", spec.stable_range_rad);
+  const json force = applied_force(base);
+  add("applied_force_N", "applied force", "N", "applied_force_N", [&](const std::string&) { return force; });
+  add("settling_time_s", "settling time", "s", "settling_time_s", metric(Task::nominal, 0, "settling_time_s"));
+  add("overshoot_peak_rad", "overshoot peak", "rad", "overshoot_peak_rad", metric(Task::nominal, 0, "overshoot_rad"));
+  add("undershoot_peak_rad", "undershoot peak", "rad", "undershoot_peak_rad", metric(Task::nominal, 0, "undershoot_rad"));
+  add("steady_state_error_rad",
+      fmt::format("steady-state error, mean abs(theta) over the last {:g} s", base.metrics.steady_window_s), "rad",
+      "steady_state_error_percent", metric(Task::nominal, 0, "steady_state_error_rad"));
+  add("failed", "failed", "", "", metric(Task::nominal, 0, "failed"));
+  std::string levels;
+  for (double l : spec.noise_levels) levels += fmt::format("{}{:g}", levels.empty() ? "" : " ", l);
+  add("noise_percent", "sensor noise (paper: what its source used; ours: the sweep below)", "%", "noise_percent",
+      [&](const std::string&) { return json(levels); });
+  for (size_t i = 0; i < spec.noise_levels.size(); ++i) {
+    const std::string lvl = fmt::format("{:g}", spec.noise_levels[i]);
+    add("peak_rad_noise_" + lvl, "peak abs(theta) at " + lvl + " % noise", "rad", "",
+        metric(Task::noise, static_cast<int>(i), "max_abs_theta_rad"));
+    add("settling_time_s_noise_" + lvl, "settling time at " + lvl + " % noise", "s", "",
+        metric(Task::noise, static_cast<int>(i), "settling_time_s"));
+  }
+  add("max_pulse_N", fmt::format("largest {:g} s pulse keeping abs(theta) <= {}", spec.pulse_duration_s, range), "N",
+      "robustness", [&](const std::string& c) { return get(c, Task::pulse, 0)["largest_passing"]; });
+  add("mc_share_within",
+      fmt::format("Monte Carlo: share of {} plants (+/-{:g} %) within {}", spec.mc_plants, 100 * spec.mc_uncertainty, range),
+      "", "", [&](const std::string& c) {
+        int ok = 0;
+        for (int k = 0; k < spec.mc_plants; ++k) ok += get(c, Task::monte_carlo, k)["within_stable_range"].get<bool>();
+        return json(static_cast<double>(ok) / spec.mc_plants);
+      });
+  add("mc_worst_peak_rad", "Monte Carlo: worst peak abs(theta)", "rad", "", [&](const std::string& c) {
+    double worst = 0.0;
+    for (int k = 0; k < spec.mc_plants; ++k)
+      worst = std::max(worst, get(c, Task::monte_carlo, k)["max_abs_theta_rad"].get<double>());
+    return json(worst);
+  });
+  auto lin = [&](const char* k) {
+    return [&, k](const std::string& c) {
+      const json& j = get(c, Task::linear, 0);
+      return j["linear"].get<bool>() ? j[k] : json("n/a");
+    };
+  };
+  add("max_real_pole", "largest real part of the linearized closed-loop poles", "1/s", "stability", lin("max_real_pole"));
+  add("gain_margin_dB", "gain margin at the plant input", "dB", "", lin("gain_margin_dB"));
+  add("phase_margin_deg", "phase margin at the plant input", "deg", "", lin("phase_margin_deg"));
+  add("max_initial_angle_rad", "largest initial angle brought back (nonlinear plant)", "rad", "",
+      [&](const std::string& c) { return get(c, Task::angle, 0)["largest_passing"]; });
+  add("control_energy_N2s", "control effort, integral of u^2", "N^2 s", "", metric(Task::nominal, 0, "control_energy_N2s"));
+  add("max_abs_u_N", "peak abs(u)", "N", "", metric(Task::nominal, 0, "max_abs_u_N"));
+  return rows;
+}
+
+std::string cell(const json& v, int digits) {
+  if (v.is_null()) return "-";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return v.get<std::string>();
+  return fmt::format("{:.{}g}", v.get<double>(), digits);
+}
+
+}  // namespace ipbench::report

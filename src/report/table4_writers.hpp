@@ -1,0 +1,30 @@
+#pragma once
+// Writes one preset's Table 4 folder: table4.md/.csv/.json, the resolved scenario and spec, provenance, step
+// timings and the figures.
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <ostream>
+#include <string>
+
+#include "report/table4_plan.hpp"
+#include "report/table4_rows.hpp"
+
+namespace ipbench::report {
+
+/// What the writer of one preset needs; results and timing are keyed by item id.
+struct PresetOutput {
+  const Table4Plan& plan;
+  const Table4Runner& runner;   ///< for the resolved controller blocks and the figures' runs
+  std::string preset;
+  const std::map<std::string, nlohmann::json>& results;
+  const std::map<std::string, double>& timing;
+  const PaperValues& paper;
+  std::string dir;
+  bool figures = true;
+};
+
+/// Writes every file of the preset (each atomically) into out.dir.
+void write_preset(const PresetOutput& out, std::ostream& log);
+
+}  // namespace ipbench::report

@@ -1,0 +1,93 @@
+// Experiment: one object owns the scenario, plant, context and configured controllers; runs through it equal
+// runs of fresh instances, in any order and in parallel.
+#include <gtest/gtest.h>
+
+#include "engine/work_pool.hpp"
+#include "experiment.hpp"
+
+using namespace ipbench;
+
+namespace {
+
+const std::string kImpulse = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml";
+
+void expect_same_run(const sim::RunResult& a, const sim::RunResult& b, const std::string& what) {
+  ASSERT_EQ(a.rows, b.rows) << what;
+  EXPECT_EQ(a.data, b.data) << what;  // bit for bit: same plant, noise samples and controller arithmetic
+  EXPECT_EQ(a.failure, b.failure) << what;
+}
+
+}  // namespace
+
+TEST(Experiment, ConfiguresEveryControllerOfTheScenarioInOrder) {
+  sim::ScenarioOverrides o;
+  o.controllers = {"pid", "lqr", "kfmpc"};
+  const engine::Experiment ex = app::load_experiment(kImpulse, o);
+  ASSERT_EQ(ex.size(), 3u);
+  EXPECT_EQ(ex.controller(0).entry.name, "pid");
+  EXPECT_EQ(ex.controller(1).entry.name, "lqr");
+  EXPECT_EQ(ex.controller(2).entry.name, "kfmpc");
+  EXPECT_EQ(ex.context().output_names, (std::vector<std::string>{"x", "theta"}));
+  EXPECT_EQ(ex.context().control_period_s, ex.scenario().control_period_s);
+  // The resolved scenario carries every controller's resolved block and its type.
+  const YAML::Node resolved = ex.resolved_with_controllers();
+  for (const char* name : {"pid", "lqr", "kfmpc"}) {
+    ASSERT_TRUE(resolved["controllers"][name].IsMap()) << name;
+    EXPECT_EQ(resolved["controllers"][name]["type"].as<std::string>(), name);
+  }
+}
+
+TEST(Experiment, OutlivesMovesAndRunsInParallelAsInSequence) {
+  sim::ScenarioOverrides o;
+  o.preset = "ctms";
+  o.controllers = {"lqr", "fsmc", "kfmpc", "fuzzy"};
+  engine::Experiment moved = app::load_experiment(kImpulse, o);
+  const plant::CartPoleModel* model_before = &moved.model();
+  engine::Experiment ex = std::move(moved);  // references handed out before the move stay valid
+  EXPECT_EQ(&ex.model(), model_before);
+  std::vector<sim::RunResult> sequential;
+  for (std::size_t i = 0; i < ex.size(); ++i) sequential.push_back(ex.run(i));
+  const std::vector<sim::RunResult> parallel =
+      engine::map_work<sim::RunResult>(ex.size(), [&](std::size_t i) { return ex.run(i); }, {.jobs = 4});
+  for (std::size_t i = 0; i < ex.size(); ++i) expect_same_run(sequential[i], parallel[i], ex.controller(i).entry.name);
+  // A fresh instance of the same entry runs identically (reset() really resets).
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    engine::ConfiguredController fresh = ex.configure(ex.scenario().controllers[i]);
+    expect_same_run(sequential[i], ex.run(*fresh.controller), "fresh " + ex.controller(i).entry.name);
+  }
+}
+
+TEST(Experiment, ABadBlockFailsBeforeAnyRunNamingFileAndKey) {
+  sim::ScenarioOverrides o;
+  o.controllers = {"lqr"};
+  o.set = {"controllers.lqr.no_such_key=1"};
+  try {
+    (void)app::load_experiment(kImpulse, o);
+    ADD_FAILURE() << "accepted an unknown controller key";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("impulse_1N.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("no_such_key"), std::string::npos) << m;
+  }
+  o.set = {};
+  o.controllers = {"no_such_controller"};
+  try {
+    (void)app::load_experiment(kImpulse, o);
+    ADD_FAILURE() << "accepted an unknown controller type";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("registered: lqr, pid"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Experiment, PlantOnlyConfiguresNothingAndRunsAnyController) {
+  sim::ScenarioOverrides o;
+  o.preset = "paper";
+  const engine::Experiment ex = engine::Experiment::plant_only(sim::load_scenario(kImpulse, o));
+  EXPECT_EQ(ex.size(), 0u);
+  EXPECT_TRUE(ex.scenario().controllers.empty());
+  engine::ZeroController zero;
+  const sim::RunResult r = ex.run(zero);
+  // The uncontrolled pole falls: the run ends at the theta limit, and says so with the values.
+  EXPECT_EQ(r.failure, sim::FailureReason::theta_limit);
+  EXPECT_NE(r.failure_detail.find("failure.max_abs_theta_rad"), std::string::npos) << r.failure_detail;
+}
