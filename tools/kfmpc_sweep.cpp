@@ -20,6 +20,7 @@
 
 #include "controllers/kfmpc/kfmpc.hpp"
 #include "app/catalog.hpp"
+#include "engine/work_pool.hpp"
 #include "app/commands.hpp"
 #include "app/writers.hpp"
 
@@ -164,12 +165,12 @@ nlohmann::json row_json(const Row& r) {
 /// Runs the points and writes DIR/name.csv.
 std::vector<Row> sweep(const std::string& dir, const std::string& name, const std::vector<std::string>& keys,
                        const std::vector<Point>& points, bool simulate = true) {
-  std::vector<Row> rows;
+  // One worker: the rows hold design wall times (design_ms), which parallel runs would inflate.
+  const std::vector<Row> rows = engine::map_work<Row>(
+      points.size(), [&](std::size_t i) { return evaluate(points[i], simulate); },
+      {.jobs = 1, .unit = name + " points", .progress = &std::cerr});
   std::string out = csv_header(keys);
-  for (const auto& p : points) {
-    rows.push_back(evaluate(p, simulate));
-    out += csv_row(rows.back(), keys);
-  }
+  for (const auto& r : rows) out += csv_row(r, keys);
   app::write_file_atomic(dir + "/" + name + ".csv", out);
   std::cerr << name << ": " << rows.size() << " points\n";
   return rows;

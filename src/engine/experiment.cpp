@@ -43,6 +43,10 @@ YAML::Node controller_defaults(const ControllerFactory& factory, const std::stri
   return defaults;
 }
 
+namespace {
+
+// The linear design model of a scenario's plant (analytic or MuJoCo, as the scenario says) and what the
+// controllers are told about sensors, period, saturation and preview.
 ControllerContext make_context(const sim::Scenario& s, const plant::CartPoleModel& model) {
   ControllerContext c;
   c.design_model = s.design_model;
@@ -62,6 +66,8 @@ ControllerContext make_context(const sim::Scenario& s, const plant::CartPoleMode
   return c;
 }
 
+// Creates and configures one controller; ConfigError naming the scenario file and key on a bad block, an
+// unknown type or a failed design.
 ConfiguredController configure_controller(const sim::Scenario& s, const sim::ControllerEntry& entry,
                                           const Catalog& catalog, const ControllerContext& context) {
   auto it = std::find_if(catalog.begin(), catalog.end(), [&](const ControllerFactory& f) { return f.name == entry.type; });
@@ -85,6 +91,8 @@ ConfiguredController configure_controller(const sim::Scenario& s, const sim::Con
   cc.resolved_block = block.resolved();
   return cc;
 }
+
+}  // namespace
 
 control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report) {
   control::StateSpace plant = context.plant;

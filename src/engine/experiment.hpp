@@ -28,15 +28,6 @@ struct ConfiguredController {
 /// A controller's default YAML with its `by_preset: {PRESET: {...}}` section merged in for this preset.
 YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset);
 
-/// The linear design model of a scenario's plant (analytic or MuJoCo, as the scenario says) and what the
-/// controllers are told about sensors, period, saturation and preview.
-ControllerContext make_context(const sim::Scenario& scenario, const plant::CartPoleModel& model);
-
-/// Creates and configures one controller; ConfigError naming the scenario file and key on a bad block,
-/// an unknown type or a failed design.
-ConfiguredController configure_controller(const sim::Scenario& scenario, const sim::ControllerEntry& entry,
-                                          const Catalog& catalog, const ControllerContext& context);
-
 /// The design model as the controller sees it: outputs are the measured ones, or the full state when the
 /// controller reads the true state; D = 0. Pair it with the report's state_space for closed-loop analysis.
 control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report);

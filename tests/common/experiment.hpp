@@ -7,6 +7,7 @@
 
 #include "api/config.hpp"
 #include "app/catalog.hpp"
+#include "app/writers.hpp"
 #include "engine/experiment.hpp"
 
 namespace ipbench::test {
@@ -39,6 +40,11 @@ inline std::shared_ptr<engine::Experiment> prepare_file(const std::string& path,
 inline TestController first_controller(std::shared_ptr<engine::Experiment> ex) {
   engine::ConfiguredController& cc = ex->controller(0);
   return TestController{ex, cc.controller, ex->context(), cc.resolved_block, ex->scenario(), ex->model()};
+}
+
+/// `ipbench design --json` of the controller, as a JSON object.
+inline nlohmann::json design_json(const TestController& c) {
+  return app::design_json(*c.experiment, c.experiment->controller(0));
 }
 
 /// A shipped scenario (scenarios/<file>) run once with only `controller` on `preset` (plus --set overrides).

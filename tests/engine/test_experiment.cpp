@@ -57,7 +57,7 @@ TEST(Experiment, OutlivesMovesAndRunsInParallelAsInSequence) {
   }
 }
 
-TEST(Experiment, ABadBlockFailsBeforeAnyRunNamingFileAndKey) {
+TEST(Experiment, ABadBlockOrTypeFailsAtPreparationNamingTheKey) {
   sim::ScenarioOverrides o;
   o.controllers = {"lqr"};
   o.set = {"controllers.lqr.no_such_key=1"};
@@ -66,8 +66,7 @@ TEST(Experiment, ABadBlockFailsBeforeAnyRunNamingFileAndKey) {
     ADD_FAILURE() << "accepted an unknown controller key";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("impulse_1N.yaml"), std::string::npos) << m;
-    EXPECT_NE(m.find("no_such_key"), std::string::npos) << m;
+    EXPECT_NE(m.find("controllers.lqr.no_such_key: unknown key"), std::string::npos) << m;
   }
   o.set = {};
   o.controllers = {"no_such_controller"};

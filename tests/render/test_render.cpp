@@ -17,7 +17,7 @@
 
 #include "render/render.hpp"
 #include "run_binary.hpp"
-#include "app/commands.hpp"
+#include "app/catalog.hpp"
 
 namespace fs = std::filesystem;
 using namespace ipbench;

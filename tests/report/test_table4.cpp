@@ -119,3 +119,37 @@ TEST(Table4, BadShardAndSpecAreBadInput) {
   EXPECT_EQ(run("table4 --spec /nonexistent.yaml --out " + fresh("bad2").string(), &out), 2) << out;
   EXPECT_FALSE(fs::exists(fs::path(IPBENCH_TEST_TMP) / "bad2"));
 }
+
+TEST(Table4, LabelsFollowTheSpecAndTheResolvedSpecEchoesEveryValue) {
+  // The small spec with another stable range and pulse length, and a base scenario with another force and
+  // steady-state window: the labels must say so, not the paper's defaults.
+  const fs::path dir = fresh("labels");
+  fs::create_directories(dir);
+  std::string base = slurp(std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/small_base.yaml");
+  base.replace(base.find("amplitude_N: 1.0"), 16, "amplitude_N: 0.5");
+  base += "metrics: {steady_window_s: 0.5}\n";
+  std::ofstream(dir / "base.yaml") << base;
+  std::ofstream(dir / "spec.yaml") << "base_scenario: base.yaml\nstable_range_rad: 0.04\nnoise_levels_percent: [0, 5]\n"
+                                      "pulse_bisection: {duration_s: 0.2, max_N: 20.0, relative_tolerance: 0.1}\n"
+                                      "monte_carlo: {plants: 3, seed: 7}\n"
+                                      "initial_angle_bisection: {max_rad: 0.2, relative_tolerance: 0.2, duration_s: 3.0}\n"
+                                      "figure_forces_N: [1, 3]\n";
+  std::string out;
+  ASSERT_EQ(run("table4 --spec " + (dir / "spec.yaml").string() + " --preset ctms --no-figures --jobs 2 --out " +
+                    (dir / "out").string(),
+                &out),
+            0)
+      << out;
+  const std::string md = slurp(dir / "out" / "ctms" / "table4.md");
+  EXPECT_NE(md.find("| largest 0.2 s pulse keeping abs(theta) <= 0.04 rad |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Monte Carlo: share of 3 plants (+/-30 %) within 0.04 rad"), std::string::npos) << md;
+  EXPECT_NE(md.find("steady-state error, mean abs(theta) over the last 0.5 s"), std::string::npos) << md;
+  EXPECT_NE(md.find("| applied force | N | 1 / 0.5 |"), std::string::npos) << md;
+  // The only "0.05 rad" left is theta's noise full scale in the caption.
+  EXPECT_EQ(md.find("0.05 rad"), md.find("theta 0.05 rad") + 6) << md;
+  EXPECT_EQ(md.find("0.05 rad", md.find("0.05 rad") + 1), std::string::npos) << md;
+  const std::string spec = slurp(dir / "out" / "ctms" / "resolved_table4_spec.yaml");
+  EXPECT_NE(spec.find("noise_levels_percent: [0, 5]"), std::string::npos) << spec;
+  EXPECT_NE(spec.find("figure_forces_N: [1, 3]"), std::string::npos) << spec;
+  EXPECT_NE(spec.find("uncertainty: 0.2999"), std::string::npos) << spec;  // a default, echoed
+}

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "experiment.hpp"
 #include "test_helpers.hpp"
@@ -125,12 +126,21 @@ TEST(ClosedLoop, NanAndExceptionFromControllerEndTheRunWithAReason) {
   const sim::RunResult r = run_with(s, thrower);
   EXPECT_EQ(r.failure, sim::FailureReason::controller_exception);
   EXPECT_NEAR(r.failure_time_s, 0.51, 0.011);
+  // failure_detail says why, with the value or the message.
+  EXPECT_EQ(r.failure_detail, "compute() threw: boom");
+  EXPECT_EQ(run_with(s, nan).failure_detail, "compute() returned u = nan N");
+  ConstantController inf(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(run_with(s, inf).failure_detail, "compute() returned u = inf N");
 }
 
 TEST(ClosedLoop, CartAtTheRailEndFails) {
   const sim::Scenario s = scenario_from(ipbench::test::kImpulseYaml);
   ConstantController push(50.0);
-  EXPECT_EQ(run_with(s, push).failure, sim::FailureReason::rail_end);
+  const sim::RunResult r = run_with(s, push);
+  EXPECT_EQ(r.failure, sim::FailureReason::rail_end);
+  EXPECT_NE(r.failure_detail.find("reached the rail end"), std::string::npos) << r.failure_detail;
+  // A run that does not fail has no detail.
+  EXPECT_EQ(run_named(s).failure_detail, "");
 }
 
 TEST(ClosedLoop, SaturationLimitsTheAppliedForce) {

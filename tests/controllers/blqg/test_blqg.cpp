@@ -120,7 +120,7 @@ TEST(BlqgController, LinearVariantIsAnLqgLoopWithSeparatedPoles) {
     const auto c = configure("blqg", preset, "{backstepping: {last_step: linear}}");
     const DesignReport r = c.report();
     ASSERT_TRUE(r.state_space.has_value());
-    const nlohmann::json j = app::design_json(c.cc);
+    const nlohmann::json j = test::design_json(c.cc);
     const nlohmann::json lin = test::linearize_json(preset)["analytic"];
     control::StateSpace plant{test::matrix_from_json(lin["A"]), test::matrix_from_json(lin["B"]),
                               c.cc.context.output_matrix, Eigen::MatrixXd::Zero(2, 1)};

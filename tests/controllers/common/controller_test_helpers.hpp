@@ -1,6 +1,7 @@
 #pragma once
 // Configuring a built-in controller from YAML and running it through a scenario, for the controller tests.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <memory>
 #include <sstream>

@@ -61,7 +61,7 @@ TEST(HinfController, DesignJsonNormMatchesASweepOfTheLinearizedLoop) {
     for (const std::string model : {"analytic", "mujoco"}) {
       SCOPED_TRACE(preset + ", design model " + model);
       const auto c = configure("hinf", preset, "{}", {"plant.design_model=" + model});
-      const nlohmann::json j = app::design_json(c.cc);
+      const nlohmann::json j = test::design_json(c.cc);
       const nlohmann::json lin = test::linearize_json(preset)[model];
       const Eigen::MatrixXd A = test::matrix_from_json(lin["A"]), B = test::matrix_from_json(lin["B"]);
       Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2, 4);

@@ -2,6 +2,7 @@
 // on both presets, 0.2 m step tracking), bounds that bind, the sampled implementation against its own analysis,
 // and the configuration errors.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -46,7 +47,7 @@ std::string config_error(const std::string& preset, std::vector<std::string> set
 TEST(KfmpcController, DesignJsonCarriesEverythingToRecomputeTheGains) {
   for (const std::string preset : {"paper", "ctms"}) {
     const Loaded l = load("impulse_1N.yaml", preset);
-    const nlohmann::json j = app::design_json(l.cc);
+    const nlohmann::json j = test::design_json(l.cc);
     SCOPED_TRACE(preset);
     ASSERT_EQ(j["gains"]["K_mpc"].size(), 1u);
     ASSERT_EQ(j["gains"]["K_mpc"][0].size(), 6u);  // [dx_m/dt (4); y = x, theta]
@@ -277,7 +278,7 @@ TEST(KfmpcController, OutputsWithoutXWarnThatTheCartIsNotRegulated) {
   }
   EXPECT_TRUE(lost);
   EXPECT_TRUE(ignored);
-  EXPECT_EQ(app::design_json(l.cc)["rank_report"]["plant_directions_lost"].get<int>(), 1);
+  EXPECT_EQ(test::design_json(l.cc)["rank_report"]["plant_directions_lost"].get<int>(), 1);
 }
 
 TEST(KfmpcController, IdealFullStateRunsTheRegulatorAlone) {
@@ -285,7 +286,7 @@ TEST(KfmpcController, IdealFullStateRunsTheRegulatorAlone) {
   const sim::RunResult r = run(l);
   EXPECT_EQ(r.failure, sim::FailureReason::none);
   EXPECT_LE(r.metrics.max_abs_theta_rad, 0.05);
-  const nlohmann::json j = app::design_json(l.cc);
+  const nlohmann::json j = test::design_json(l.cc);
   for (const auto& pole : j["closed_loop_poles"]) EXPECT_LT(pole[0].get<double>(), 0.0);
   ASSERT_EQ(j["closed_loop_poles"].size(), 5u);  // plant + integrator: the augmented loop on the plant subspace
 }

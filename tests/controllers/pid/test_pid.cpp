@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 
 #include "../baselines1_test_util.hpp"
+#include "app/commands.hpp"
 #include "control/lti.hpp"
 #include "controllers/pid/pid.hpp"
 #include "tools/tuning/sampled_lq.hpp"
