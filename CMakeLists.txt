@@ -161,8 +161,8 @@ target_link_libraries(ipbench_render PUBLIC ipbench_app opencv_core opencv_imgpr
   PRIVATE PkgConfig::OSMESA GIF::GIF Threads::Threads)
 ipbench_embed_text(ipbench_render render_default_yaml ${PROJECT_SOURCE_DIR}/src/render/default.yaml)
 
-# The ipbench program.
-add_executable(ipbench src/app/main.cpp)
+# Layer 6: the ipbench program (the command line over app, report and render).
+add_executable(ipbench src/cli/main.cpp)
 target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 

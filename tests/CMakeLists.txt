@@ -14,3 +14,7 @@ foreach(area control plant api controllers sim engine cli report render)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# Layers point one way (docs/architecture.md): src/sim knows no controller, the engine no command, and so on.
+add_test(NAME layers_point_one_way COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
