@@ -54,7 +54,8 @@ add_library(ipbench_control SHARED
   src/control/frequency.cpp
   src/control/hinf.cpp
   src/control/laguerre.cpp
-  src/control/kfmpc.cpp)
+  src/control/kfmpc.cpp
+  src/control/kalman_filter.cpp)
 target_include_directories(ipbench_control PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipbench>)
 target_link_libraries(ipbench_control PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran)

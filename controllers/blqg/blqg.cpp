@@ -23,8 +23,7 @@ void BlqgController::configure(ConfigBlock& block, const ControllerContext& cont
   u_max_N_ = context.u_max_N;
   ConfigBlock outer = block.child("outer_lqr");
   Qo_ = outer.get_matrix("Q", 2, 2);
-  if (!Qo_.isApprox(Qo_.transpose()) || Qo_(0, 0) <= 0.0 ||
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(Qo_).eigenvalues().minCoeff() < -1e-12 * Qo_.norm())
+  if (!control::is_symmetric_psd(Qo_) || Qo_(0, 0) <= 0.0)
     outer.fail("Q", "a symmetric positive semi-definite 2x2 matrix over (zeta, eta) with a positive weight on zeta");
   Ro_ = outer.get_double("R", Range::positive());
   outer.finish();
@@ -148,13 +147,8 @@ DesignReport BlqgController::design_report() const {
   r.gains.emplace_back("outer_K", Eigen::MatrixXd(Ko_));
   r.gains.emplace_back("outer_P", Eigen::MatrixXd(Po_));
   estimator_.report(r);
-  const auto poles_matrix = [](const Eigen::VectorXcd& v) {
-    Eigen::MatrixXd m(v.size(), 2);
-    for (Eigen::Index i = 0; i < v.size(); ++i) m.row(i) << v(i).real(), v(i).imag();
-    return m;
-  };
-  r.gains.emplace_back("regulator_poles", poles_matrix(control::sorted_eigenvalues(plant_.A - plant_.B * K_)));
-  r.gains.emplace_back("estimator_poles", poles_matrix(estimator_.poles()));
+  r.gains.emplace_back("regulator_poles", control::poles_re_im(control::sorted_eigenvalues(plant_.A - plant_.B * K_)));
+  r.gains.emplace_back("estimator_poles", control::poles_re_im(estimator_.poles()));
   r.scalars.emplace_back("lambda_m", lambda_);
   r.scalars.emplace_back("c3_per_s", c3_);
   r.scalars.emplace_back("c4_per_s", c4_);

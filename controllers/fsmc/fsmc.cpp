@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "control/lti.hpp"
+#include "control/riccati.hpp"
 #include "fsmc_gain_rules_fll.hpp"
 
 namespace ipbench::controllers {
@@ -29,17 +30,9 @@ void FsmcController::configure(ConfigBlock& block, const ControllerContext& cont
   sw.finish();
   const std::string rule_base = block.get_string("rule_base");
   ConfigBlock est = block.child("estimator");
-  process_noise_ = est.get_double("process_noise", Range::positive());
   plant_ = context.plant;
-  C_ = context.output_matrix;
-  num_outputs_ = static_cast<int>(C_.rows());
-  if (est.raw("measurement_noise").IsSequence()) {
-    measurement_noise_ = est.get_matrix("measurement_noise", num_outputs_, 1).col(0).asDiagonal();
-    if (measurement_noise_.diagonal().minCoeff() <= 0.0) est.fail("measurement_noise", "positive intensities");
-  } else {
-    measurement_noise_ = Eigen::MatrixXd::Identity(num_outputs_, num_outputs_) *
-                         est.get_double("measurement_noise", Range::positive());
-  }
+  num_outputs_ = static_cast<int>(context.output_matrix.rows());
+  estimator_.read_settings(est, num_outputs_);
   est.finish();
   block.finish();
 
@@ -57,16 +50,10 @@ void FsmcController::configure(ConfigBlock& block, const ControllerContext& cont
   }
   const Eigen::Matrix4d A = plant_.A;
   const Eigen::Vector4d B = plant_.B.col(0);
-  c_ = sliding_surface(A, B, poles);
+  c_ = control::sliding_surface(plant_.A, plant_.B, poles);
   K_ = fsmc_linear_gain(A, c_, eta_);
   sw_ = s;
-  const DiscreteEstimator d =
-      design_discrete_estimator(plant_, C_, process_noise_, measurement_noise_, context.control_period_s);
-  L_ = d.L;
-  Phi_ = d.Phi;
-  Gamma_u_ = d.Gamma_u;
-  Gamma_y_ = d.Gamma_y;
-  estimator_poles_ = d.poles;
+  estimator_.design(context);
   u_max_N_ = context.u_max_N;
   period_s_ = context.control_period_s;
 
@@ -89,8 +76,10 @@ void FsmcController::configure(ConfigBlock& block, const ControllerContext& cont
     }
 
   // The linear part's closed loop (plant + estimator + u = -K x_hat); the switching term vanishes on s = 0.
+  const Eigen::MatrixXd& L = estimator_.L();
+  const Eigen::MatrixXd& C = context.output_matrix;
   Eigen::MatrixXd Acl(8, 8);
-  Acl << A, -plant_.B * K_, L_ * C_, A - plant_.B * K_ - L_ * C_;
+  Acl << A, -plant_.B * K_, L * C, A - plant_.B * K_ - L * C;
   linear_poles_ = control::sorted_eigenvalues(Acl);
   warnings_.clear();
   if (std::abs((c_ * B)(0) - 1.0) > 1e-6)
@@ -106,8 +95,7 @@ double FsmcController::kappa(double s_n, double s_dot_n) {
 }
 
 void FsmcController::reset() {
-  x_hat_.setZero();
-  x_next_.setZero();
+  estimator_.reset();
   alpha_ = sw_.gain_min_N;
   s_prev_ = 0.0;
   kappa_ = 0.0;
@@ -116,7 +104,7 @@ void FsmcController::reset() {
 
 StepStatus FsmcController::compute(const StepInput& input, double& u_N) {
   if (input.num_outputs != num_outputs_ || !input.y) return StepStatus::failed;
-  Eigen::Vector4d xt = x_hat_;
+  Eigen::Vector4d xt = estimator_.estimate();
   xt(0) -= input.x_ref_m;
   const double s = c_.dot(xt);
   const double s_dot = first_ ? 0.0 : (s - s_prev_) / period_s_;
@@ -126,15 +114,11 @@ StepStatus FsmcController::compute(const StepInput& input, double& u_N) {
   if (!std::isfinite(kappa_)) return StepStatus::failed;
   const double u = -K_.dot(xt) - alpha_ * kappa_ * std::clamp(s / phi, -1.0, 1.0);
   if (!std::isfinite(u)) return StepStatus::failed;
-  const double u_applied = std::clamp(u, -u_max_N_, u_max_N_);
+  const double u_applied = saturate_force_N(u, u_max_N_);
   alpha_ = fsmc_adapt_gain(alpha_, s, sw_, period_s_);
   s_prev_ = s;
   // The estimator sees the force the actuator really applies.
-  const Eigen::Map<const MeasVector> y(input.y, num_outputs_);
-  x_next_.noalias() = Phi_ * x_hat_;
-  x_next_.noalias() += Gamma_y_ * y;
-  x_next_ += Gamma_u_ * u_applied;
-  x_hat_ = x_next_;
+  estimator_.update(input.y, u_applied);
   u_N = u_applied;
   return StepStatus::ok;
 }
@@ -144,17 +128,15 @@ DesignReport FsmcController::design_report() const {
   r.gains.emplace_back("sliding_surface_c", Eigen::MatrixXd(c_));
   r.gains.emplace_back("sliding_poles_re_im", Eigen::MatrixXd(poles_ri_));
   r.gains.emplace_back("linear_part_K", Eigen::MatrixXd(K_));
-  r.gains.emplace_back("L", L_);
-  Eigen::MatrixXd p(linear_poles_.size(), 2);
-  for (Eigen::Index i = 0; i < linear_poles_.size(); ++i) p.row(i) << linear_poles_(i).real(), linear_poles_(i).imag();
-  r.gains.emplace_back("linear_part_closed_loop_poles_re_im", p);
+  r.gains.emplace_back("L", estimator_.L());
+  r.gains.emplace_back("linear_part_closed_loop_poles_re_im", control::poles_re_im(linear_poles_));
   r.scalars.emplace_back("reaching_rate_per_s", eta_);
   r.scalars.emplace_back("boundary_layer_Ns", sw_.boundary_layer);
   r.scalars.emplace_back("gain_min_N", sw_.gain_min_N);
   r.scalars.emplace_back("gain_max_N", sw_.gain_max_N);
   r.scalars.emplace_back("adaptation_rate_Nps", sw_.adaptation_rate_Nps);
   r.scalars.emplace_back("fuzzy_gain", sw_.fuzzy_gain ? 1.0 : 0.0);
-  r.scalars.emplace_back("process_noise", process_noise_);
+  r.scalars.emplace_back("process_noise", estimator_.process_noise());
   r.warnings = warnings_;
   return r;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "api/controller.hpp"
+#include "controllers/common/kalman_estimator.hpp"
 #include "controllers/fsmc/fsmc_law.hpp"
 #include "controllers/fuzzy/fuzzy_engine.hpp"
 
@@ -47,28 +48,19 @@ class FsmcController final : public Controller {
   double kappa(double s_n, double s_dot_n);
 
  private:
-  using MeasVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
-  using GainY = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 4>;
-
   Eigen::Matrix<double, 3, 2> poles_ri_ = Eigen::Matrix<double, 3, 2>::Zero();
   Eigen::RowVector4d c_ = Eigen::RowVector4d::Zero(), K_ = Eigen::RowVector4d::Zero();
   double eta_ = 1.0;
   FsmcSwitching sw_;
   FuzzyEngine engine_;
   std::string rule_base_name_;
-  double process_noise_ = 1.0;
-  Eigen::MatrixXd measurement_noise_, L_;
-  Eigen::Matrix4d Phi_ = Eigen::Matrix4d::Identity();
-  Eigen::Vector4d Gamma_u_ = Eigen::Vector4d::Zero();
-  GainY Gamma_y_;
-  Eigen::Vector4d x_hat_ = Eigen::Vector4d::Zero(), x_next_ = Eigen::Vector4d::Zero();
+  KalmanEstimator estimator_;
   double u_max_N_ = 0.0, period_s_ = 0.01;
   int num_outputs_ = 0;
   double alpha_ = 0.0, s_prev_ = 0.0, kappa_ = 0.0;
   bool first_ = true;
   control::StateSpace plant_;
-  Eigen::MatrixXd C_;
-  Eigen::VectorXcd linear_poles_, estimator_poles_;
+  Eigen::VectorXcd linear_poles_;
   std::vector<std::string> warnings_;
 };
 

@@ -106,9 +106,7 @@ void FuzzyController::configure(ConfigBlock& block, const ControllerContext& con
   from_y.B.col(x_index_) += law.B.col(0);
   from_y.D(0, theta_index_) = law.D(0, 1);
   from_y.D(0, x_index_) += law.D(0, 0);
-  control::StateSpace plant = context.plant;
-  plant.C = context.output_matrix;
-  plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
+  const control::StateSpace plant = control::measured_plant(context.plant, context.output_matrix);
   small_signal_poles_ = control::sorted_eigenvalues(control::closed_loop_matrix(plant, from_y));
   warnings_.clear();
   if (small_signal_poles_(small_signal_poles_.size() - 1).real() > 1e-9)
@@ -130,7 +128,7 @@ StepStatus FuzzyController::compute(const StepInput& input, double& u_N) {
   double out[2];
   if (!engine_.evaluate(in, out)) return StepStatus::failed;
   const double u = scaling_.pendulum_N * out[0] + scaling_.cart_N * out[1];
-  u_N = std::clamp(u, -u_max_N_, u_max_N_);
+  u_N = saturate_force_N(u, u_max_N_);
   return StepStatus::ok;
 }
 
@@ -141,10 +139,7 @@ DesignReport FuzzyController::design_report() const {
   r.gains.emplace_back("output_gains_pendulum_cart_N", Eigen::RowVector2d(s.pendulum_N, s.cart_N));
   r.gains.emplace_back("rule_base_jacobian_at_origin", Eigen::MatrixXd(jacobian_));
   r.gains.emplace_back("small_signal_state_feedback_K", Eigen::MatrixXd(K_small_));
-  Eigen::MatrixXd poles(small_signal_poles_.size(), 2);
-  for (Eigen::Index i = 0; i < small_signal_poles_.size(); ++i)
-    poles.row(i) << small_signal_poles_(i).real(), small_signal_poles_(i).imag();
-  r.gains.emplace_back("small_signal_closed_loop_poles_re_im", poles);
+  r.gains.emplace_back("small_signal_closed_loop_poles_re_im", control::poles_re_im(small_signal_poles_));
   r.scalars.emplace_back("theta_derivative_filter_s", tf_theta_s_);
   r.scalars.emplace_back("x_derivative_filter_s", tf_x_s_);
   r.scalars.emplace_back("rules", engine_.num_rules());

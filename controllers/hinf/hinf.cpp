@@ -6,15 +6,6 @@
 #include "control/lti.hpp"
 
 namespace ipbench::controllers {
-namespace {
-
-/// Symmetric square root of a positive semi-definite matrix (negative rounding eigenvalues clipped to 0).
-Eigen::Matrix4d psd_sqrt(const Eigen::Matrix4d& M) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(0.5 * (M + M.transpose()));
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
-}
-
-}  // namespace
 
 control::GeneralizedPlant HinfController::generalized_plant(const control::StateSpace& plant, const Eigen::MatrixXd& C,
                                                             const Eigen::Matrix4d& Q, double R, double W,
@@ -28,7 +19,7 @@ control::GeneralizedPlant HinfController::generalized_plant(const control::State
   P.B2 = plant.B;
   // z = [Q^1/2 x; R^1/2 u].
   P.C1 = Eigen::MatrixXd::Zero(5, 4);
-  P.C1.topRows(4) = psd_sqrt(Q);
+  P.C1.topRows(4) = control::psd_sqrt(Q);
   P.D11 = Eigen::MatrixXd::Zero(5, 1 + q);
   P.D12 = Eigen::MatrixXd::Zero(5, 1);
   P.D12(4, 0) = std::sqrt(R);
@@ -44,9 +35,7 @@ void HinfController::configure(ConfigBlock& block, const ControllerContext& cont
   C_ = context.output_matrix;
   num_outputs_ = static_cast<int>(C_.rows());
   Q_ = block.get_matrix("Q", 4, 4);
-  if (!Q_.isApprox(Q_.transpose()) ||
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(Q_).eigenvalues().minCoeff() < -1e-12 * Q_.norm())
-    block.fail("Q", "a symmetric positive semi-definite 4x4 matrix");
+  if (!control::is_symmetric_psd(Q_)) block.fail("Q", "a symmetric positive semi-definite 4x4 matrix");
   R_ = block.get_double("R", Range::positive());
   W_ = block.get_double("disturbance_intensity", Range::positive());
   if (block.raw("noise_intensity").IsSequence()) {
@@ -68,10 +57,8 @@ void HinfController::configure(ConfigBlock& block, const ControllerContext& cont
   Dk_ = K.D.row(0);
 
   warnings_.clear();
-  control::StateSpace p = plant_;
-  p.C = C_;
-  p.D = Eigen::MatrixXd::Zero(num_outputs_, 1);
-  sampled_radius_ = control::spectral_radius(control::sampled_closed_loop_matrix(p, K, context.control_period_s));
+  sampled_radius_ = control::spectral_radius(
+      control::sampled_closed_loop_matrix(control::measured_plant(plant_, C_), K, context.control_period_s));
   if (!(sampled_radius_ < 1.0))
     warnings_.push_back("the loop sampled at " + std::to_string(context.control_period_s) +
                         " s is unstable (spectral radius " + std::to_string(sampled_radius_) +

@@ -353,7 +353,7 @@ StepStatus KfmpcController::compute(const StepInput& input, double& u_N) {
   }
   if (!std::isfinite(u)) return StepStatus::failed;
   // The estimator and the integrator follow the force the actuator really applies.
-  const double u_applied = std::clamp(u, -u_max_N_, u_max_N_);
+  const double u_applied = saturate_force_N(u, u_max_N_);
   for (size_t i = 0; i < measured_index_.size(); ++i) y_aug_(static_cast<Eigen::Index>(i)) = input.y[measured_index_[i]];
   // u jumps at the tick: so does x_a = [A_m x_m + B_m u; C_m x_m], by B (u - u_prev). Then the continuous filter
   // runs over the period with y held (exact zero-order-hold discretization).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/lti.hpp"
 #include "control/riccati.hpp"
 
 namespace ipbench::controllers {
@@ -13,9 +14,7 @@ void LqrController::configure(ConfigBlock& block, const ControllerContext& conte
   num_outputs_ = static_cast<int>(C_.rows());
   u_max_N_ = context.u_max_N;
   Q_ = block.get_matrix("Q", 4, 4);
-  if (!Q_.isApprox(Q_.transpose()) ||
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(Q_).eigenvalues().minCoeff() < -1e-12 * Q_.norm())
-    block.fail("Q", "a symmetric positive semi-definite 4x4 matrix");
+  if (!control::is_symmetric_psd(Q_)) block.fail("Q", "a symmetric positive semi-definite 4x4 matrix");
   R_ = block.get_double("R", Range::positive());
   ideal_full_state_ = block.get_bool("ideal_full_state", false);
   ConfigBlock est = block.child("estimator");

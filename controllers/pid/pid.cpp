@@ -90,10 +90,8 @@ void PidController::configure(ConfigBlock& block, const ControllerContext& conte
   if (!g.cascade)
     warnings_.push_back("cascade: false: the cart position is not fed back, so the plant's pole at s = 0 stays in "
                         "the closed loop (the cart drifts after a disturbance)");
-  control::StateSpace plant = context.plant;
-  plant.C = context.output_matrix;
-  plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
-  const Eigen::VectorXcd cl = control::sorted_eigenvalues(control::closed_loop_matrix(plant, from_y_));
+  const Eigen::VectorXcd cl = control::sorted_eigenvalues(
+      control::closed_loop_matrix(control::measured_plant(context.plant, context.output_matrix), from_y_));
   if (cl.size() > 0 && cl(cl.size() - 1).real() > 1e-9)
     warnings_.push_back("the closed loop of the linear design model is unstable (largest real part " +
                         std::to_string(cl(cl.size() - 1).real()) + " 1/s)");
@@ -118,7 +116,7 @@ StepStatus PidController::compute(const StepInput& input, double& u_N) {
   double u = D_.dot(w);
   if (states_.count > 0) u += C_.dot(z_);
   if (!std::isfinite(u)) return StepStatus::failed;
-  const double u_sat = std::clamp(u, -u_max_N_, u_max_N_);
+  const double u_sat = saturate_force_N(u, u_max_N_);
   if (states_.count > 0) {
     z_next_.noalias() = Ad_ * z_;
     z_next_.noalias() += Bd_ * w;

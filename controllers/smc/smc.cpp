@@ -9,39 +9,12 @@
 
 namespace ipbench::controllers {
 
-Eigen::RowVectorXd SmcController::ackermann_surface(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                                    const Eigen::VectorXcd& poles) {
-  const Eigen::Index n = A.rows();
-  if (B.cols() != 1 || B.rows() != n || poles.size() != n - 1)
-    throw control::DesignError("ackermann_surface: need one input and n - 1 = " + std::to_string(n - 1) + " poles");
-  if (control::controllability_rank(A, B) < n)
-    throw control::DesignError("ackermann_surface: (A, B) is not controllable");
-  Eigen::MatrixXd Wc(n, n);
-  Eigen::MatrixXd col = B;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    Wc.col(k) = col;
-    col = A * col;
-  }
-  // P(A) = prod (A - p_i I); real because the poles come in conjugate pairs.
-  Eigen::MatrixXcd P = Eigen::MatrixXcd::Identity(n, n);
-  for (Eigen::Index i = 0; i < poles.size(); ++i)
-    P = P * (A.cast<std::complex<double>>() - poles(i) * Eigen::MatrixXcd::Identity(n, n));
-  if (P.imag().norm() > 1e-9 * std::max(1.0, P.real().norm()))
-    throw control::DesignError("ackermann_surface: the sliding poles are not closed under conjugation");
-  Eigen::RowVectorXd en = Eigen::RowVectorXd::Zero(n);
-  en(n - 1) = 1.0;
-  const Eigen::RowVectorXd S = en * Wc.inverse() * P.real();
-  return S;
-}
-
 void SmcController::configure(ConfigBlock& block, const ControllerContext& context) {
   plant_ = context.plant;
   u_max_N_ = context.u_max_N;
   ConfigBlock surf = block.child("surface");
   Q_ = surf.get_matrix("Q", 4, 4);
-  if (!Q_.isApprox(Q_.transpose()) ||
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(Q_).eigenvalues().minCoeff() < -1e-12 * Q_.norm())
-    surf.fail("Q", "a symmetric positive semi-definite 4x4 matrix");
+  if (!control::is_symmetric_psd(Q_)) surf.fail("Q", "a symmetric positive semi-definite 4x4 matrix");
   R_ = surf.get_double("R", Range::positive());
   surf.finish();
   ConfigBlock reach = block.child("reaching");
@@ -87,7 +60,7 @@ void SmcController::configure(ConfigBlock& block, const ControllerContext& conte
   const double fast = std::abs(p(fastest));
   sp(2) = std::complex<double>(-fast, 0.0);
   sliding_poles_ = sp;
-  S_ = ackermann_surface(plant_.A, plant_.B, sliding_poles_);
+  S_ = control::sliding_surface(plant_.A, plant_.B, sliding_poles_);
   SA_ = S_ * plant_.A;
   q_ = rate > 0.0 ? rate : fast;
   k_ = (1.0 + switching_margin_) * disturbance_bound_ * std::abs((S_ * plant_.B)(0, 0));
@@ -123,9 +96,7 @@ DesignReport SmcController::design_report() const {
   DesignReport r;
   r.gains.emplace_back("S", Eigen::MatrixXd(S_));
   r.gains.emplace_back("SA", Eigen::MatrixXd(SA_));
-  Eigen::MatrixXd poles(3, 2);
-  for (int i = 0; i < 3; ++i) poles.row(i) << sliding_poles_(i).real(), sliding_poles_(i).imag();
-  r.gains.emplace_back("sliding_poles", poles);
+  r.gains.emplace_back("sliding_poles", control::poles_re_im(sliding_poles_));
   r.gains.emplace_back("surface_Q", Eigen::MatrixXd(Q_));
   r.gains.emplace_back("surface_R", Eigen::MatrixXd::Constant(1, 1, R_));
   estimator_.report(r);

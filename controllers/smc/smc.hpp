@@ -10,8 +10,8 @@
 
 namespace ipbench::controllers {
 
-/// s = S (x_hat - x_ref e_x) with S B = 1 (Ackermann's formula for sliding surfaces: the motion on s = 0 has the
-/// three chosen poles). u = u_eq + u_r: equivalent control u_eq = -S A (x_hat - x_ref e_x) and the reaching law
+/// s = S (x_hat - x_ref e_x) with S B = 1 (control::sliding_surface, Ackermann's formula: the motion on s = 0 has
+/// the three chosen poles). u = u_eq + u_r: equivalent control u_eq = -S A (x_hat - x_ref e_x) and the reaching law
 /// s' = -q s - k sat(s / phi) (constant plus proportional rate, boundary layer phi against chattering).
 class SmcController final : public Controller {
  public:
@@ -20,10 +20,6 @@ class SmcController final : public Controller {
   StepStatus compute(const StepInput& input, double& u_N) override;
   DesignReport design_report() const override;
 
-  /// Ackermann's formula for a sliding surface: the row S with S B = 1 whose sliding motion (x' = (I - B S) A x on
-  /// S x = 0) has the n - 1 given poles (closed under conjugation). Throws DesignError if (A, B) is not controllable.
-  static Eigen::RowVectorXd ackermann_surface(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                              const Eigen::VectorXcd& poles);
   /// The sliding control law on a state error e (no estimator): u = -S A e - q s - k sat(s / phi), s = S e.
   double law(const Eigen::Vector4d& e) const;
   const Eigen::RowVector4d& surface() const { return S_; }

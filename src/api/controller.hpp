@@ -78,7 +78,8 @@ class Controller {
   virtual void configure(ConfigBlock& block, const ControllerContext& context) = 0;
   /// Clears internal state for a new run (estimator, integrators).
   virtual void reset() = 0;
-  /// Writes the force on the cart [N] for this control period into u_N.
+  /// Writes the force on the cart [N] for this control period into u_N, saturated or not: the runner applies
+  /// saturate_force_N to it either way, so a controller returns whichever keeps it simplest.
   virtual StepStatus compute(const StepInput& input, double& u_N) = 0;
   /// Gains, LTI form and notes of the configured design.
   virtual DesignReport design_report() const = 0;

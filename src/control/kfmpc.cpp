@@ -38,14 +38,9 @@ std::string num(double v) {
 
 std::string dims(const Eigen::MatrixXd& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); }
 
-Eigen::MatrixXd psd_sqrt(const Eigen::MatrixXd& W) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (W + W.transpose()));
-  // Rounding leaves eigenvalues of order eps ||W|| where W is singular; their square roots would look like noise
-  // reaching every mode.
-  const double floor = 1e-12 * std::max(es.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
-  const Eigen::VectorXd ev = es.eigenvalues().unaryExpr([floor](double v) { return v > floor ? std::sqrt(v) : 0.0; });
-  return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-}
+// Rounding leaves eigenvalues of order eps ||W|| where W is singular; their square roots would look like noise
+// reaching every mode, so the noise square roots here treat eigenvalues below 1e-12 max|eig| as 0.
+constexpr double kNoiseSqrtFloor = 1e-12;
 
 Eigen::VectorXcd modes_on(const Eigen::MatrixXd& A, const Eigen::MatrixXd& basis) {
   if (basis.cols() == 0) return Eigen::VectorXcd();
@@ -130,7 +125,7 @@ StructureReport analyse_structure(const AugmentedModel& a, const Eigen::MatrixXd
   s.unobservable_directions = orthogonal_complement(Vo);
   s.unobservable_modes = modes_on(a.A, s.unobservable_directions);
 
-  const Eigen::MatrixXd Vn = controllable_subspace(a.A, psd_sqrt(W));
+  const Eigen::MatrixXd Vn = controllable_subspace(a.A, psd_sqrt(W, kNoiseSqrtFloor));
   s.noise_controllability_rank = static_cast<int>(Vn.cols());
   s.noise_uncontrollable_modes = modes_on(a.A, orthogonal_complement(Vn));
 
@@ -257,7 +252,8 @@ KfmpcDesign design_kfmpc(const Eigen::MatrixXd& Am, const Eigen::MatrixXd& Bm, c
   Ws = 0.5 * (Ws + Ws.transpose());
   // Modes of S that the process noise never reaches keep their open-loop place in the filter (stable ones) or
   // are mirrored (unstable ones); on the imaginary axis the FARE has no stabilizing solution (error below).
-  const Eigen::VectorXcd unreached = modes_on(As, orthogonal_complement(controllable_subspace(As, psd_sqrt(Ws))));
+  const Eigen::VectorXcd unreached =
+      modes_on(As, orthogonal_complement(controllable_subspace(As, psd_sqrt(Ws, kNoiseSqrtFloor))));
   if (unreached.size() > 0)
     d.warnings.push_back("estimator: the process noise reaches no mode at s = " + str(unreached) +
                          " of the plant subspace S; the Kalman filter cannot speed it up");

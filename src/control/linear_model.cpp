@@ -1,6 +1,7 @@
 #include "control/linear_model.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace ipbench::control {
 
@@ -39,6 +40,16 @@ StateSpace analytic_cartpole(const CartPoleParameters& p) {
   s.B(3, 0) = m * l / psi;
   s.C = Eigen::MatrixXd::Identity(4, 4);
   s.D = Eigen::MatrixXd::Zero(4, 1);
+  return s;
+}
+
+StateSpace measured_plant(const StateSpace& plant, const Eigen::MatrixXd& C) {
+  if (C.cols() != plant.A.rows())
+    throw std::invalid_argument("measured_plant: C has " + std::to_string(C.cols()) + " columns for " +
+                                std::to_string(plant.A.rows()) + " states");
+  StateSpace s = plant;
+  s.C = C;
+  s.D = Eigen::MatrixXd::Zero(C.rows(), plant.B.cols());
   return s;
 }
 

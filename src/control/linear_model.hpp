@@ -42,6 +42,9 @@ double cartpole_psi(const CartPoleParameters& p);
 /// C = I4, D = 0. The disturbance force enters exactly like u (B_d = B).
 StateSpace analytic_cartpole(const CartPoleParameters& p);
 
+/// The plant seen through its sensors: (A, B, C, 0), y = C x with no feedthrough.
+StateSpace measured_plant(const StateSpace& plant, const Eigen::MatrixXd& C);
+
 /// Rows of the 4x4 identity picking the named states; throws std::invalid_argument on an unknown name.
 Eigen::MatrixXd output_matrix(const std::vector<std::string>& output_names);
 

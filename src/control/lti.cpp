@@ -3,8 +3,12 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <stdexcept>
 #include <string>
+
+#include "control/riccati.hpp"
 
 namespace ipbench::control {
 
@@ -90,6 +94,53 @@ int controllability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, dou
 
 int observability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, double rel_tol) {
   return controllability_rank(A.transpose(), C.transpose(), rel_tol);
+}
+
+Eigen::MatrixXd poles_re_im(const Eigen::VectorXcd& poles) {
+  Eigen::MatrixXd m(poles.size(), 2);
+  for (Eigen::Index i = 0; i < poles.size(); ++i) m.row(i) << poles(i).real(), poles(i).imag();
+  return m;
+}
+
+Eigen::RowVectorXd sliding_surface(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXcd& poles) {
+  const Eigen::Index n = A.rows();
+  if (B.cols() != 1 || B.rows() != n || poles.size() != n - 1)
+    throw DesignError("sliding_surface: need one input and n - 1 = " + std::to_string(n - 1) + " poles, got B " +
+                      std::to_string(B.rows()) + "x" + std::to_string(B.cols()) + " and " +
+                      std::to_string(poles.size()) + " poles");
+  if (controllability_rank(A, B) < n) throw DesignError("sliding_surface: (A, B) is not controllable");
+  Eigen::MatrixXd Wc(n, n);
+  Eigen::MatrixXd col = B;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    Wc.col(k) = col;
+    col = A * col;
+  }
+  // P(A) = prod (A - p_i I); real because the poles come in conjugate pairs.
+  Eigen::MatrixXcd P = Eigen::MatrixXcd::Identity(n, n);
+  for (Eigen::Index i = 0; i < poles.size(); ++i)
+    P = P * (A.cast<std::complex<double>>() - poles(i) * Eigen::MatrixXcd::Identity(n, n));
+  if (P.imag().norm() > 1e-9 * std::max(1.0, P.real().norm()))
+    throw DesignError("sliding_surface: the sliding poles are not closed under conjugation (|Im P(A)| = " +
+                      std::to_string(P.imag().norm()) + ")");
+  Eigen::RowVectorXd en = Eigen::RowVectorXd::Zero(n);
+  en(n - 1) = 1.0;
+  const Eigen::RowVectorXd S = en * Wc.inverse() * P.real();
+  return S;
+}
+
+bool is_symmetric_psd(const Eigen::MatrixXd& M, double rel_tol) {
+  if (M.rows() != M.cols()) return false;
+  if (!M.isApprox(M.transpose())) return false;
+  // Written as !(min < -tol) so that the test reads exactly as the controllers' checks it replaced.
+  return !(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff() <
+           -rel_tol * M.norm());
+}
+
+Eigen::MatrixXd psd_sqrt(const Eigen::MatrixXd& M, double rel_floor) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (M + M.transpose()));
+  const double floor = rel_floor * std::max(es.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+  const Eigen::VectorXd ev = es.eigenvalues().unaryExpr([floor](double v) { return v > floor ? std::sqrt(v) : 0.0; });
+  return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
 }
 
 }  // namespace ipbench::control

@@ -1,5 +1,5 @@
 #pragma once
-// LTI helpers: zero-order-hold discretization, feedback interconnection, ranks.
+// LTI helpers: zero-order-hold discretization, feedback interconnection, ranks, sliding surfaces, PSD matrices.
 #include <Eigen/Dense>
 
 #include "control/linear_model.hpp"
@@ -35,5 +35,23 @@ Eigen::VectorXcd sorted_eigenvalues(const Eigen::MatrixXd& M);
 int controllability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double rel_tol = 1e-9);
 /// Rank of the observability matrix (dual of controllability_rank).
 int observability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, double rel_tol = 1e-9);
+
+/// Poles as an n x 2 matrix of [re, im] rows (the form design reports print).
+Eigen::MatrixXd poles_re_im(const Eigen::VectorXcd& poles);
+
+/// Ackermann's formula for a sliding surface (Ackermann & Utkin, IEEE TAC 43(2), 1998): the row S =
+/// e_n^T [B AB ... A^{n-1}B]^{-1} P(A), P(s) = prod_i (s - p_i) over the n - 1 given poles (closed under
+/// conjugation). Then S B = 1 and the sliding motion x' = (I - B S) A x on S x = 0 has exactly those poles.
+/// Throws DesignError if (A, B) is not controllable, B is not one column or the poles are not n - 1 conjugate pairs
+/// and reals.
+Eigen::RowVectorXd sliding_surface(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXcd& poles);
+
+/// Whether M is square, symmetric (Eigen's isApprox with its transpose) and positive semi-definite up to rounding:
+/// smallest eigenvalue >= -rel_tol ||M||_F.
+bool is_symmetric_psd(const Eigen::MatrixXd& M, double rel_tol = 1e-12);
+
+/// Symmetric square root of a positive semi-definite matrix, from the eigen-decomposition of (M + M^T) / 2;
+/// eigenvalues <= rel_floor max|eig| (rounding on a singular M, negative ones included) count as 0.
+Eigen::MatrixXd psd_sqrt(const Eigen::MatrixXd& M, double rel_floor = 0.0);
 
 }  // namespace ipbench::control

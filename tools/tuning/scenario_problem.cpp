@@ -13,8 +13,8 @@ LqProblem problem_from_scenario(const std::string& scenario_path, const std::str
   if (ctx.output_names != std::vector<std::string>{"x", "theta"})
     throw ConfigError(scenario_path + ": the tuning cost expects sensors.outputs [x, theta]");
   LqProblem p;
-  p.plant = ctx.plant;
-  p.C = ctx.output_matrix;
+  p.plant = control::measured_plant(ctx.plant, ctx.output_matrix);
+  p.C = p.plant.C;
   p.noise_std = Eigen::Map<const Eigen::VectorXd>(ctx.noise_std.data(), static_cast<Eigen::Index>(ctx.noise_std.size()));
   p.period_s = ctx.control_period_s;
   p.duration_s = s.duration_s;

@@ -13,6 +13,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "control/kalman_filter.hpp"
 #include "control/lti.hpp"
 #include "control/riccati.hpp"
 #include "controllers/fsmc/fsmc_law.hpp"
@@ -137,12 +138,12 @@ Tuned tune_pd_cascade(const tuning::LqProblem& p, const Eigen::RowVector4d& K_lq
 }
 
 // The linear part of the fsmc as the controller runs it: estimator predictor form, u[k] = -K x_hat[k].
-tuning::DiscreteController fsmc_discrete(const controllers::DiscreteEstimator& e, const Eigen::RowVector4d& K) {
+tuning::DiscreteController fsmc_discrete(const control::KalmanFilter& e, const Eigen::RowVector4d& K) {
   tuning::DiscreteController c;
-  c.Ad = e.Phi - e.Gamma_u * K;
-  c.Bd = e.Gamma_y;
+  c.Ad = e.Phi() - e.Gamma_u() * K;
+  c.Bd = e.Gamma_y();
   c.C = -K;
-  c.D = Eigen::MatrixXd::Zero(1, e.Gamma_y.cols());
+  c.D = Eigen::MatrixXd::Zero(1, e.num_outputs());
   return c;
 }
 
@@ -155,9 +156,8 @@ Tuned tune_fsmc(const tuning::LqProblem& p, const control::LqrDesign& lqr, doubl
                 double measurement_noise, nlohmann::json& switching) {
   const double T = p.period_s;
   const Eigen::Matrix4d A = p.plant.A;
-  const Eigen::Vector4d B = p.plant.B.col(0);
-  const controllers::DiscreteEstimator est = controllers::design_discrete_estimator(
-      p.plant, p.C, process_noise, Eigen::MatrixXd::Identity(p.C.rows(), p.C.rows()) * measurement_noise, T);
+  control::KalmanFilter est;
+  est.design(p.plant, p.C, process_noise, Eigen::MatrixXd::Identity(p.C.rows(), p.C.rows()) * measurement_noise, T);
   // Start: the LQR's slow pole pair for the sliding motion, the magnitude of its fast pair for the third
   // sliding pole and for the reaching rate.
   Eigen::VectorXcd lp = lqr.care.closed_loop_poles;
@@ -172,7 +172,7 @@ Tuned tune_fsmc(const tuning::LqProblem& p, const control::LqrDesign& lqr, doubl
   auto controller = [&](const Eigen::VectorXd& v) {
     double w, z, p3, eta;
     unpack(v, w, z, p3, eta);
-    const Eigen::RowVector4d c = controllers::sliding_surface(A, B, sliding_poles(w, z, p3));
+    const Eigen::RowVector4d c = control::sliding_surface(p.plant.A, p.plant.B, sliding_poles(w, z, p3));
     return std::make_pair(c, controllers::fsmc_linear_gain(A, c, eta));
   };
   Eigen::VectorXd v0(4);

@@ -74,9 +74,7 @@ TEST(LqrController, EstimatorIsTheKalmanFilterOfTheMeasuredOutputs) {
   const auto report = cc.controller->design_report();
   ASSERT_TRUE(report.state_space);
   // Separation principle: closed-loop poles = regulator poles + estimator poles.
-  control::StateSpace plant = cc.context.plant;
-  plant.C = cc.context.output_matrix;
-  plant.D = Eigen::MatrixXd::Zero(2, 1);
+  const control::StateSpace plant = control::measured_plant(cc.context.plant, cc.context.output_matrix);
   const Eigen::VectorXcd cl = control::sorted_eigenvalues(control::closed_loop_matrix(plant, *report.state_space));
   Eigen::MatrixXd both = Eigen::MatrixXd::Zero(8, 8);
   both.topLeftCorner(4, 4) = plant.A - plant.B * gain(cc, "K");

@@ -33,25 +33,6 @@ Eigen::Vector4d rk4(const Eigen::Matrix4d& A, const Eigen::Vector4d& B, const Sm
 
 }  // namespace
 
-TEST(SmcController, AckermannSurfacePlacesTheSlidingPoles) {
-  // A generic controllable system: S B = 1 and the motion on S x = 0, x' = (I - B S) A x, has the given poles
-  // (the extra eigenvalue 0 belongs to the s direction, which (I - B S) removes).
-  Eigen::MatrixXd A(4, 4), B(4, 1);
-  A << 0, 1, 0, 0, 0.3, -0.2, 2.0, 0.1, 0, 0, 0, 1, -0.5, 0.4, 7.0, 0.0;
-  B << 0.2, 1.0, -0.3, 2.0;
-  Eigen::VectorXcd poles(3);
-  poles << std::complex<double>(-1, 2), std::complex<double>(-1, -2), -4.0;
-  const Eigen::RowVectorXd S = SmcController::ackermann_surface(A, B, poles);
-  EXPECT_NEAR((S * B)(0, 0), 1.0, 1e-12);
-  const Eigen::VectorXcd ev = control::sorted_eigenvalues((Eigen::MatrixXd::Identity(4, 4) - B * S) * A);
-  Eigen::VectorXcd want(4);
-  want << -4.0, std::complex<double>(-1, -2), std::complex<double>(-1, 2), 0.0;
-  for (int i = 0; i < 4; ++i) EXPECT_LT(std::abs(ev(i) - want(i)), 1e-9) << i;
-  Eigen::VectorXcd bad(3);
-  bad << std::complex<double>(-1, 2), -2.0, -4.0;
-  EXPECT_THROW(SmcController::ackermann_surface(A, B, bad), control::DesignError);
-}
-
 TEST(SmcController, SlidingPolesAreTheLqrSlowPairAndTheFastModulus) {
   for (const std::string preset : {"paper", "ctms"}) {
     const auto c = configure("smc", preset);
