@@ -95,10 +95,8 @@ ConfiguredController configure_controller(const sim::Scenario& s, const sim::Con
 }  // namespace
 
 control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report) {
-  control::StateSpace plant = context.plant;
-  plant.C = report.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : context.output_matrix;
-  plant.D = Eigen::MatrixXd::Zero(plant.C.rows(), 1);
-  return plant;
+  return control::measured_plant(context.plant,
+                                 report.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : context.output_matrix);
 }
 
 Experiment Experiment::load(const std::string& path, const sim::ScenarioOverrides& overrides, Catalog catalog) {
