@@ -122,6 +122,7 @@ add_library(ipbench_sim STATIC
 target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_controllers ipbench_api
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
 target_compile_definitions(ipbench_sim PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ipbench_embed_text(ipbench_sim scenario_defaults_yaml ${PROJECT_SOURCE_DIR}/src/sim/scenario_defaults.yaml)
 
 # Layer 4: outputs (Table 4, figures).
 find_library(MGL_LIBRARY NAMES mgl REQUIRED)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace ipbench {
@@ -34,6 +35,37 @@ std::string range_text(const Range& r) {
   if (lo) return std::string(r.min_exclusive ? "> " : ">= ") + number_text(r.min);
   if (hi) return "<= " + number_text(r.max);
   return "";
+}
+
+// "a number > 0"; with finite: "a finite number > 0" (for an infinity the range would otherwise take).
+std::string number_expected(const Range& r, bool finite = false) {
+  const std::string text = range_text(r);
+  return std::string(finite ? "a finite number" : "a number") + (text.empty() ? "" : " " + text);
+}
+
+// The first key of a mapping that appears twice, anywhere below `n`: yaml-cpp keeps both entries (lookups see
+// the first, iteration both), so a repeated key would otherwise be accepted with one of its values ignored.
+struct DuplicateKey {
+  std::string key;  // dotted path, e.g. plant.cart_mass_kg or disturbances[0].start_s
+  YAML::Mark first, again;
+};
+
+std::optional<DuplicateKey> find_duplicate_key(const YAML::Node& n, const std::string& path) {
+  if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) continue;
+      const std::string key = kv.first.Scalar();
+      const std::string sub = path.empty() ? key : path + "." + key;
+      const auto [it, inserted] = seen.emplace(key, kv.first.Mark());
+      if (!inserted) return DuplicateKey{sub, it->second, kv.first.Mark()};
+      if (auto d = find_duplicate_key(kv.second, sub)) return d;
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      if (auto d = find_duplicate_key(n[i], path + "[" + std::to_string(i) + "]")) return d;
+  }
+  return std::nullopt;
 }
 
 YAML::Node matrix_to_yaml(const Eigen::MatrixXd& m) {
@@ -72,11 +104,20 @@ YAML::Node ConfigBlock::lookup(const std::string& key, bool* from_defaults) cons
     return v;
   }
   v = cget(defaults_, key);
+  // A null default is a computed one: absent here, the reader's fallback applies.
+  if (v.IsDefined() && v.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
   if (v.IsDefined() && from_defaults) *from_defaults = true;
   return v;
 }
 
 bool ConfigBlock::has(const std::string& key) const { return lookup(key, nullptr).IsDefined(); }
+
+bool ConfigBlock::user_has(const std::string& key) const { return cget(node_, key).IsDefined(); }
+
+void ConfigBlock::use_defaults(YAML::Node defaults, std::shared_ptr<const ConfigSource> defaults_source) {
+  defaults_ = defaults.IsDefined() ? defaults : YAML::Node(YAML::NodeType::Undefined);
+  defaults_source_ = std::move(defaults_source);
+}
 
 std::string ConfigBlock::where(const std::string& key) const {
   const std::string fk = full_key(key);
@@ -109,11 +150,16 @@ void ConfigBlock::fail(const std::string& key, const std::string& expected) cons
 
 double ConfigBlock::parse_double(const std::string& key, const YAML::Node& n, const Range& range) const {
   double v = 0.0;
-  const std::string what = "a number" + (range_text(range).empty() ? "" : " " + range_text(range));
+  const std::string what = number_expected(range);
   if (!n.IsScalar()) fail(key, what);
   const std::string& s = n.Scalar();
-  if (s == ".inf" || s == "inf") v = std::numeric_limits<double>::infinity();
-  else if (s == "-.inf" || s == "-inf") v = -std::numeric_limits<double>::infinity();
+  // YAML's spellings of infinity and NaN (.inf, .Inf, .INF, +.inf, -.inf, .nan, .NaN, .NAN) and C's inf / nan.
+  const bool yaml_inf = s == ".inf" || s == ".Inf" || s == ".INF" || s == "+.inf" || s == "+.Inf" || s == "+.INF";
+  const bool yaml_minus_inf = s == "-.inf" || s == "-.Inf" || s == "-.INF";
+  const bool yaml_nan = s == ".nan" || s == ".NaN" || s == ".NAN";
+  if (yaml_nan) fail(key, number_expected(range, true));
+  if (yaml_inf || s == "inf") v = std::numeric_limits<double>::infinity();
+  else if (yaml_minus_inf || s == "-inf") v = -std::numeric_limits<double>::infinity();
   else {
     try {
       size_t used = 0;
@@ -122,8 +168,10 @@ double ConfigBlock::parse_double(const std::string& key, const YAML::Node& n, co
     } catch (const std::logic_error&) {
       fail(key, what);
     }
-    if (!std::isfinite(v)) fail(key, what);
+    if (std::isnan(v)) fail(key, number_expected(range, true));
+    if (!std::isfinite(v)) fail(key, what);  // "infinity" and the like: not YAML
   }
+  if (std::isinf(v) && !range.allow_infinite) fail(key, number_expected(range, true));
   const bool below = range.min_exclusive ? !(v > range.min) : !(v >= range.min);
   if (below || !(v <= range.max)) fail(key, what);
   return v;
@@ -131,7 +179,7 @@ double ConfigBlock::parse_double(const std::string& key, const YAML::Node& n, co
 
 double ConfigBlock::get_double(const std::string& key, const Range& range) {
   YAML::Node n = lookup(key, nullptr);
-  if (!n.IsDefined()) fail(key, "a number" + (range_text(range).empty() ? "" : " " + range_text(range)));
+  if (!n.IsDefined()) fail(key, number_expected(range));
   read_.insert(key);
   const double v = parse_double(key, n, range);
   resolved_[key] = v;
@@ -145,6 +193,11 @@ double ConfigBlock::get_double(const std::string& key, double fallback, const Ra
     return fallback;
   }
   return get_double(key, range);
+}
+
+int ConfigBlock::get_int(const std::string& key, const Range& range) {
+  if (!has(key)) fail(key, "an integer" + (range_text(range).empty() ? "" : " " + range_text(range)));
+  return get_int(key, 0, range);
 }
 
 int ConfigBlock::get_int(const std::string& key, int fallback, const Range& range) {
@@ -240,7 +293,8 @@ Eigen::MatrixXd ConfigBlock::get_matrix(const std::string& key, int rows, int co
   if (!n.IsDefined()) fail(key, what);
   read_.insert(key);
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(rows, cols);
-  auto num = [&](const YAML::Node& x) { return parse_double(key, x, {}); };
+  // A weight or gain matrix has no use for infinite entries.
+  auto num = [&](const YAML::Node& x) { return parse_double(key, x, Range::any_finite()); };
   if (n.IsScalar() && rows * cols == 1) {
     m(0, 0) = num(n);
   } else if (n.IsMap() && rows == cols && n.size() == 1 && cget(n, "diag").IsSequence() &&
@@ -333,11 +387,16 @@ YAML::Node load_yaml_file(const std::string& path) {
 }
 
 YAML::Node load_yaml_string(const std::string& text, const std::string& name) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
+  if (const auto d = find_duplicate_key(root, ""))
+    throw ConfigError(name + ":" + std::to_string(d->again.line + 1) + ": " + d->key + ": duplicate key (first at line " +
+                      std::to_string(d->first.line + 1) + ")");
+  return root;
 }
 
 void apply_override(YAML::Node& root, const std::string& assignment, ConfigSource& source) {
@@ -351,6 +410,9 @@ void apply_override(YAML::Node& root, const std::string& assignment, ConfigSourc
   } catch (const YAML::ParserException& e) {
     throw ConfigError("--set " + key + ": value is not valid YAML: " + e.msg);
   }
+  if (const auto d = find_duplicate_key(value, key))
+    throw ConfigError("--set " + d->key + ": duplicate key (first at column " + std::to_string(d->first.column + 1) +
+                      ", again at column " + std::to_string(d->again.column + 1) + ")");
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError("--set " + key + ": the scenario's top level is not a mapping");
   // Walk with fresh node handles: yaml-cpp's operator= on a handle would alias, not descend.

@@ -26,18 +26,30 @@ struct ConfigSource {
   std::set<std::string> overridden_keys;  ///< dotted paths replaced on the command line
 };
 
-/// Inclusive numeric range for validation; names the unit in error messages.
+/// Inclusive numeric range for validation; names the unit in error messages. NaN is never accepted; +-infinity
+/// (YAML .inf) only where the range reaches it and allow_infinite is set (keys where .inf has a documented meaning,
+/// e.g. "unsaturated"); finite() turns that off.
 struct Range {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
+  bool allow_infinite = true;
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }
   static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false}; }
   static Range closed(double lo, double hi) { return {lo, hi, false}; }
+  /// Any finite number.
+  static Range any_finite() { return Range{}.finite(); }
+  /// This range without its infinite ends: .inf and -.inf are rejected.
+  Range finite() const {
+    Range r = *this;
+    r.allow_infinite = false;
+    return r;
+  }
 };
 
 /// One mapping in a scenario (or a controller's block), looked up first in the user's YAML and then in
-/// the component's defaults. finish() rejects keys that were never read.
+/// the component's defaults. finish() rejects keys that were never read. A null default (`key: ~`) marks a value
+/// computed by the reader: the key counts as absent there, so the fallback argument of get_*() applies.
 class ConfigBlock {
  public:
   /// node: the user's mapping (may be null/undefined = empty); path: dotted key of this block.
@@ -45,8 +57,12 @@ class ConfigBlock {
               YAML::Node defaults = YAML::Node(), std::shared_ptr<const ConfigSource> defaults_source = nullptr);
 
   bool has(const std::string& key) const;  ///< present in the user's YAML or the defaults
+  bool user_has(const std::string& key) const;  ///< present in the user's YAML (or set with --set)
+  /// Looks the keys read from now on up in `defaults` instead (those of the `type` just read, say).
+  void use_defaults(YAML::Node defaults, std::shared_ptr<const ConfigSource> defaults_source);
   double get_double(const std::string& key, const Range& range = {});
   double get_double(const std::string& key, double fallback, const Range& range = {});
+  int get_int(const std::string& key, const Range& range = {});
   int get_int(const std::string& key, int fallback, const Range& range = {});
   bool get_bool(const std::string& key, bool fallback);
   std::string get_string(const std::string& key, const std::vector<std::string>& allowed = {});
@@ -88,9 +104,10 @@ class ConfigBlock {
   YAML::Node resolved_;
 };
 
-/// Loads a YAML file; throws ConfigError "FILE: cannot read" or "FILE:LINE: YAML syntax error: ...".
+/// Loads a YAML file; throws ConfigError "FILE: cannot read", "FILE:LINE: YAML syntax error: ..." or
+/// "FILE:LINE: KEY: duplicate key (first at line N)".
 YAML::Node load_yaml_file(const std::string& path);
-/// Parses YAML text (embedded defaults); name is used in messages.
+/// Parses YAML text (embedded defaults); name is used in messages. Rejects duplicate keys like load_yaml_file.
 YAML::Node load_yaml_string(const std::string& text, const std::string& name);
 /// Applies "a.b.c=VALUE" (VALUE parsed as YAML) to root, recording the key in source.
 void apply_override(YAML::Node& root, const std::string& assignment, ConfigSource& source);

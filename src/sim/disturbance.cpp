@@ -6,42 +6,50 @@
 #include <limits>
 #include <random>
 
+#include "sim/scenario.hpp"
+
 namespace ipbench::sim {
 
 DisturbanceSet DisturbanceSet::parse(std::vector<ConfigBlock> items) {
   DisturbanceSet set;
   const double inf = std::numeric_limits<double>::infinity();
+  // Optional keys per type (`disturbance:` of scenario_defaults.yaml). Only end_s may be .inf (the run's end):
+  // an infinite or NaN amplitude, intensity, duration or time would poison the whole trace.
+  YAML::Node by_type = scenario_defaults()["disturbance"];
+  const Range finite = Range::any_finite(), time = Range::non_negative().finite();
+  const Range positive = Range::positive().finite();
   for (auto& b : items) {
     Disturbance d;
     const std::string type = b.get_string("type", {"pulse", "impulse", "step", "sine", "stochastic"});
+    b.use_defaults(by_type[type], scenario_defaults_source());
     if (type == "pulse") {
       d.type = DisturbanceType::pulse;
-      d.start_s = b.get_double("start_s", Range::non_negative());
-      d.end_s = d.start_s + b.get_double("duration_s", Range::positive());
-      d.amplitude_N = b.get_double("amplitude_N");
+      d.start_s = b.get_double("start_s", time);
+      d.end_s = d.start_s + b.get_double("duration_s", positive);
+      d.amplitude_N = b.get_double("amplitude_N", finite);
     } else if (type == "impulse") {
       d.type = DisturbanceType::impulse;
-      d.start_s = b.get_double("time_s", Range::non_negative());
+      d.start_s = b.get_double("time_s", time);
       d.end_s = d.start_s;
-      d.impulse_Ns = b.get_double("impulse_Ns");
+      d.impulse_Ns = b.get_double("impulse_Ns", finite);
     } else if (type == "step") {
       d.type = DisturbanceType::step;
-      d.start_s = b.get_double("start_s", Range::non_negative());
+      d.start_s = b.get_double("start_s", time);
       d.end_s = inf;
-      d.amplitude_N = b.get_double("amplitude_N");
+      d.amplitude_N = b.get_double("amplitude_N", finite);
     } else if (type == "sine") {
       d.type = DisturbanceType::sine;
-      d.start_s = b.get_double("start_s", 0.0, Range::non_negative());
-      d.end_s = b.get_double("end_s", inf, Range::non_negative());
-      d.amplitude_N = b.get_double("amplitude_N");
-      d.frequency_Hz = b.get_double("frequency_Hz", Range::positive());
-      d.phase_rad = b.get_double("phase_rad", 0.0);
+      d.start_s = b.get_double("start_s", time);
+      d.end_s = b.get_double("end_s", Range::non_negative());
+      d.amplitude_N = b.get_double("amplitude_N", finite);
+      d.frequency_Hz = b.get_double("frequency_Hz", positive);
+      d.phase_rad = b.get_double("phase_rad", finite);
     } else {
       d.type = DisturbanceType::stochastic;
-      d.start_s = b.get_double("start_s", 0.0, Range::non_negative());
-      d.end_s = b.get_double("end_s", inf, Range::non_negative());
-      d.intensity_N2ps = b.get_double("intensity_N2ps", Range::positive());
-      d.sample_time_s = b.get_double("sample_time_s", 0.01, Range::positive());
+      d.start_s = b.get_double("start_s", time);
+      d.end_s = b.get_double("end_s", Range::non_negative());
+      d.intensity_N2ps = b.get_double("intensity_N2ps", positive);
+      d.sample_time_s = b.get_double("sample_time_s", positive);
     }
     if (d.end_s < d.start_s) b.fail("end_s", "a time after start_s");
     b.finish();

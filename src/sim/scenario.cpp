@@ -6,11 +6,14 @@
 #include <sstream>
 
 #include "control/linear_model.hpp"
+#include "scenario_defaults_yaml.hpp"
 
 namespace ipbench::sim {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr const char* kDefaultsFile = "src/sim/scenario_defaults.yaml";
 
 std::string resolve_path(const std::string& path, const std::string& scenario_file) {
   if (path.empty() || fs::path(path).is_absolute()) return path;
@@ -22,11 +25,12 @@ std::string resolve_path(const std::string& path, const std::string& scenario_fi
 }
 
 void parse_plant(ConfigBlock plant_block, const ScenarioOverrides& overrides, Scenario& s) {
-  const std::string model = plant_block.get_string("model", "builtin");
+  const std::string model = plant_block.get_string("model");
   s.builtin_model = model == "builtin";
   s.plant.model_path = s.builtin_model ? plant::builtin_model_path() : resolve_path(model, s.file);
   if (!s.builtin_model && !fs::exists(s.plant.model_path))
     plant_block.fail("model", "'builtin' or the path of an existing MJCF file (relative to the scenario)");
+  // A computed default (~ in scenario_defaults.yaml): a custom MJCF keeps its own values unless asked.
   std::string preset = plant_block.get_string("preset", s.builtin_model ? "paper" : "none", {"paper", "ctms", "none"});
   if (overrides.preset) preset = *overrides.preset;
   s.preset = preset;
@@ -42,73 +46,75 @@ void parse_plant(ConfigBlock plant_block, const ScenarioOverrides& overrides, Sc
     else if (have_base)
       out = plant_block.get_double(key, preset_value, range);
   };
-  param("cart_mass_kg", base.cart_mass_kg, s.plant.cart_mass_kg, Range::positive());
-  param("pole_mass_kg", base.pole_mass_kg, s.plant.pole_mass_kg, Range::positive());
-  param("pole_inertia_kgm2", base.pole_inertia_kgm2, s.plant.pole_inertia_kgm2, Range::positive());
-  param("pole_com_length_m", base.pole_com_length_m, s.plant.pole_com_length_m, Range::positive());
-  param("cart_damping_Nspm", base.cart_damping_Nspm, s.plant.cart_damping_Nspm, Range::non_negative());
-  param("gravity_mps2", base.gravity_mps2, s.plant.gravity_mps2, Range::non_negative());
-  s.plant.slide_joint = plant_block.get_string("slide_joint", "cart_slide");
-  s.plant.hinge_joint = plant_block.get_string("hinge_joint", "pole_hinge");
-  s.plant.hinge_sign = plant_block.get_int("hinge_sign", 1, Range::closed(-1, 1));
+  param("cart_mass_kg", base.cart_mass_kg, s.plant.cart_mass_kg, Range::positive().finite());
+  param("pole_mass_kg", base.pole_mass_kg, s.plant.pole_mass_kg, Range::positive().finite());
+  param("pole_inertia_kgm2", base.pole_inertia_kgm2, s.plant.pole_inertia_kgm2, Range::positive().finite());
+  param("pole_com_length_m", base.pole_com_length_m, s.plant.pole_com_length_m, Range::positive().finite());
+  param("cart_damping_Nspm", base.cart_damping_Nspm, s.plant.cart_damping_Nspm, Range::non_negative().finite());
+  param("gravity_mps2", base.gravity_mps2, s.plant.gravity_mps2, Range::non_negative().finite());
+  s.plant.slide_joint = plant_block.get_string("slide_joint");
+  s.plant.hinge_joint = plant_block.get_string("hinge_joint");
+  s.plant.hinge_sign = plant_block.get_int("hinge_sign", Range::closed(-1, 1));
   if (s.plant.hinge_sign == 0) plant_block.fail("hinge_sign", "+1 or -1");
-  s.plant.timestep_s = plant_block.get_double("timestep_s", 0.001, Range::closed(1e-6, 0.1));
-  s.plant.integrator = plant_block.get_string("integrator", "RK4", {"RK4", "Euler"});
-  const std::string design = plant_block.get_string("design_model", "auto", {"auto", "analytic", "mujoco"});
+  s.plant.timestep_s = plant_block.get_double("timestep_s", Range::closed(1e-6, 0.1));
+  s.plant.integrator = plant_block.get_string("integrator", std::vector<std::string>{"RK4", "Euler"});
+  const std::string design = plant_block.get_string("design_model", {"auto", "analytic", "mujoco"});
   s.design_model = design == "auto" ? (s.builtin_model ? "analytic" : "mujoco") : design;
   ConfigBlock init = plant_block.child("initial_state");
   for (int i = 0; i < control::kStateSize; ++i)
-    s.initial_state[i] = init.get_double(std::string(control::kStateNames[i]), 0.0);
+    s.initial_state[i] = init.get_double(std::string(control::kStateNames[i]), Range::any_finite());
   init.finish();
   plant_block.finish();
 }
 
 void parse_sensors(ConfigBlock b, Scenario& s) {
   SensorOptions& so = s.sensors;
-  so.outputs = b.get_string_list("outputs", {"x", "theta"}, {"x", "x_dot", "theta", "theta_dot"});
+  so.outputs = b.get_string_list("outputs", {}, {"x", "x_dot", "theta", "theta_dot"});
   if (so.outputs.empty()) b.fail("outputs", "at least one of x, x_dot, theta, theta_dot");
   for (size_t i = 0; i < so.outputs.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (so.outputs[i] == so.outputs[j]) b.fail("outputs", "each output at most once");
-  // The scale a noise percentage refers to: the paper's stable range for theta, a matching cart excursion.
-  const std::array<double, 4> default_scale{0.1, 0.5, 0.05, 0.5};
   ConfigBlock fsb = b.child("full_scale");
   so.full_scale.clear();
-  for (const auto& o : so.outputs)
-    so.full_scale.push_back(fsb.get_double(o, default_scale[control::state_index(o)], Range::positive()));
+  for (const auto& o : so.outputs) so.full_scale.push_back(fsb.get_double(o, Range::positive().finite()));
   fsb.finish();
-  const bool has_percent = b.has("noise_percent"), has_std = b.has("noise_std");
+  // Both have defaults; what matters is which one the user gave.
+  const bool has_percent = b.user_has("noise_percent"), has_std = b.user_has("noise_std");
   if (has_percent && has_std) b.fail("noise_std", "either noise_percent or noise_std, not both");
   so.noise_std.assign(so.outputs.size(), 0.0);
   if (has_std) {
     ConfigBlock nb = b.child("noise_std");
-    for (size_t i = 0; i < so.outputs.size(); ++i) so.noise_std[i] = nb.get_double(so.outputs[i], 0.0, Range::non_negative());
+    for (size_t i = 0; i < so.outputs.size(); ++i)
+      so.noise_std[i] = nb.get_double(so.outputs[i], Range::non_negative().finite());
     nb.finish();
   } else {
-    so.noise_percent = b.get_double("noise_percent", 0.0, Range::closed(0.0, 1000.0));
+    so.noise_percent = b.get_double("noise_percent", Range::closed(0.0, 1000.0));
     for (size_t i = 0; i < so.outputs.size(); ++i) so.noise_std[i] = *so.noise_percent / 100.0 * so.full_scale[i];
   }
   b.finish();
 }
 
-void parse_reference(ConfigBlock b, Reference& r) {
-  const std::string type = b.get_string("type", "constant", {"constant", "step", "sine", "square"});
+// defaults: the `reference:` block of scenario_defaults.yaml (`type`, then the optional keys of each type).
+void parse_reference(ConfigBlock b, YAML::Node defaults, Reference& r) {
+  const std::string type = b.get_string("type", {"constant", "step", "sine", "square"});
+  b.use_defaults(defaults[type], scenario_defaults_source());
+  const Range finite = Range::any_finite();
   r = Reference{};
   if (type == "constant") {
     r.type = Reference::Type::constant;
-    r.x_m = b.get_double("x_m", 0.0);
+    r.x_m = b.get_double("x_m", finite);
   } else if (type == "step") {
     r.type = Reference::Type::step;
-    r.x_m = b.get_double("x_m");
-    r.initial_m = b.get_double("initial_m", 0.0);
-    r.start_s = b.get_double("start_s", 0.0, Range::non_negative());
+    r.x_m = b.get_double("x_m", finite);
+    r.initial_m = b.get_double("initial_m", finite);
+    r.start_s = b.get_double("start_s", Range::non_negative().finite());
   } else {
     r.type = type == "sine" ? Reference::Type::sine : Reference::Type::square;
-    r.amplitude_m = b.get_double("amplitude_m", Range::non_negative());
-    r.frequency_Hz = b.get_double("frequency_Hz", Range::positive());
-    r.offset_m = b.get_double("offset_m", 0.0);
-    r.phase_rad = b.get_double("phase_rad", 0.0);
-    r.start_s = b.get_double("start_s", 0.0, Range::non_negative());
+    r.amplitude_m = b.get_double("amplitude_m", Range::non_negative().finite());
+    r.frequency_Hz = b.get_double("frequency_Hz", Range::positive().finite());
+    r.offset_m = b.get_double("offset_m", finite);
+    r.phase_rad = b.get_double("phase_rad", finite);
+    r.start_s = b.get_double("start_s", Range::non_negative().finite());
   }
   b.finish();
 }
@@ -155,27 +161,37 @@ std::string Reference::describe() const {
   return "";
 }
 
+YAML::Node scenario_defaults() { return load_yaml_string(scenario_defaults_yaml, kDefaultsFile); }
+
+std::shared_ptr<const ConfigSource> scenario_defaults_source() {
+  static const auto source = std::make_shared<const ConfigSource>(ConfigSource{kDefaultsFile, {}});
+  return source;
+}
+
+const char* scenario_defaults_text() { return scenario_defaults_yaml; }
+
 Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, const ScenarioOverrides& overrides) {
   for (const auto& a : overrides.set) apply_override(root, a, *source);
   Scenario s;
   s.source = source;
   s.file = source->file;
   if (!root.IsMap()) throw ConfigError(source->file + ":1: expected a mapping of scenario keys at the top level");
-  ConfigBlock top(root, source, "");
-  s.name = top.get_string("name", fs::path(s.file).stem().string());
-  s.description = top.get_string("description", "");
-  s.duration_s = top.get_double("duration_s", 6.0, Range{0.0, 3600.0, true});
-  s.seed = static_cast<std::uint64_t>(top.get_int("seed", 1, Range::non_negative()));
+  YAML::Node defaults = scenario_defaults();
+  ConfigBlock top(root, source, "", defaults, scenario_defaults_source());
+  s.name = top.get_string("name", fs::path(s.file).stem().string());  // computed default: the file's name
+  s.description = top.get_string("description");
+  s.duration_s = top.get_double("duration_s", Range{0.0, 3600.0, true});
+  s.seed = static_cast<std::uint64_t>(top.get_int("seed", Range::non_negative()));
   parse_plant(top.child("plant"), overrides, s);
 
   ConfigBlock control_block = top.child("control");
-  s.control_period_s = control_block.get_double("period_s", 0.01, Range::positive());
+  s.control_period_s = control_block.get_double("period_s", Range::positive().finite());
   const double steps_per_control = s.control_period_s / *s.plant.timestep_s;
   if (std::abs(steps_per_control - std::round(steps_per_control)) > 1e-9 * steps_per_control ||
       std::round(steps_per_control) < 1)
     control_block.fail("period_s", "a whole multiple of plant.timestep_s = " + std::to_string(*s.plant.timestep_s));
-  s.u_max_N = control_block.get_double("u_max_N", std::numeric_limits<double>::infinity(), Range::positive());
-  s.reference_preview_s = control_block.get_double("reference_preview_s", 0.0, Range{0.0, 60.0, true});
+  s.u_max_N = control_block.get_double("u_max_N", Range::positive());  // .inf: unsaturated
+  s.reference_preview_s = control_block.get_double("reference_preview_s", Range::closed(0.0, 60.0));  // 0: no preview
   control_block.finish();
 
   parse_sensors(top.child("sensors"), s);
@@ -184,21 +200,22 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
   s.disturbances.prepare(s.seed, s.duration_s);
 
   ConfigBlock fail_block = top.child("failure");
-  s.failure.max_abs_theta_rad = fail_block.get_double("max_abs_theta_rad", 0.8, Range{0.0, M_PI, true});
-  s.failure.rail_margin_m = fail_block.get_double("rail_margin_m", 0.0, Range::non_negative());
+  s.failure.max_abs_theta_rad = fail_block.get_double("max_abs_theta_rad", Range{0.0, M_PI, true});
+  s.failure.rail_margin_m = fail_block.get_double("rail_margin_m", Range::non_negative().finite());
   fail_block.finish();
 
   ConfigBlock metric_block = top.child("metrics");
-  s.metrics.band_fraction = metric_block.get_double("band_fraction", 0.02, Range{0.0, 1.0, true});
-  s.metrics.band_floor_rad = metric_block.get_double("band_floor_rad", 2e-3, Range::non_negative());
-  s.metrics.steady_window_s = metric_block.get_double("steady_window_s", 1.0, Range::positive());
+  s.metrics.band_fraction = metric_block.get_double("band_fraction", Range{0.0, 1.0, true});
+  s.metrics.band_floor_rad = metric_block.get_double("band_floor_rad", Range::non_negative().finite());
+  s.metrics.steady_window_s = metric_block.get_double("steady_window_s", Range::positive().finite());
   if (s.metrics.steady_window_s > s.duration_s) metric_block.fail("steady_window_s", "at most duration_s");
   metric_block.finish();
 
-  parse_reference(top.child("reference"), s.reference);
+  parse_reference(top.child("reference"), defaults["reference"], s.reference);
 
   ConfigBlock out_block = top.child("output");
-  s.trace_period_s = out_block.get_double("trace_period_s", s.control_period_s, Range::positive());
+  // A computed default: one row per control period.
+  s.trace_period_s = out_block.get_double("trace_period_s", s.control_period_s, Range::positive().finite());
   out_block.finish();
 
   for (const auto& p : top.get_string_list("plugins", {})) s.plugins.push_back(resolve_path(p, s.file));

@@ -1,6 +1,8 @@
 #pragma once
 // A scenario: plant, sensors, disturbances, failure limits, metric options and the controllers to run.
-// Parsed from YAML with every default filled in and echoed back (resolved YAML) beside each run's results.
+// Parsed from YAML over the defaults in src/sim/scenario_defaults.yaml (embedded; the one place they live) and
+// echoed back with every default filled in (resolved YAML) beside each run's results. The initialisers below are
+// neutral placeholders, never defaults.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -16,15 +18,15 @@ namespace ipbench::sim {
 
 /// Failure detection: any of these ends a run with a reason.
 struct FailureLimits {
-  double max_abs_theta_rad = 0.8;  ///< the pole has fallen beyond recovery
-  double rail_margin_m = 0.0;      ///< failed when the cart comes this close to a rail end
+  double max_abs_theta_rad = 0.0;  ///< the pole has fallen beyond recovery [rad]
+  double rail_margin_m = 0.0;      ///< failed when the cart comes this close to a rail end [m]
 };
 
 /// Options of the response metrics (definitions in docs/metrics.md).
 struct MetricOptions {
-  double band_fraction = 0.02;    ///< settling band as a fraction of the peak |theta|
-  double band_floor_rad = 2e-3;   ///< absolute floor of the settling band (0.11 deg)
-  double steady_window_s = 1.0;   ///< steady-state error: mean over the last this many seconds
+  double band_fraction = 0.0;     ///< settling band as a fraction of the peak |theta|
+  double band_floor_rad = 0.0;    ///< absolute floor of the settling band [rad]
+  double steady_window_s = 0.0;   ///< steady-state error: mean over the last this many seconds
 };
 
 /// One controller to run: the instance name (metrics key, folder) and the registered type.
@@ -36,7 +38,7 @@ struct ControllerEntry {
 
 /// Sensor model: which states are measured and the Gaussian noise on each.
 struct SensorOptions {
-  std::vector<std::string> outputs{"x", "theta"};
+  std::vector<std::string> outputs;
   std::vector<double> noise_std;   ///< absolute std per output (resolved from percent when given that way)
   std::optional<double> noise_percent;
   std::vector<double> full_scale;  ///< per output, the scale that noise_percent refers to
@@ -65,14 +67,14 @@ struct Scenario {
   std::string file;         ///< path it was read from
   std::string name;
   std::string description;
-  double duration_s = 6.0;
-  std::uint64_t seed = 1;
+  double duration_s = 0.0;
+  std::uint64_t seed = 0;
   plant::PlantOptions plant;
   bool builtin_model = true;
   std::string preset;        ///< "paper", "ctms", or "none"
   std::string design_model;  ///< "analytic" or "mujoco" (resolved from "auto")
   std::array<double, 4> initial_state{0, 0, 0, 0};
-  double control_period_s = 0.01;
+  double control_period_s = 0.0;
   double u_max_N = 0.0;      ///< inf when unsaturated
   double reference_preview_s = 0.0;  ///< how far ahead controllers see r(t) [s] (0 = only r(t) itself)
   SensorOptions sensors;
@@ -80,7 +82,7 @@ struct Scenario {
   FailureLimits failure;
   MetricOptions metrics;
   Reference reference;       ///< cart position reference r(t)
-  double trace_period_s = 0.01;
+  double trace_period_s = 0.0;
   std::vector<ControllerEntry> controllers;
   std::vector<std::string> plugins;  ///< shared libraries, paths resolved against the scenario's folder
   YAML::Node render;         ///< the optional `render:` block, read only by `ipbench render` (src/render)
@@ -95,6 +97,13 @@ struct ScenarioOverrides {
   std::vector<std::string> controllers;  ///< --controller: run only these (added with defaults if absent)
   bool require_controllers = true;       ///< false for commands that only need the plant
 };
+
+/// The embedded src/sim/scenario_defaults.yaml, the defaults of every scenario key (parsed afresh on each call).
+YAML::Node scenario_defaults();
+/// Where scenario_defaults() came from, for messages about a default.
+std::shared_ptr<const ConfigSource> scenario_defaults_source();
+/// The text of src/sim/scenario_defaults.yaml as embedded into the binary.
+const char* scenario_defaults_text();
 
 /// Samples of the reference preview: r(t + k T) for k = 0 .. n - 1 covers reference_preview_s (0 without preview).
 int preview_samples(const Scenario& s);

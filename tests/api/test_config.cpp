@@ -1,6 +1,9 @@
 // ConfigBlock: typed reads, defaults, resolved echo, and one-line errors naming file, line and key.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
 #include "api/config.hpp"
 
 using ipbench::ConfigBlock;
@@ -101,4 +104,75 @@ TEST(ConfigBlock, YamlSyntaxErrorHasLine) {
   EXPECT_NE(msg.find("bad.yaml:"), std::string::npos);
   EXPECT_NE(msg.find("YAML syntax error"), std::string::npos);
   EXPECT_NE(error_of([] { ipbench::load_yaml_file("/nonexistent/x.yaml"); }).find("cannot open"), std::string::npos);
+}
+
+TEST(ConfigBlock, DuplicateKeyNamesFileKeyAndBothLines) {
+  const std::string top = error_of([] { ipbench::load_yaml_string("name: x\nduration_s: 3\nseed: 1\nduration_s: 4\n", "x.yaml"); });
+  EXPECT_EQ(top, "x.yaml:4: duration_s: duplicate key (first at line 2)");
+  // Nested mappings and mappings inside lists name the dotted key.
+  const std::string nested =
+      error_of([] { ipbench::load_yaml_string("plant:\n  cart_mass_kg: 1\n  cart_mass_kg: 2\n", "x.yaml"); });
+  EXPECT_EQ(nested, "x.yaml:3: plant.cart_mass_kg: duplicate key (first at line 2)");
+  const std::string listed = error_of(
+      [] { ipbench::load_yaml_string("d:\n  - {type: pulse}\n  - type: step\n    start_s: 1\n    start_s: 2\n", "x.yaml"); });
+  EXPECT_EQ(listed, "x.yaml:5: d[1].start_s: duplicate key (first at line 4)");
+  // Through load_yaml_file as well, and in a --set value.
+  const std::string file = testing::TempDir() + "/ipbench_duplicate_key.yaml";
+  std::ofstream(file) << "a: 1\nb: 2\na: 3\n";
+  EXPECT_EQ(error_of([&] { ipbench::load_yaml_file(file); }), file + ":3: a: duplicate key (first at line 1)");
+  YAML::Node root = YAML::Load("{}");
+  ConfigSource s;
+  const std::string set = error_of([&] { ipbench::apply_override(root, "d=[{type: step, t: 1, t: 2}]", s); });
+  EXPECT_NE(set.find("--set d[0].t: duplicate key"), std::string::npos) << set;
+  EXPECT_EQ(set.find('\n'), std::string::npos);
+  // The same key in sibling mappings is fine.
+  EXPECT_NO_THROW(ipbench::load_yaml_string("a: {x: 1}\nb: {x: 2}\nc: [{x: 1}, {x: 2}]\n", "ok.yaml"));
+}
+
+TEST(ConfigBlock, NonFiniteNumbersNeedARangeThatAllowsThem) {
+  // Ranges reaching infinity take .inf unless finite(); NaN is never a number.
+  for (const char* text : {"m: .inf", "m: .Inf", "m: +.inf", "m: inf"}) {
+    ConfigBlock open(YAML::Load(text), src("s.yaml"), "control");
+    EXPECT_TRUE(std::isinf(open.get_double("m", Range::positive()))) << text;
+    ConfigBlock finite(YAML::Load(text), src("s.yaml"), "control");
+    const std::string msg = error_of([&] { finite.get_double("m", Range::positive().finite()); });
+    EXPECT_NE(msg.find("s.yaml:1: control.m: expected a finite number > 0, got '"), std::string::npos) << msg;
+  }
+  for (const char* text : {"m: -.inf", "m: -.INF"}) {
+    ConfigBlock b(YAML::Load(text), src("s.yaml"), "plant");
+    EXPECT_NE(error_of([&] { b.get_double("m", Range::any_finite()); }).find("expected a finite number, got '-."),
+              std::string::npos)
+        << text;
+    ConfigBlock positive(YAML::Load(text), src("s.yaml"), "plant");
+    EXPECT_FALSE(error_of([&] { positive.get_double("m", Range::positive()); }).empty()) << text;
+  }
+  for (const char* text : {"m: .nan", "m: .NaN", "m: nan"}) {
+    ConfigBlock b(YAML::Load(text), src("s.yaml"), "plant");
+    const std::string msg = error_of([&] { b.get_double("m"); });  // even the widest range refuses NaN
+    EXPECT_NE(msg.find("s.yaml:1: plant.m: expected a finite number, got '"), std::string::npos) << msg;
+  }
+  // A default counts too, and matrices take finite entries only.
+  ConfigBlock d(YAML::Load("{}"), src("s.yaml"), "x", YAML::Load("m: .inf"), src("d.yaml"));
+  EXPECT_NE(error_of([&] { d.get_double("m", Range::any_finite()); }).find("d.yaml:1: x.m: expected a finite number"),
+            std::string::npos);
+  ConfigBlock q(YAML::Load("Q: [1, .inf]"), src("s.yaml"), "lqr");
+  EXPECT_NE(error_of([&] { q.get_matrix("Q", 2, 1); }).find("lqr.Q: expected a finite number"), std::string::npos);
+  ConfigBlock fine(YAML::Load("m: 2.5"), src("s.yaml"), "x");
+  EXPECT_DOUBLE_EQ(fine.get_double("m", Range::positive().finite()), 2.5);
+}
+
+TEST(ConfigBlock, NullDefaultIsComputedAndUserHasSeesOnlyTheUser) {
+  ConfigBlock b(YAML::Load("a: 1"), src("s.yaml"), "x", YAML::Load("a: 5\nb: 2\nc: ~\n"), src("d.yaml"));
+  EXPECT_TRUE(b.user_has("a"));
+  EXPECT_FALSE(b.user_has("b"));
+  EXPECT_TRUE(b.has("b"));
+  EXPECT_FALSE(b.has("c"));  // ~: computed by the reader
+  EXPECT_DOUBLE_EQ(b.get_double("c", 7.0), 7.0);
+  EXPECT_EQ(b.get_int("b", Range::positive()), 2);
+  EXPECT_DOUBLE_EQ(b.resolved()["c"].as<double>(), 7.0);
+  // use_defaults: the keys read afterwards come from the new defaults (a type's own), named in messages.
+  b.use_defaults(YAML::Load("e: 3"), src("e.yaml"));
+  EXPECT_DOUBLE_EQ(b.get_double("e"), 3.0);
+  EXPECT_NE(error_of([&] { b.get_double("b"); }).find("x.b: expected a number, got nothing"), std::string::npos);
+  EXPECT_NE(error_of([&] { b.get_int("missing", Range{}); }).find("x.missing: expected an integer"), std::string::npos);
 }

@@ -146,6 +146,44 @@ TEST(Cli, BadInputExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_EQ(run("frobnicate").code, 2);
 }
 
+TEST(Cli, DuplicateKeysAndNonFiniteNumbersExitTwoWithOneLineAndWriteNothing) {
+  const fs::path dir = tmp_dir("duplicates_and_infinities");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"name: dup\nduration_s: 3\ncontrollers: {lqr: {}}\nduration_s: 4\n",
+       ":4: duration_s: duplicate key (first at line 2)"},
+      {"name: dup\nplant:\n  cart_mass_kg: 0.5\n  cart_mass_kg: 0.6\ncontrollers: {lqr: {}}\n",
+       ":4: plant.cart_mass_kg: duplicate key (first at line 3)"},
+      {"name: dup\ncontrollers:\n  lqr:\n    R: 1\n    R: 2\n", ":5: controllers.lqr.R: duplicate key (first at line 4)"},
+      {"name: inf\ndisturbances: [{type: pulse, start_s: 1, duration_s: 0.1, amplitude_N: .inf}]\ncontrollers: {lqr: {}}\n",
+       ":2: disturbances[0].amplitude_N: expected a finite number, got '.inf'"},
+      {"name: nan\ndisturbances: [{type: stochastic, intensity_N2ps: .nan}]\ncontrollers: {lqr: {}}\n",
+       ":2: disturbances[0].intensity_N2ps: expected a finite number > 0, got '.nan'"},
+      {"name: inf\ndisturbances: [{type: pulse, start_s: 1, duration_s: -.inf, amplitude_N: 1}]\ncontrollers: {lqr: {}}\n",
+       ":2: disturbances[0].duration_s: expected a finite number > 0, got '-.inf'"},
+  };
+  int i = 0;
+  for (const auto& [yaml, expected] : cases) {
+    const std::string file = write_file(dir / ("case" + std::to_string(i++) + ".yaml"), yaml);
+    const fs::path out = dir / "out";
+    const Result r = run("run " + file + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << yaml << r.out;
+    EXPECT_NE(r.out.find(file + expected), std::string::npos) << "expected '" << file + expected << "' in: " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line
+    EXPECT_FALSE(fs::exists(out)) << "partial output for: " << yaml;
+  }
+  // A duplicate inside a --set value, and the documented infinity of u_max_N still runs.
+  const Result set = run("run " + scenario("impulse_1N.yaml") +
+                         " --set 'disturbances=[{type: step, start_s: 1, start_s: 2, amplitude_N: 1}]' --out " +
+                         (dir / "o_set").string());
+  EXPECT_EQ(set.code, 2) << set.out;
+  EXPECT_NE(set.out.find("--set disturbances[0].start_s: duplicate key"), std::string::npos) << set.out;
+  EXPECT_EQ(std::count(set.out.begin(), set.out.end(), '\n'), 1) << set.out;
+  EXPECT_FALSE(fs::exists(dir / "o_set"));
+  const Result inf = run("run " + scenario("impulse_1N.yaml") + " --set control.u_max_N=.inf --set duration_s=1.5 --out " +
+                         (dir / "o_inf").string());
+  EXPECT_EQ(inf.code, 0) << inf.out;
+}
+
 TEST(Cli, FailedRunExitsOneAndStillWritesItsResults) {
   const fs::path out = tmp_dir("failing");
   // A one-newton force held forever pushes the cart to the rail end: the run fails, reported, not crashed.

@@ -4,10 +4,18 @@
 #include <cmath>
 
 #include "sim/metrics.hpp"
+#include "test_helpers.hpp"
 
 using namespace ipbench::sim;
 
 namespace {
+// The metric options of a scenario without a metrics: block (src/sim/scenario_defaults.yaml).
+MetricOptions default_options() {
+  ScenarioOverrides o;
+  o.require_controllers = false;
+  return ipbench::test::scenario_from("{}", o).metrics;
+}
+
 struct Signal {
   std::vector<double> t, x, theta, u;
   TraceView view(double dt) const { return {t.data(), x.data(), theta.data(), u.data(), t.size(), dt}; }
@@ -29,7 +37,7 @@ Signal damped(double dt, double T, double t0, double A, double a, double w) {
 TEST(Metrics, DampedSineOvershootUndershootSettling) {
   const double dt = 1e-4, t0 = 1.0, A = 0.1, a = 2.0, w = 2 * M_PI;
   const Signal s = damped(dt, 8.0, t0, A, a, w);
-  MetricOptions opt;
+  MetricOptions opt = default_options();
   opt.band_floor_rad = 0.0;
   const Metrics m = compute_metrics(s.view(dt), t0, 0.0, opt);
   // Peak of A e^{-a tau} sin(w tau): tan(w tau) = w / a.
@@ -52,7 +60,7 @@ TEST(Metrics, DampedSineOvershootUndershootSettling) {
 TEST(Metrics, NegativeFirstExcursionSwapsSides) {
   const double dt = 1e-3;
   Signal s = damped(dt, 6.0, 1.0, -0.05, 3.0, 5.0);
-  const Metrics m = compute_metrics(s.view(dt), 1.0, 0.0, MetricOptions{});
+  const Metrics m = compute_metrics(s.view(dt), 1.0, 0.0, default_options());
   EXPECT_GT(m.overshoot_rad, m.undershoot_rad);  // the first excursion is negative, and it is the larger one
   EXPECT_NEAR(m.overshoot_rad, m.max_abs_theta_rad, 1e-12);
 }
@@ -60,7 +68,7 @@ TEST(Metrics, NegativeFirstExcursionSwapsSides) {
 TEST(Metrics, NotSettledWhenStillOutsideBandAtTheEnd) {
   const double dt = 1e-3;
   Signal s = damped(dt, 3.0, 1.0, 0.1, 0.0, 2.0);  // undamped
-  const Metrics m = compute_metrics(s.view(dt), 1.0, 0.0, MetricOptions{});
+  const Metrics m = compute_metrics(s.view(dt), 1.0, 0.0, default_options());
   EXPECT_FALSE(m.settled);
   EXPECT_TRUE(std::isnan(m.settling_time_s));
 }
@@ -74,7 +82,7 @@ TEST(Metrics, SteadyStateErrorIsMeanOverLastWindow) {
     s.x.push_back(k >= 4000 ? 0.3 : 0.0);
     s.u.push_back(0);
   }
-  const Metrics m = compute_metrics(s.view(dt), 0.0, 0.1, MetricOptions{});
+  const Metrics m = compute_metrics(s.view(dt), 0.0, 0.1, default_options());
   EXPECT_NEAR(m.steady_state_error_rad, 0.002, 1e-12);
   EXPECT_NEAR(m.steady_state_error_x_m, 0.2, 1e-12);
 }
@@ -82,7 +90,7 @@ TEST(Metrics, SteadyStateErrorIsMeanOverLastWindow) {
 TEST(Metrics, ZeroResponseSettlesImmediately) {
   const double dt = 1e-3;
   Signal s = damped(dt, 4.0, 1.0, 0.0, 1.0, 1.0);
-  const Metrics m = compute_metrics(s.view(dt), 1.0, 0.0, MetricOptions{});
+  const Metrics m = compute_metrics(s.view(dt), 1.0, 0.0, default_options());
   EXPECT_TRUE(m.settled);
   EXPECT_EQ(m.settling_time_s, 0.0);
   EXPECT_EQ(m.overshoot_rad, 0.0);
@@ -109,5 +117,5 @@ TEST(Metrics, SteadyStateErrorFollowsATimeVaryingReference) {
   }
   TraceView v = s.view(1e-3);
   v.x_ref = r.data();
-  EXPECT_NEAR(compute_metrics(v, 0.0, 0.0, MetricOptions{}).steady_state_error_x_m, 0.002, 1e-12);
+  EXPECT_NEAR(compute_metrics(v, 0.0, 0.0, default_options()).steady_state_error_x_m, 0.002, 1e-12);
 }

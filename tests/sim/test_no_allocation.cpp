@@ -1,5 +1,10 @@
-// The per-step path allocates nothing: count global operator new calls while stepping the closed loop.
+// The per-step path allocates nothing: count heap allocations (operator new and malloc & co.) while stepping the loop.
 #include <gtest/gtest.h>
+
+#include <malloc.h>
+
+#include <cstdlib>
+#include <new>
 
 #include "alloc_counter.hpp"
 #include "controllers/registry.hpp"
@@ -78,4 +83,102 @@ TEST(NoAllocation, ClosedLoopStepWithLqrAndKalmanAllocatesNothing) {
   const long probe_allocations = test::stop_counting_allocations();
   ::operator delete(probe);
   EXPECT_EQ(probe_allocations, 1);
+}
+
+namespace {
+// Hides a pointer from the optimiser, so a malloc/free pair around it cannot be elided.
+void escape(void* p) { asm volatile("" : : "g"(p) : "memory"); }
+
+// Deliberately broken controllers: compute() allocates, the way a careless Eigen expression or a C call would.
+class AllocatingController : public Controller {
+ public:
+  void configure(ConfigBlock&, const ControllerContext&) override {}
+  void reset() override {}
+  DesignReport design_report() const override { return {}; }
+};
+
+// A dynamic-size Eigen temporary: Eigen gets its storage from malloc, not from operator new.
+class EigenTemporaryController : public AllocatingController {
+ public:
+  StepStatus compute(const StepInput& in, double& u_N) override {
+    const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(in.y, in.num_outputs);
+    escape(const_cast<double*>(y.data()));
+    u_N = 0.0 * y.sum();
+    return StepStatus::ok;
+  }
+};
+
+// A direct C allocation.
+class MallocController : public AllocatingController {
+ public:
+  StepStatus compute(const StepInput&, double& u_N) override {
+    void* scratch = std::malloc(64);
+    escape(scratch);
+    std::free(scratch);
+    u_N = 0.0;
+    return StepStatus::ok;
+  }
+};
+
+// Allocations counted while the closed loop steps `controller`, exactly as the no-allocation tests count them.
+long allocations_of(Controller& controller, std::size_t* ticks) {
+  const sim::Scenario s = ipbench::test::scenario_from(ipbench::test::kImpulseYaml);
+  const plant::CartPoleModel model = sim::load_plant(s);
+  sim::ClosedLoop loop(model, s, controller);
+  loop.reset();
+  test::start_counting_allocations();
+  *ticks = 0;
+  while (loop.step()) ++*ticks;
+  return test::stop_counting_allocations();
+}
+}  // namespace
+
+TEST(NoAllocation, CounterSeesAnEigenHeapTemporaryInCompute) {
+  EigenTemporaryController c;
+  std::size_t steps = 0;
+  const long allocations = allocations_of(c, &steps);
+  EXPECT_GT(steps, 0u);
+  EXPECT_GT(allocations, 0) << "an Eigen::VectorXd temporary in compute() went unseen";
+}
+
+TEST(NoAllocation, CounterSeesMallocInCompute) {
+  MallocController c;
+  std::size_t steps = 0;
+  const long allocations = allocations_of(c, &steps);
+  EXPECT_GT(steps, 0u);
+  EXPECT_GT(allocations, 0) << "a malloc in compute() went unseen";
+}
+
+TEST(NoAllocation, CounterSeesEachCAllocationFunctionAndAlignedNew) {
+  // Through volatile function pointers, so the compiler cannot pair and drop the calls.
+  void* (*volatile c_malloc)(std::size_t) = std::malloc;
+  void* (*volatile c_calloc)(std::size_t, std::size_t) = std::calloc;
+  void* (*volatile c_realloc)(void*, std::size_t) = std::realloc;
+  void* (*volatile c_aligned_alloc)(std::size_t, std::size_t) = std::aligned_alloc;
+  int (*volatile c_posix_memalign)(void**, std::size_t, std::size_t) = posix_memalign;
+  void* (*volatile c_memalign)(std::size_t, std::size_t) = memalign;
+  auto counted = [](auto&& allocate) {
+    test::start_counting_allocations();
+    void* p = allocate();
+    const long n = test::stop_counting_allocations();
+    std::free(p);
+    return n;
+  };
+  EXPECT_EQ(counted([&] { return c_malloc(32); }), 1) << "malloc";
+  EXPECT_EQ(counted([&] { return c_calloc(4, 8); }), 1) << "calloc";
+  void* grown = c_malloc(8);
+  EXPECT_EQ(counted([&] { return c_realloc(grown, 4096); }), 1) << "realloc";
+  EXPECT_EQ(counted([&] { return c_aligned_alloc(64, 128); }), 1) << "aligned_alloc";
+  EXPECT_EQ(counted([&] {
+              void* p = nullptr;
+              return c_posix_memalign(&p, 64, 128) == 0 ? p : nullptr;
+            }),
+            1)
+      << "posix_memalign";
+  EXPECT_EQ(counted([&] { return c_memalign(64, 128); }), 1) << "memalign";
+  test::start_counting_allocations();
+  void* aligned = ::operator new(128, std::align_val_t{64});
+  const long aligned_new = test::stop_counting_allocations();
+  ::operator delete(aligned, std::align_val_t{64});
+  EXPECT_EQ(aligned_new, 1) << "aligned operator new";
 }

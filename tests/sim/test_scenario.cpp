@@ -1,6 +1,9 @@
 // Scenario parsing: defaults, presets, overrides and the errors a user meets.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
 #include "test_helpers.hpp"
 
 using namespace ipbench;
@@ -105,4 +108,79 @@ TEST(Scenario, ReferenceSignals) {
   EXPECT_NE(error_of("name: t\ncontrollers: {lqr: {}}\nreference: {type: step, x_m: 0.1, amplitude_m: 1}\n")
                 .find("amplitude_m"),
             std::string::npos);
+}
+
+TEST(Scenario, DuplicateKeyIsAnErrorNamingFileKeyAndBothLines) {
+  auto file_error = [](const std::string& yaml) {
+    const std::string path = testing::TempDir() + "/dup.yaml";
+    std::ofstream(path) << yaml;
+    try {
+      sim::load_scenario(path, {});
+    } catch (const ConfigError& e) {
+      return std::make_pair(path, std::string(e.what()));
+    }
+    return std::make_pair(path, std::string());
+  };
+  const auto [path, top] = file_error("name: t\nduration_s: 3\ncontrollers: {lqr: {}}\nduration_s: 4\n");
+  EXPECT_EQ(top, path + ":4: duration_s: duplicate key (first at line 2)");
+  const auto [path2, nested] =
+      file_error("name: t\ncontrollers:\n  lqr: {}\ndisturbances:\n  - type: pulse\n    start_s: 1\n    duration_s: 0.1\n"
+                 "    amplitude_N: 1\n    start_s: 2\n");
+  EXPECT_EQ(nested, path2 + ":9: disturbances[0].start_s: duplicate key (first at line 6)");
+  const auto [path3, controller] = file_error("name: t\ncontrollers:\n  lqr: {R: 1, R: 2}\n");
+  EXPECT_EQ(controller, path3 + ":3: controllers.lqr.R: duplicate key (first at line 3)");
+}
+
+TEST(Scenario, NonFiniteNumbersAreRejectedWhereInfinityMeansNothing) {
+  const std::string head = "name: t\ncontrollers: {lqr: {}}\n";
+  // Disturbance amplitudes, intensities, durations and times: .inf, -.inf and .nan all refused, one line each.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"disturbances: [{type: pulse, start_s: 1, duration_s: 0.1, amplitude_N: .inf}]",
+       "bad.yaml:3: disturbances[0].amplitude_N: expected a finite number, got '.inf'"},
+      {"disturbances: [{type: pulse, start_s: 1, duration_s: 0.1, amplitude_N: -.inf}]",
+       "bad.yaml:3: disturbances[0].amplitude_N: expected a finite number, got '-.inf'"},
+      {"disturbances: [{type: pulse, start_s: 1, duration_s: 0.1, amplitude_N: .nan}]",
+       "bad.yaml:3: disturbances[0].amplitude_N: expected a finite number, got '.nan'"},
+      {"disturbances: [{type: pulse, start_s: 1, duration_s: .inf, amplitude_N: 1}]",
+       "bad.yaml:3: disturbances[0].duration_s: expected a finite number > 0, got '.inf'"},
+      {"disturbances: [{type: step, start_s: .inf, amplitude_N: 1}]",
+       "bad.yaml:3: disturbances[0].start_s: expected a finite number >= 0, got '.inf'"},
+      {"disturbances: [{type: impulse, time_s: 1, impulse_Ns: .nan}]",
+       "bad.yaml:3: disturbances[0].impulse_Ns: expected a finite number, got '.nan'"},
+      {"disturbances: [{type: sine, amplitude_N: .inf, frequency_Hz: 1}]",
+       "bad.yaml:3: disturbances[0].amplitude_N: expected a finite number, got '.inf'"},
+      {"disturbances: [{type: sine, amplitude_N: 1, frequency_Hz: .inf}]",
+       "bad.yaml:3: disturbances[0].frequency_Hz: expected a finite number > 0, got '.inf'"},
+      {"disturbances: [{type: stochastic, intensity_N2ps: .inf}]",
+       "bad.yaml:3: disturbances[0].intensity_N2ps: expected a finite number > 0, got '.inf'"},
+      {"disturbances: [{type: stochastic, intensity_N2ps: .nan}]",
+       "bad.yaml:3: disturbances[0].intensity_N2ps: expected a finite number > 0, got '.nan'"},
+      {"disturbances: [{type: stochastic, intensity_N2ps: 0.1, sample_time_s: .inf}]",
+       "bad.yaml:3: disturbances[0].sample_time_s: expected a finite number > 0, got '.inf'"},
+      // Other keys where infinity has no meaning.
+      {"plant: {cart_mass_kg: .inf}", "bad.yaml:3: plant.cart_mass_kg: expected a finite number > 0, got '.inf'"},
+      {"plant: {initial_state: {theta: .nan}}", "bad.yaml:3: plant.initial_state.theta: expected a finite number"},
+      {"sensors: {full_scale: {x: .inf}}", "bad.yaml:3: sensors.full_scale.x: expected a finite number > 0"},
+      {"sensors: {noise_std: {x: .inf, theta: 0}}", "bad.yaml:3: sensors.noise_std.x: expected a finite number >= 0"},
+      {"failure: {rail_margin_m: .inf}", "bad.yaml:3: failure.rail_margin_m: expected a finite number >= 0"},
+      {"metrics: {band_floor_rad: .inf}", "bad.yaml:3: metrics.band_floor_rad: expected a finite number >= 0"},
+      {"reference: {x_m: .inf}", "bad.yaml:3: reference.x_m: expected a finite number, got '.inf'"},
+      {"output: {trace_period_s: .inf}", "bad.yaml:3: output.trace_period_s: expected a finite number > 0"},
+      {"duration_s: .nan", "bad.yaml:3: duration_s: expected a finite number in [0, 3600], got '.nan'"},
+  };
+  for (const auto& [yaml, expected] : cases) {
+    const std::string msg = error_of(head + yaml + "\n");
+    EXPECT_NE(msg.find(expected), std::string::npos) << yaml << "\n  got: " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+  // Documented infinities keep working: an unsaturated actuator and a term that lasts to the run's end.
+  const sim::Scenario s = scenario_from(head +
+                                        "control: {u_max_N: .inf}\n"
+                                        "disturbances: [{type: sine, amplitude_N: 1, frequency_Hz: 1, end_s: .inf},\n"
+                                        "  {type: stochastic, intensity_N2ps: 0.1, end_s: .inf}]\n");
+  EXPECT_TRUE(std::isinf(s.u_max_N));
+  ASSERT_EQ(s.disturbances.items().size(), 2u);
+  EXPECT_TRUE(std::isinf(s.disturbances.items()[0].end_s));
+  EXPECT_TRUE(std::isinf(s.disturbances.items()[1].end_s));
+  EXPECT_TRUE(std::isfinite(s.disturbances.force_N(3.0)));
 }

@@ -1,0 +1,74 @@
+# Defaults of every scenario key: the one place they live (embedded into ipbench; src/sim/scenario.cpp reads a
+# scenario over them and echoes the values it used into resolved_scenario.yaml). docs/scenarios.md documents the
+# same keys; tests/sim/test_scenario_defaults.cpp fails when a key here is missing there or its default differs.
+# `~` (null) marks a default computed from other keys; its comment says how.
+# The plant's physical parameters (cart_mass_kg, ...) have no entry: they come from plant.preset (Table 2).
+name: ~                          # scenario name, results go to results/<name>/; ~: the file name without .yaml
+description: ""                  # free text for captions and metrics.json
+duration_s: 6.0                  # simulated time [s]
+seed: 1                          # seed of the sensor noise and the stochastic forces (the same for every controller)
+plant:
+  model: builtin                 # builtin, or the path of a cart-pole MJCF file (relative to the scenario)
+  preset: ~                      # paper (Table 2), ctms or none (keep the MJCF's values); ~: paper for builtin, else none
+  slide_joint: cart_slide        # name of the cart's slide joint in the MJCF
+  hinge_joint: pole_hinge        # name of the pole's hinge joint in the MJCF
+  hinge_sign: 1                  # theta = hinge_sign * qpos[hinge] (+1 or -1)
+  timestep_s: 0.001              # physics step [s]
+  integrator: RK4                # MuJoCo integrator: RK4 or Euler
+  design_model: auto             # design model: analytic, mujoco, or auto (analytic for builtin, else mujoco)
+  initial_state:                 # state at t = 0
+    x: 0.0                       # cart position [m]
+    x_dot: 0.0                   # cart velocity [m/s]
+    theta: 0.0                   # pole angle from upright [rad]
+    theta_dot: 0.0               # pole angular velocity [rad/s]
+control:
+  period_s: 0.01                 # control period [s], a whole multiple of plant.timestep_s; u is held in between
+  u_max_N: .inf                  # actuator saturation abs(u) <= u_max_N [N]; .inf: unsaturated
+  reference_preview_s: 0.0       # controllers see r(t + k period_s) up to this far ahead [s]; 0: r(t) only
+sensors:
+  outputs: [x, theta]            # measured states, in the order controllers receive them
+  full_scale:                    # the scale noise_percent refers to, per output
+    x: 0.1                       # full scale of x [m]
+    x_dot: 0.5                   # full scale of x_dot [m/s]
+    theta: 0.05                  # full scale of theta, the paper's stable range [rad]
+    theta_dot: 0.5               # full scale of theta_dot [rad/s]
+  noise_percent: 0.0             # noise std of output i = noise_percent / 100 * full_scale_i [%]
+  noise_std:                     # absolute noise std per output instead of noise_percent (not both)
+    x: 0.0                       # noise std of x [m]
+    x_dot: 0.0                   # noise std of x_dot [m/s]
+    theta: 0.0                   # noise std of theta [rad]
+    theta_dot: 0.0               # noise std of theta_dot [rad/s]
+disturbance:                     # optional keys of an item of `disturbances:` (the list itself defaults to none)
+  sine:
+    start_s: 0.0                 # onset [s]
+    end_s: .inf                  # end of the term [s]; .inf: the run's end
+    phase_rad: 0.0               # phase of the sine [rad]
+  stochastic:
+    start_s: 0.0                 # onset [s]
+    end_s: .inf                  # the force stops being driven here and keeps its value [s]; .inf: never
+    sample_time_s: 0.01          # band limit: each white-noise sample is held this long [s]
+failure:
+  max_abs_theta_rad: 0.8         # the run fails once abs(theta) exceeds this [rad]
+  rail_margin_m: 0.0             # the run fails once the cart is this close to a rail end [m]
+metrics:
+  band_fraction: 0.02            # settling band as a fraction of the peak abs(theta) [1]
+  band_floor_rad: 0.002          # absolute floor of the settling band [rad]
+  steady_window_s: 1.0           # steady-state error: mean over the last this many seconds [s]
+reference:
+  type: constant                 # cart position reference r(t): constant, step, sine or square
+  constant:
+    x_m: 0.0                     # r = x_m [m]
+  step:
+    initial_m: 0.0               # r before start_s [m]
+    start_s: 0.0                 # time of the step [s]
+  sine:
+    offset_m: 0.0                # r before start_s, and the mean of the sine [m]
+    phase_rad: 0.0               # phase at start_s [rad]
+    start_s: 0.0                 # onset [s]
+  square:
+    offset_m: 0.0                # r before start_s, and the mean of the wave [m]
+    phase_rad: 0.0               # phase at start_s [rad]
+    start_s: 0.0                 # onset [s]
+output:
+  trace_period_s: ~              # rows of trace.csv every this many seconds [s]; ~: control.period_s
+plugins: []                      # shared libraries with more controllers (relative to the scenario)
