@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Replaces the global operator new to count allocations: only the allocation-test binaries link it.
+# Replaces operator new and malloc & co. (ASan: hooks its allocator) to count allocations: only the allocation-test
+# binaries link it.
 add_library(ipbench_test_alloc_counter OBJECT common/alloc_counter.cpp)
 target_include_directories(ipbench_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 # Helpers of the tests that drive the ipbench binary (run_binary.hpp).

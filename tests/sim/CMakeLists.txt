@@ -3,7 +3,7 @@ target_link_libraries(test_sim PRIVATE ipbench_sim GTest::gtest_main)
 target_compile_definitions(test_sim PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_sim)
 
-# Allocation counting replaces the global operator new: its own binary, so nothing else is affected.
+# Allocation counting replaces operator new and malloc & co.: its own binary, so nothing else is affected.
 add_executable(test_sim_alloc test_no_allocation.cpp)
 target_link_libraries(test_sim_alloc PRIVATE ipbench_sim GTest::gtest_main ipbench_test_alloc_counter)
 target_compile_definitions(test_sim_alloc PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,5 @@
-// compute() of the controller named by IPBENCH_TEST_CONTROLLER allocates nothing: global operator new is counted
-// while the impulse_1N closed loop steps (its own binary, so nothing else is affected by the replacement).
+// compute() of the controller named by IPBENCH_TEST_CONTROLLER allocates nothing: operator new and malloc & co. are
+// counted while the impulse_1N closed loop steps (its own binary, so nothing else is affected by the replacement).
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"

@@ -1,5 +1,5 @@
-// compute() of pid, fuzzy (fuzzylite inference) and fsmc (fuzzylite scheduler) allocates nothing: global
-// operator new is counted while the closed loop steps through a pulse, noise and saturation.
+// compute() of pid, fuzzy (fuzzylite inference) and fsmc (fuzzylite scheduler) allocates nothing: operator new
+// and malloc & co. are counted while the closed loop steps through a pulse, noise and saturation.
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
