@@ -518,11 +518,13 @@ TEST(Simulation, StepReportsBadNumbers) {
   EXPECT_TRUE(data.step());
 }
 
-// Counts MuJoCo heap allocations too (mju_malloc goes through mju_user_malloc when set).
+// Counts MuJoCo heap allocations too (mju_malloc goes through mju_user_malloc when set). MuJoCo 2.2 lays mjData's
+// arrays out assuming its own 64-byte-aligned allocation, so a plain malloc here fails with "buffer size mismatch".
 std::atomic<long> g_mj_allocations{0};
 void* counting_malloc(std::size_t n) {
   ++g_mj_allocations;
-  return std::malloc(n);
+  constexpr std::size_t kAlignment = 64;
+  return std::aligned_alloc(kAlignment, (n + kAlignment - 1) / kAlignment * kAlignment);
 }
 void counting_free(void* p) { std::free(p); }
 
