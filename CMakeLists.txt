@@ -118,6 +118,7 @@ add_library(ipbench_sim STATIC
   src/sim/simulation.cpp
   src/sim/metrics.cpp)
 target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_api fmt::fmt)
+ipbench_embed_text(ipbench_sim scenario_defaults_yaml ${PROJECT_SOURCE_DIR}/src/sim/scenario_defaults.yaml)
 
 # Layer 4: the engine: prepared experiments (scenario, plant, context, configured controllers) and the worker pool.
 add_library(ipbench_engine STATIC
