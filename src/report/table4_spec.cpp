@@ -1,5 +1,6 @@
 #include "report/table4_spec.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include "api/config.hpp"
@@ -20,11 +21,14 @@ std::vector<double> number_list(ConfigBlock& top, const std::string& key, const 
   if (!list.IsSequence() || (required && list.size() == 0)) top.fail(key, expected);
   for (const auto& v : list) {
     if (!v.IsScalar()) top.fail(key, expected);
+    double x = 0.0;
     try {
-      out.push_back(v.as<double>());
+      x = v.as<double>();
     } catch (const YAML::Exception&) {
       top.fail(key, expected);
     }
+    if (!std::isfinite(x)) top.fail(key, expected + " (finite)");
+    out.push_back(x);
   }
   return out;
 }
@@ -47,24 +51,24 @@ Table4Spec load_table4_spec(const std::string& path) {
   const std::string base = top.get_string("base_scenario");
   s.base_scenario = (fs::path(path).parent_path() / base).lexically_normal().string();
   if (!fs::exists(s.base_scenario)) top.fail("base_scenario", "an existing scenario file relative to " + path);
-  s.stable_range_rad = top.get_double("stable_range_rad", 0.05, Range::positive());
+  s.stable_range_rad = top.get_double("stable_range_rad", 0.05, Range::positive().finite());
   s.noise_levels = number_list(top, "noise_levels_percent", "a non-empty list of noise levels in %", true);
   ConfigBlock pb = top.child("pulse_bisection");
-  s.pulse_start_s = pb.get_double("start_s", 1.0, Range::non_negative());
-  s.pulse_duration_s = pb.get_double("duration_s", 0.1, Range::positive());
-  s.pulse_noise_percent = pb.get_double("noise_percent", 0.0, Range::non_negative());
-  s.pulse_max_N = pb.get_double("max_N", 200.0, Range::positive());
+  s.pulse_start_s = pb.get_double("start_s", 1.0, Range::non_negative().finite());
+  s.pulse_duration_s = pb.get_double("duration_s", 0.1, Range::positive().finite());
+  s.pulse_noise_percent = pb.get_double("noise_percent", 0.0, Range::non_negative().finite());
+  s.pulse_max_N = pb.get_double("max_N", 200.0, Range::positive().finite());
   s.pulse_tolerance = pb.get_double("relative_tolerance", 0.01, Range{0.0, 0.5, true});
   pb.finish();
   ConfigBlock mc = top.child("monte_carlo");
   s.mc_plants = mc.get_int("plants", 200, Range::closed(1, 100000));
-  s.mc_seed = static_cast<std::uint64_t>(mc.get_int("seed", 2020, Range::non_negative()));
+  s.mc_seed = static_cast<std::uint64_t>(mc.get_int("seed", 2020, Range::non_negative().finite()));
   s.mc_uncertainty = mc.get_double("uncertainty", 0.3, Range{0.0, 0.95, false});
   mc.finish();
   ConfigBlock ab = top.child("initial_angle_bisection");
   s.angle_max_rad = ab.get_double("max_rad", 1.2, Range{0.0, 3.0, true});
   s.angle_tolerance = ab.get_double("relative_tolerance", 0.01, Range{0.0, 0.5, true});
-  s.angle_duration_s = ab.get_double("duration_s", 6.0, Range::positive());
+  s.angle_duration_s = ab.get_double("duration_s", 6.0, Range::positive().finite());
   ab.finish();
   s.figure_forces = number_list(top, "figure_forces_N", "a list of forces [N]", false);
   top.finish();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -118,6 +119,25 @@ TEST(Table4, BadShardAndSpecAreBadInput) {
   EXPECT_EQ(run("table4 --spec " + kSpec + " --shard 5/4 --out " + fresh("bad").string(), &out), 2) << out;
   EXPECT_EQ(run("table4 --spec /nonexistent.yaml --out " + fresh("bad2").string(), &out), 2) << out;
   EXPECT_FALSE(fs::exists(fs::path(IPBENCH_TEST_TMP) / "bad2"));
+  // An infinite bisection bound, a non-finite noise level and a duplicate key: exit 2 naming the key, nothing written.
+  const fs::path dir = fresh("bad_specs");
+  fs::create_directories(dir);
+  fs::copy_file(std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/small_base.yaml", dir / "small_base.yaml");
+  const std::string spec = slurp(kSpec);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"max_N: 50.0", "max_N: .inf"}, {"noise_levels_percent: [0, 5]", "noise_levels_percent: [0, .nan]"},
+      {"stable_range_rad: 0.05", "stable_range_rad: 0.05\nstable_range_rad: 0.04"}};
+  for (const auto& [from, to] : cases) {
+    std::string bad = spec;
+    bad.replace(bad.find(from), from.size(), to);
+    std::ofstream(dir / "spec.yaml") << bad;
+    EXPECT_EQ(run("table4 --spec " + (dir / "spec.yaml").string() + " --out " + (dir / "out").string(), &out), 2)
+        << to << ": " << out;
+    const std::string key = to.substr(0, to.find(':'));
+    EXPECT_NE(out.find(key), std::string::npos) << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
+    EXPECT_FALSE(fs::exists(dir / "out")) << to;
+  }
 }
 
 TEST(Table4, LabelsFollowTheSpecAndTheResolvedSpecEchoesEveryValue) {
