@@ -14,3 +14,5 @@ initial_angle_bisection:
   max_rad: 1.2
   relative_tolerance: 0.01
   duration_s: 6
+noise_levels_percent: [0, 1, 5, 10]
+figure_forces_N: [1, 2, 4, 6, 8]
