@@ -99,10 +99,6 @@ control::StateSpace plant_seen_by(const ControllerContext& context, const Design
                                  report.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : context.output_matrix);
 }
 
-Experiment Experiment::load(const std::string& path, const sim::ScenarioOverrides& overrides, Catalog catalog) {
-  return Experiment(sim::load_scenario(path, overrides), std::move(catalog));
-}
-
 Experiment::Experiment(sim::Scenario scenario, Catalog catalog)
     : scenario_(std::make_unique<sim::Scenario>(std::move(scenario))), catalog_(std::move(catalog)) {
   model_ = std::make_unique<plant::CartPoleModel>(sim::load_plant(*scenario_));

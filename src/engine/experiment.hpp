@@ -36,8 +36,6 @@ control::StateSpace plant_seen_by(const ControllerContext& context, const Design
 /// references handed out live as long as the experiment.
 class Experiment {
  public:
-  /// Reads the scenario file with the overrides, then prepares it as the constructor does.
-  static Experiment load(const std::string& path, const sim::ScenarioOverrides& overrides, Catalog catalog);
   /// Loads the scenario's plant, builds the design context and configures every controller the scenario lists
   /// (all before anything runs, so a bad block fails before any run or file). Throws ConfigError.
   Experiment(sim::Scenario scenario, Catalog catalog);

@@ -30,6 +30,24 @@ fs::path tmp_dir(const std::string& name) {
   return d;
 }
 
+// `ipbench run` on each scenario text: exit 2, one line naming the file and holding the expected text (right
+// after the file name when `after_file`), no output folder.
+void expect_bad_scenarios(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& cases,
+                          bool after_file) {
+  int i = 0;
+  for (const auto& [yaml, expected] : cases) {
+    const std::string file = write_file(dir / ("case" + std::to_string(i++) + ".yaml"), yaml);
+    const fs::path out = dir / "out";
+    const Result r = run("run " + file + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << yaml << r.out;
+    const std::string want = after_file ? file + expected : expected;
+    EXPECT_NE(r.out.find(want), std::string::npos) << "expected '" << want << "' in: " << r.out;
+    EXPECT_NE(r.out.find(file), std::string::npos) << r.out;  // names the file
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line
+    EXPECT_FALSE(fs::exists(out)) << "partial output for: " << yaml;
+  }
+}
+
 }  // namespace
 
 TEST(Cli, ListShowsBuiltins) {
@@ -129,17 +147,7 @@ TEST(Cli, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {"name: bad\nplant: {preset: paper\n", "YAML syntax error"},
       {"name: bad\nplugins: [nothere.so]\ncontrollers: {lqr: {}}\n", "nothere.so: plugin file not found"},
   };
-  int i = 0;
-  for (const auto& [yaml, expected] : cases) {
-    const std::string file = write_file(dir / ("case" + std::to_string(i++) + ".yaml"), yaml);
-    const fs::path out = dir / "out";
-    const Result r = run("run " + file + " --out " + out.string());
-    EXPECT_EQ(r.code, 2) << yaml << r.out;
-    EXPECT_NE(r.out.find(expected), std::string::npos) << "expected '" << expected << "' in: " << r.out;
-    EXPECT_NE(r.out.find(file), std::string::npos) << r.out;  // names the file
-    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line
-    EXPECT_FALSE(fs::exists(out)) << "partial output for: " << yaml;
-  }
+  expect_bad_scenarios(dir, cases, false);
   EXPECT_EQ(run("run " + write_file(dir / "ok.yaml", good) + " --out " + (dir / "ok").string()).code, 0);
   EXPECT_EQ(run("run /nonexistent.yaml").code, 2);
   EXPECT_EQ(run("run " + scenario("impulse_1N.yaml") + " --set plant.pole_mass_kg=-1 --out " + (dir / "o2").string()).code, 2);
@@ -161,16 +169,7 @@ TEST(Cli, DuplicateKeysAndNonFiniteNumbersExitTwoWithOneLineAndWriteNothing) {
       {"name: inf\ndisturbances: [{type: pulse, start_s: 1, duration_s: -.inf, amplitude_N: 1}]\ncontrollers: {lqr: {}}\n",
        ":2: disturbances[0].duration_s: expected a finite number > 0, got '-.inf'"},
   };
-  int i = 0;
-  for (const auto& [yaml, expected] : cases) {
-    const std::string file = write_file(dir / ("case" + std::to_string(i++) + ".yaml"), yaml);
-    const fs::path out = dir / "out";
-    const Result r = run("run " + file + " --out " + out.string());
-    EXPECT_EQ(r.code, 2) << yaml << r.out;
-    EXPECT_NE(r.out.find(file + expected), std::string::npos) << "expected '" << file + expected << "' in: " << r.out;
-    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line
-    EXPECT_FALSE(fs::exists(out)) << "partial output for: " << yaml;
-  }
+  expect_bad_scenarios(dir, cases, true);
   // A duplicate inside a --set value, and the documented infinity of u_max_N still runs.
   const Result set = run("run " + scenario("impulse_1N.yaml") +
                          " --set 'disturbances=[{type: step, start_s: 1, start_s: 2, amplitude_N: 1}]' --out " +

@@ -8,6 +8,7 @@
 #include "control/linear_model.hpp"
 #include "control/lti.hpp"
 #include "control/riccati.hpp"
+#include "presets.hpp"
 
 using namespace ipbench::control;
 
@@ -15,11 +16,7 @@ namespace {
 
 using cd = std::complex<double>;
 
-CartPoleParameters ctms() {
-  CartPoleParameters p;
-  p.pole_inertia_kgm2 = 0.006;
-  return p;
-}
+using ipbench::test::ctms;
 
 /// Eigenvalues of the sliding motion x' = (I - B S) A x; besides the sliding poles it has 0 (the s direction).
 Eigen::VectorXcd sliding_motion_poles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::RowVectorXd& S) {

@@ -10,16 +10,13 @@
 #include "control/linear_model.hpp"
 #include "control/lti.hpp"
 #include "control/riccati.hpp"
+#include "presets.hpp"
 
 using namespace ipbench::control;
 
 namespace {
 
-CartPoleParameters ctms() {
-  CartPoleParameters p;
-  p.pole_inertia_kgm2 = 0.006;
-  return p;
-}
+using ipbench::test::ctms;
 
 struct Case {
   StateSpace plant;

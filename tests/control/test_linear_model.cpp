@@ -6,16 +6,13 @@
 #include <stdexcept>
 
 #include "control/lti.hpp"
+#include "presets.hpp"
 
 using namespace ipbench::control;
 
 namespace {
 
-CartPoleParameters ctms() {
-  CartPoleParameters p;
-  p.pole_inertia_kgm2 = 0.006;
-  return p;
-}
+using ipbench::test::ctms;
 
 /// Index of the eigenvalue closest to z.
 std::complex<double> closest(const Eigen::VectorXcd& ev, std::complex<double> z) {

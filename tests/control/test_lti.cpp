@@ -1,4 +1,5 @@
 #include "control/lti.hpp"
+#include "presets.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,11 +11,7 @@ using namespace ipbench::control;
 
 namespace {
 
-CartPoleParameters ctms() {
-  CartPoleParameters p;
-  p.pole_inertia_kgm2 = 0.006;
-  return p;
-}
+using ipbench::test::ctms;
 
 }  // namespace
 

@@ -6,16 +6,13 @@
 #include <limits>
 
 #include "control/linear_model.hpp"
+#include "presets.hpp"
 
 using namespace ipbench::control;
 
 namespace {
 
-CartPoleParameters ctms() {
-  CartPoleParameters p;
-  p.pole_inertia_kgm2 = 0.006;
-  return p;
-}
+using ipbench::test::ctms;
 
 Eigen::MatrixXd cartpole_q(double k) { return Eigen::Vector4d(1, 0, 1, 0).asDiagonal() * k; }
 

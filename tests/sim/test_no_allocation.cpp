@@ -120,31 +120,32 @@ class MallocController : public AllocatingController {
 
 // Allocations counted while the closed loop steps `controller`, exactly as the no-allocation tests count them.
 long allocations_of(Controller& controller, std::size_t* ticks) {
-  const sim::Scenario s = ipbench::test::scenario_from(ipbench::test::kImpulseYaml);
-  const plant::CartPoleModel model = sim::load_plant(s);
-  sim::ClosedLoop loop(model, s, controller);
+  const engine::Experiment ex = engine::Experiment::plant_only(ipbench::test::scenario_from(ipbench::test::kImpulseYaml));
+  sim::ClosedLoop loop(ex.model(), ex.scenario(), controller);
   loop.reset();
   test::start_counting_allocations();
   *ticks = 0;
   while (loop.step()) ++*ticks;
   return test::stop_counting_allocations();
 }
+
+// A controller that allocates in compute() is seen by the loop the no-allocation tests run.
+void expect_counted(Controller& c, const char* what) {
+  std::size_t steps = 0;
+  const long allocations = allocations_of(c, &steps);
+  EXPECT_GT(steps, 0u) << what;
+  EXPECT_GT(allocations, 0) << what << " in compute() went unseen";
+}
 }  // namespace
 
 TEST(NoAllocation, CounterSeesAnEigenHeapTemporaryInCompute) {
   EigenTemporaryController c;
-  std::size_t steps = 0;
-  const long allocations = allocations_of(c, &steps);
-  EXPECT_GT(steps, 0u);
-  EXPECT_GT(allocations, 0) << "an Eigen::VectorXd temporary in compute() went unseen";
+  expect_counted(c, "an Eigen::VectorXd temporary");
 }
 
 TEST(NoAllocation, CounterSeesMallocInCompute) {
   MallocController c;
-  std::size_t steps = 0;
-  const long allocations = allocations_of(c, &steps);
-  EXPECT_GT(steps, 0u);
-  EXPECT_GT(allocations, 0) << "a malloc in compute() went unseen";
+  expect_counted(c, "a malloc");
 }
 
 TEST(NoAllocation, CounterSeesEachCAllocationFunctionAndAlignedNew) {
