@@ -116,6 +116,7 @@ add_library(ipbench_sim STATIC
   src/sim/scenario.cpp
   src/sim/disturbance.cpp
   src/sim/simulation.cpp
+  src/sim/run_watch.cpp
   src/sim/metrics.cpp)
 target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_api fmt::fmt)
 ipbench_embed_text(ipbench_sim scenario_defaults_yaml ${PROJECT_SOURCE_DIR}/src/sim/scenario_defaults.yaml)
@@ -123,7 +124,9 @@ ipbench_embed_text(ipbench_sim scenario_defaults_yaml ${PROJECT_SOURCE_DIR}/src/
 # Layer 4: the engine: prepared experiments (scenario, plant, context, configured controllers) and the worker pool.
 add_library(ipbench_engine STATIC
   src/engine/experiment.cpp
-  src/engine/work_pool.cpp)
+  src/engine/work_pool.cpp
+  src/engine/process_pool.cpp
+  src/engine/controller_runs.cpp)
 target_link_libraries(ipbench_engine PUBLIC ipbench_sim Threads::Threads PRIVATE fmt::fmt)
 
 # Layer 5: the application: the built-in catalog and plugins, the commands run/list/linearize/design, writers.

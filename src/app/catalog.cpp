@@ -37,14 +37,15 @@ engine::Catalog scenario_catalog(const sim::Scenario& s, const std::vector<std::
   return catalog;
 }
 
-engine::Experiment prepare_experiment(sim::Scenario scenario, const std::vector<std::string>& cli_plugins) {
+engine::Experiment prepare_experiment(sim::Scenario scenario, const std::vector<std::string>& cli_plugins,
+                                      engine::ConfigureWhen when) {
   engine::Catalog catalog = scenario_catalog(scenario, cli_plugins);
-  return engine::Experiment(std::move(scenario), std::move(catalog));
+  return engine::Experiment(std::move(scenario), std::move(catalog), when);
 }
 
 engine::Experiment load_experiment(const std::string& path, const sim::ScenarioOverrides& overrides,
-                                   const std::vector<std::string>& cli_plugins) {
-  return prepare_experiment(sim::load_scenario(path, overrides), cli_plugins);
+                                   const std::vector<std::string>& cli_plugins, engine::ConfigureWhen when) {
+  return prepare_experiment(sim::load_scenario(path, overrides), cli_plugins, when);
 }
 
 }  // namespace ipbench::app

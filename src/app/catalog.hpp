@@ -17,11 +17,14 @@ engine::Catalog controller_catalog(const std::vector<std::string>& plugin_paths)
 engine::Catalog scenario_catalog(const sim::Scenario& scenario, const std::vector<std::string>& cli_plugins);
 
 /// Loads a scenario file with the overrides and prepares it (plant, context, every controller configured)
-/// with the catalog of scenario_catalog(). Throws ConfigError (or PlantError) on bad input.
+/// with the catalog of scenario_catalog(); with ConfigureWhen::later the controllers are left for the caller to
+/// configure (in isolated workers). Throws ConfigError (or PlantError) on bad input.
 engine::Experiment load_experiment(const std::string& path, const sim::ScenarioOverrides& overrides,
-                                   const std::vector<std::string>& cli_plugins = {});
+                                   const std::vector<std::string>& cli_plugins = {},
+                                   engine::ConfigureWhen when = engine::ConfigureWhen::now);
 
 /// The same for a scenario already parsed (tests, programmatic use).
-engine::Experiment prepare_experiment(sim::Scenario scenario, const std::vector<std::string>& cli_plugins = {});
+engine::Experiment prepare_experiment(sim::Scenario scenario, const std::vector<std::string>& cli_plugins = {},
+                                      engine::ConfigureWhen when = engine::ConfigureWhen::now);
 
 }  // namespace ipbench::app

@@ -8,6 +8,7 @@
 #include "app/catalog.hpp"
 #include "app/writers.hpp"
 #include "control/lti.hpp"
+#include "engine/controller_runs.hpp"
 #include "engine/work_pool.hpp"
 
 namespace ipbench::app {
@@ -19,12 +20,12 @@ int command_list(const std::vector<std::string>& plugins, std::ostream& out) {
 }
 
 int command_run(const RunOptions& o, std::ostream& log) {
-  // Configures everything first: a bad block fails before any run starts or any file is written.
-  engine::Experiment ex = load_experiment(o.scenario_path, o.overrides, o.plugins);
+  // Every controller is configured (in its worker) before any run: a bad block fails before any run or file.
+  const engine::Experiment ex = load_experiment(o.scenario_path, o.overrides, o.plugins, engine::ConfigureWhen::later);
   const sim::Scenario& s = ex.scenario();
   const std::string out_dir = o.out_dir.empty() ? (fs::path("results") / s.name).string() : o.out_dir;
-  const std::vector<sim::RunResult> runs = engine::map_work<sim::RunResult>(
-      ex.size(), [&](std::size_t i) { return ex.run(i); }, {.jobs = o.jobs});
+  const std::vector<engine::ControllerOutcome> outcomes =
+      engine::run_controllers(ex, {.jobs = o.jobs}, engine::isolation_for(s, o.isolation));
 
   nlohmann::json metrics = {{"scenario", s.name},
                             {"scenario_file", s.file},
@@ -40,21 +41,22 @@ int command_run(const RunOptions& o, std::ostream& log) {
   std::string timing_csv = "controller,step_cost_ns_median\n";
   const auto every = static_cast<std::size_t>(std::llround(s.trace_period_s / ex.model().timestep_s()));
   bool any_failed = false;
-  for (std::size_t i = 0; i < ex.size(); ++i) {
-    const engine::ConfiguredController& cc = ex.controller(i);
-    const sim::RunResult& r = runs[i];
-    metrics["controllers"][cc.entry.name] = controller_metrics_json(r, cc);
-    timing_csv += fmt::format("{},{}\n", cc.entry.name, r.metrics.step_cost_ns);
-    files.emplace_back((fs::path(out_dir) / cc.entry.name / "trace.csv").string(), trace_csv(r, every));
+  std::vector<YAML::Node> resolved_blocks;
+  for (const engine::ControllerOutcome& c : outcomes) {
+    const sim::RunResult& r = c.run;
+    metrics["controllers"][c.entry.name] = controller_metrics_json(r, c.entry.type);
+    timing_csv += fmt::format("{},{}\n", c.entry.name, r.metrics.step_cost_ns);
+    files.emplace_back((fs::path(out_dir) / c.entry.name / "trace.csv").string(), trace_csv(r, every));
     any_failed = any_failed || r.failure != sim::FailureReason::none;
-    log << run_summary_line(cc.entry.name, r) << "\n";
+    resolved_blocks.push_back(c.resolved_block);
+    log << run_summary_line(c.entry.name, r) << "\n";
   }
   metrics["provenance"] = provenance_json();
   files.emplace_back((fs::path(out_dir) / "metrics.json").string(), metrics.dump(2) + "\n");
   files.emplace_back((fs::path(out_dir) / "timing.csv").string(), timing_csv);
   files.emplace_back((fs::path(out_dir) / "resolved_scenario.yaml").string(),
                      "# Resolved from " + s.file + " by ipbench run: every default filled in.\n" +
-                         yaml_text(ex.resolved_with_controllers()));
+                         yaml_text(ex.resolved_with(resolved_blocks)));
   for (const auto& [path, content] : files) write_file_atomic(path, content);
   log << "wrote " << out_dir << "/metrics.json\n";
   return any_failed ? 1 : 0;
@@ -97,13 +99,23 @@ int command_linearize(const std::string& model_path, const sim::ScenarioOverride
 int command_design(const RunOptions& o, const std::string& controller, bool json, std::ostream& out) {
   sim::ScenarioOverrides overrides = o.overrides;
   overrides.controllers = {controller};
-  const engine::Experiment ex = load_experiment(o.scenario_path, overrides, o.plugins);
-  const engine::ConfiguredController& cc = ex.controller(0);
-  const nlohmann::json j = design_json(ex, cc);
+  const engine::Experiment ex = load_experiment(o.scenario_path, overrides, o.plugins, engine::ConfigureWhen::later);
+  const sim::ControllerEntry& entry = ex.scenario().controllers.at(0);
+  // The design runs in a worker like every other call of controller code; its report crosses back as JSON.
+  const std::vector<std::string> reports = engine::map_contained<std::string>(
+      1, [&](std::size_t) { return design_json(ex, ex.configure(entry)).dump(); },
+      engine::text_codec([](std::size_t, const engine::WorkerFailure& f) {
+        return nlohmann::json{{"worker_failure", sim::failure_reason_name(f.reason)}, {"detail", f.detail}}.dump();
+      }),
+      {.jobs = 1}, engine::isolation_for(ex.scenario(), o.isolation));
+  const nlohmann::json j = nlohmann::json::parse(reports[0]);
+  if (j.contains("worker_failure"))
+    throw ConfigError(ex.scenario().file + ": controllers." + entry.name + ": " + j["worker_failure"].get<std::string>() +
+                      ": " + j["detail"].get<std::string>());
   if (json) {
     out << j.dump(2) << "\n";
   } else {
-    out << "controller " << cc.entry.name << " (" << cc.entry.type << ")\n";
+    out << "controller " << entry.name << " (" << entry.type << ")\n";
     for (const auto& [k, v] : j["gains"].items()) out << "  " << k << " = " << v.dump() << "\n";
     out << "  closed-loop poles: " << j["closed_loop_poles"].dump() << "\n";
     for (const auto& w : j["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/process_pool.hpp"
 #include "sim/scenario.hpp"
 
 namespace ipbench::app {
@@ -15,6 +16,7 @@ struct RunOptions {
   std::vector<std::string> plugins;
   std::string out_dir;  ///< default results/<scenario name>
   int jobs = 0;         ///< runs in parallel (0 = one per core); results do not depend on it
+  engine::Isolation isolation = engine::Isolation::process;  ///< where controller code runs (docs/isolation.md)
 };
 
 /// `ipbench run`: every controller of the scenario, metrics.json + <controller>/trace.csv + resolved scenario.

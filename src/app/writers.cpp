@@ -108,29 +108,33 @@ std::string trace_csv(const sim::RunResult& r, std::size_t every) {
 
 nlohmann::json metrics_json(const sim::RunResult& r) {
   const sim::Metrics& m = r.metrics;
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  // A run whose worker died before it returned has no trace: no metric value stands for it, not even 0.
+  const bool traced = r.rows > 0;
+  auto num = [traced](double v) { return traced && std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"settling_time_s", num(m.settling_time_s)},
           {"settled", m.settled},
-          {"settling_band_rad", m.settling_band_rad},
-          {"overshoot_rad", m.overshoot_rad},
-          {"undershoot_rad", m.undershoot_rad},
-          {"steady_state_error_rad", m.steady_state_error_rad},
-          {"steady_state_error_x_m", m.steady_state_error_x_m},
-          {"max_abs_theta_rad", m.max_abs_theta_rad},
-          {"max_abs_x_m", m.max_abs_x_m},
-          {"max_abs_u_N", m.max_abs_u_N},
-          {"control_energy_N2s", m.control_energy_N2s},
-          {"total_variation_u_N", m.total_variation_u_N},
+          {"settling_band_rad", num(m.settling_band_rad)},
+          {"overshoot_rad", num(m.overshoot_rad)},
+          {"undershoot_rad", num(m.undershoot_rad)},
+          {"steady_state_error_rad", num(m.steady_state_error_rad)},
+          {"steady_state_error_x_m", num(m.steady_state_error_x_m)},
+          {"max_abs_theta_rad", num(m.max_abs_theta_rad)},
+          {"max_abs_x_m", num(m.max_abs_x_m)},
+          {"max_abs_u_N", num(m.max_abs_u_N)},
+          {"control_energy_N2s", num(m.control_energy_N2s)},
+          {"total_variation_u_N", num(m.total_variation_u_N)},
           {"failed", r.failure != sim::FailureReason::none},
           {"failure_reason", sim::failure_reason_name(r.failure)},
-          {"failure_time_s", r.failure != sim::FailureReason::none ? nlohmann::json(r.failure_time_s) : nlohmann::json(nullptr)},
+          {"failure_time_s", r.failure != sim::FailureReason::none && std::isfinite(r.failure_time_s)
+                                 ? nlohmann::json(r.failure_time_s) : nlohmann::json(nullptr)},
           {"failure_detail", r.failure != sim::FailureReason::none ? nlohmann::json(r.failure_detail) : nlohmann::json(nullptr)}};
 }
 
 std::string run_summary_line(const std::string& name, const sim::RunResult& r) {
   if (r.failure != sim::FailureReason::none)
-    return fmt::format("{}: FAILED at t = {:.3f} s: {}{}", name, r.failure_time_s, sim::failure_reason_name(r.failure),
-                       r.failure_detail.empty() ? "" : " (" + r.failure_detail + ")");
+    return fmt::format("{}: FAILED{}: {}{}", name,
+                       std::isfinite(r.failure_time_s) ? fmt::format(" at t = {:.3f} s", r.failure_time_s) : "",
+                       sim::failure_reason_name(r.failure), r.failure_detail.empty() ? "" : " (" + r.failure_detail + ")");
   return fmt::format("{}: max |theta| = {:.4f} rad, settling {}, max |u| = {:.3f} N", name, r.metrics.max_abs_theta_rad,
                      r.metrics.settled ? fmt::format("{:.3f} s", r.metrics.settling_time_s) : "not settled",
                      r.metrics.max_abs_u_N);
@@ -142,10 +146,10 @@ std::string yaml_text(const YAML::Node& node) {
   return std::string(e.c_str()) + "\n";
 }
 
-nlohmann::json controller_metrics_json(const sim::RunResult& r, const engine::ConfiguredController& cc) {
+nlohmann::json controller_metrics_json(const sim::RunResult& r, const std::string& type) {
   nlohmann::json m = metrics_json(r);
-  m["type"] = cc.entry.type;
-  const RunStatistics stats = cc.controller->run_statistics();
+  m["type"] = type;
+  const RunStatistics& stats = r.controller_statistics;
   if (!stats.empty()) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [name, v] : stats) j[name] = v;
@@ -155,7 +159,7 @@ nlohmann::json controller_metrics_json(const sim::RunResult& r, const engine::Co
 }
 
 nlohmann::json design_json(const engine::Experiment& ex, const engine::ConfiguredController& cc) {
-  const DesignReport r = cc.controller->design_report();
+  const DesignReport r = engine::watched_design_report(*cc.controller, ex.scenario());
   const ControllerContext& context = ex.context();
   nlohmann::json j;
   j["controller"] = cc.entry.name;

@@ -41,7 +41,7 @@ std::string run_summary_line(const std::string& controller, const sim::RunResult
 std::string yaml_text(const YAML::Node& node);
 
 /// The metrics of one run as metrics.json writes them, plus the controller's type and run statistics.
-nlohmann::json controller_metrics_json(const sim::RunResult& result, const engine::ConfiguredController& configured);
+nlohmann::json controller_metrics_json(const sim::RunResult& result, const std::string& type);
 
 /// The design report of a configured controller of `experiment` as JSON (gains, poles, state_space, warnings).
 nlohmann::json design_json(const engine::Experiment& experiment, const engine::ConfiguredController& configured);

@@ -13,6 +13,13 @@
 
 namespace {
 
+void add_isolation(CLI::App* cmd, std::string& isolation) {
+  cmd->add_option("--isolation", isolation,
+                  "where controller code runs: process (default: worker processes, so a controller that crashes, hangs or "
+                  "eats memory fails alone) or none (threads of this process; for debugging)")
+      ->check(CLI::IsMember({"process", "none"}));
+}
+
 void add_overrides(CLI::App* cmd, ipbench::sim::ScenarioOverrides& o, std::string& preset) {
   cmd->add_option("--preset", preset, "plant preset, overrides the scenario's")->check(CLI::IsMember({"paper", "ctms"}));
   cmd->add_option("--set", o.set, "override a scenario key, e.g. --set plant.pole_mass_kg=0.25 (repeatable)");
@@ -27,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
 
   ipbench::app::RunOptions run;
-  std::string preset;
+  std::string preset, isolation = "process";
   bool json = false;
   std::string model, design_controller;
 
@@ -39,6 +46,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(run_cmd, run.overrides, preset);
+  add_isolation(run_cmd, isolation);
 
   auto* list_cmd = app.add_subcommand("list", "print the registered controller names");
   list_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
@@ -55,6 +63,7 @@ int main(int argc, char** argv) {
   design_cmd->add_flag("--json", json, "print JSON");
   design_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(design_cmd, run.overrides, preset);
+  add_isolation(design_cmd, isolation);
 
   ipbench::report::Table4Options table;
   std::string table_preset = "all", shard;
@@ -66,6 +75,14 @@ int main(int argc, char** argv) {
   table_cmd->add_option("--spec", table.spec_path, "what to measure (default scenarios/table4.yaml)");
   table_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
   table_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+  table_cmd->add_option("--set", table.sets,
+                        "override a key of the base scenario, e.g. --set control.u_max_N=20 or "
+                        "--set controllers.lqr.Q={diag: [10, 1, 100, 1]} (repeatable)");
+  table_cmd->add_option("--controller", table.controllers, "only this controller's column (repeatable)");
+  table_cmd->add_flag("--resume", table.resume,
+                      "keep the items an interrupted run of the same table finished (its journal beside each preset "
+                      "folder) and run only the others; the result is the same as an uninterrupted run");
+  add_isolation(table_cmd, isolation);
 
   std::vector<std::string> merge_dirs;
   auto* merge_cmd = app.add_subcommand("merge", "combine --shard outputs into the tables of a single run");
@@ -74,6 +91,8 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("--spec", table.spec_path, "the spec the shards ran (default scenarios/table4.yaml)");
   merge_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
   merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with; repeatable");
+  merge_cmd->add_option("--set", table.sets, "the --set options the shards ran with; repeatable");
+  add_isolation(merge_cmd, isolation);
 
   ipbench::render::RenderOptions render;
   int render_fps = 0;
@@ -88,6 +107,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--gif", render.gif, "also write an animated GIF preview FILE.gif");
   render_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(render_cmd, render.overrides, preset);
+  add_isolation(render_cmd, isolation);
 
   try {
     app.parse(argc, argv);
@@ -101,6 +121,8 @@ int main(int argc, char** argv) {
     render.overrides.preset = preset;
   }
   run.plugins = plugins;
+  const auto iso = isolation == "none" ? ipbench::engine::Isolation::none : ipbench::engine::Isolation::process;
+  run.isolation = render.isolation = table.isolation = iso;
   try {
     if (*run_cmd) return ipbench::app::command_run(run, std::cerr);
     if (*render_cmd) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "sim/run_watch.hpp"
+
 namespace ipbench::engine {
 
 namespace {
@@ -82,6 +84,7 @@ ConfiguredController configure_controller(const sim::Scenario& s, const sim::Con
   ConfiguredController cc{entry, it->create(), {}};
   if (!cc.controller) throw ConfigError(it->default_source + ": controller factory of '" + entry.type + "' returned null");
   try {
+    const sim::WatchedCall watched(sim::RunWatch::configuring, s.limits.configure_deadline_s);
     cc.controller->configure(block, context);
   } catch (const ConfigError&) {
     throw;
@@ -99,10 +102,11 @@ control::StateSpace plant_seen_by(const ControllerContext& context, const Design
                                  report.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : context.output_matrix);
 }
 
-Experiment::Experiment(sim::Scenario scenario, Catalog catalog)
+Experiment::Experiment(sim::Scenario scenario, Catalog catalog, ConfigureWhen when)
     : scenario_(std::make_unique<sim::Scenario>(std::move(scenario))), catalog_(std::move(catalog)) {
   model_ = std::make_unique<plant::CartPoleModel>(sim::load_plant(*scenario_));
   context_ = std::make_unique<ControllerContext>(make_context(*scenario_, *model_));
+  if (when == ConfigureWhen::later) return;
   controllers_.reserve(scenario_->controllers.size());
   for (const auto& e : scenario_->controllers) controllers_.push_back(configure(e));
 }
@@ -123,6 +127,22 @@ YAML::Node Experiment::resolved_with_controllers() const {
     resolved["controllers"][cc.entry.name]["type"] = cc.entry.type;
   }
   return resolved;
+}
+
+YAML::Node Experiment::resolved_with(const std::vector<YAML::Node>& blocks) const {
+  YAML::Node resolved = YAML::Clone(scenario_->resolved);
+  for (std::size_t i = 0; i < scenario_->controllers.size() && i < blocks.size(); ++i) {
+    if (!blocks[i] || blocks[i].IsNull()) continue;
+    const sim::ControllerEntry& e = scenario_->controllers[i];
+    resolved["controllers"][e.name] = YAML::Clone(blocks[i]);
+    resolved["controllers"][e.name]["type"] = e.type;
+  }
+  return resolved;
+}
+
+DesignReport watched_design_report(const Controller& controller, const sim::Scenario& scenario) {
+  const sim::WatchedCall watched(sim::RunWatch::reporting, scenario.limits.configure_deadline_s);
+  return controller.design_report();
 }
 
 sim::RunResult Experiment::run(Controller& controller, const sim::Scenario& scenario, const plant::CartPoleModel& model) {

@@ -32,13 +32,19 @@ YAML::Node controller_defaults(const ControllerFactory& factory, const std::stri
 /// controller reads the true state; D = 0. Pair it with the report's state_space for closed-loop analysis.
 control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report);
 
+/// When an experiment configures the scenario's controllers: in its constructor, or later, one by one, by the
+/// caller (in isolated worker processes, say, so that a controller that crashes in configure() cannot take the
+/// caller with it).
+enum class ConfigureWhen { now, later };
+
 /// A scenario made ready to run. Movable, not copyable; the model and context stay at fixed addresses, so
 /// references handed out live as long as the experiment.
 class Experiment {
  public:
   /// Loads the scenario's plant, builds the design context and configures every controller the scenario lists
-  /// (all before anything runs, so a bad block fails before any run or file). Throws ConfigError.
-  Experiment(sim::Scenario scenario, Catalog catalog);
+  /// (all before anything runs, so a bad block fails before any run or file; with ConfigureWhen::later none is,
+  /// and configure(entry) does it on demand). Throws ConfigError.
+  Experiment(sim::Scenario scenario, Catalog catalog, ConfigureWhen when = ConfigureWhen::now);
   /// The scenario's plant and design context only: its controller list is dropped and none is configured
   /// (for commands and items that bring their own controllers, or none).
   static Experiment plant_only(sim::Scenario scenario);
@@ -54,6 +60,8 @@ class Experiment {
   const ConfiguredController& controller(std::size_t i) const { return controllers_.at(i); }
   /// The resolved scenario with every controller's resolved block and type added (what runs write beside results).
   YAML::Node resolved_with_controllers() const;
+  /// The same with the resolved blocks of the scenario's entries given, in the scenario's order (null: left out).
+  YAML::Node resolved_with(const std::vector<YAML::Node>& resolved_blocks) const;
 
   /// A new, independently configured instance of a controller type or scenario entry against this experiment's
   /// scenario and design context (for work run in parallel: one instance per run).
@@ -75,6 +83,10 @@ class Experiment {
   Catalog catalog_;
   std::vector<ConfiguredController> controllers_;
 };
+
+/// A configured controller's design_report(), published as a watched call (control.configure_deadline_s) for a
+/// supervising process: plugin code, so it may hang like configure().
+DesignReport watched_design_report(const Controller& controller, const sim::Scenario& scenario);
 
 /// The uncontrolled plant (u = 0): a controller with no design, for open-loop runs and tests.
 class ZeroController final : public Controller {

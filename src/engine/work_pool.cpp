@@ -1,7 +1,11 @@
 #include "engine/work_pool.hpp"
 
 #include <fmt/format.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
 
 #include <algorithm>
 #include <chrono>
@@ -11,6 +15,72 @@
 #include <thread>
 
 namespace ipbench::engine {
+
+namespace {
+
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// Columns of the terminal on stderr (COLUMNS, then 80, when it does not say).
+int terminal_columns() {
+  winsize ws{};
+  if (::ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) return ws.ws_col;
+  if (const char* c = std::getenv("COLUMNS")) {
+    const int n = std::atoi(c);
+    if (n > 0) return n;
+  }
+  return 80;
+}
+
+std::string duration_text(double s) {
+  if (!(s >= 0) || !std::isfinite(s)) return "?";
+  if (s < 100) return fmt::format("{:.0f} s", s);
+  if (s < 6000) return fmt::format("{:.0f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
+}  // namespace
+
+ProgressMeter::ProgressMeter(const WorkOptions& opts, std::size_t count)
+    : out_(opts.progress), unit_(opts.unit), count_(count), tty_(opts.progress && ::isatty(STDERR_FILENO)),
+      start_s_(now_s()) {}
+
+void ProgressMeter::update(std::size_t done) {
+  if (!out_) return;
+  const double now = now_s(), elapsed = now - start_s_;
+  const std::size_t total = std::max<std::size_t>(count_, 1);
+  if (!tty_) {
+    if (done * 10 / total > last_reported_ * 10 / total) {
+      *out_ << fmt::format("progress: {}/{} {}, {}\n", done, count_, unit_, duration_text(elapsed)) << std::flush;
+      last_reported_ = done;
+    }
+    return;
+  }
+  if (done < count_ && now - last_draw_s_ < 0.1) return;
+  last_draw_s_ = now;
+  const std::string eta = done > 0 && done < count_
+                              ? ", " + duration_text(elapsed / static_cast<double>(done) * static_cast<double>(count_ - done)) + " left"
+                              : "";
+  const std::string text = fmt::format(" {}/{} {}, {}{}", done, count_, unit_, duration_text(elapsed), eta);
+  // One line that never wraps: the bar takes what the text leaves, and goes when the terminal is too narrow.
+  const int columns = terminal_columns() - 1;
+  const int bar = std::min<int>(40, columns - static_cast<int>(text.size()) - 2);
+  std::string line;
+  if (bar >= 10) {
+    const int filled = static_cast<int>(static_cast<std::size_t>(bar) * done / total);
+    line = "[" + std::string(filled, '#') + std::string(bar - filled, ' ') + "]" + text;
+  } else {
+    line = text.substr(1);
+  }
+  if (static_cast<int>(line.size()) > columns) line.resize(std::max(columns, 0));
+  *out_ << "\r" << line << "\x1b[K" << std::flush;
+  drawn_ = true;
+}
+
+void ProgressMeter::finish() {
+  if (!out_ || !tty_ || !drawn_) return;
+  *out_ << "\n" << std::flush;
+  drawn_ = false;
+}
 
 int resolve_jobs(int jobs) {
   if (jobs > 0) return jobs;
@@ -55,36 +125,21 @@ void run_work(std::size_t count, const std::function<void(std::size_t)>& work, c
     }
   };
 
-  const bool tty = opts.progress && ::isatty(STDERR_FILENO);
+  ProgressMeter meter(opts, count);
   std::vector<std::thread> pool;
   pool.reserve(static_cast<std::size_t>(workers));
   for (int j = 0; j < workers; ++j) pool.emplace_back(worker);
-  const auto start = std::chrono::steady_clock::now();
-  std::size_t last_reported = 0;
   {
     std::unique_lock<std::mutex> l(mu);
     for (;;) {
-      const bool finished = changed.wait_for(l, std::chrono::milliseconds(tty ? 100 : 250),
+      const bool finished = changed.wait_for(l, std::chrono::milliseconds(100),
                                              [&] { return done == count || failure || stop_requested(); });
-      const std::size_t d = done;
-      if (opts.progress && !failure) {
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const std::size_t total = std::max<std::size_t>(count, 1);
-        if (tty) {
-          const int width = 40, filled = static_cast<int>(width * d / total);
-          *opts.progress << fmt::format("\r[{}{}] {}/{} {}, {:.0f} s", std::string(filled, '#'),
-                                        std::string(width - filled, ' '), d, count, opts.unit, secs)
-                         << std::flush;
-        } else if (d * 10 / total > last_reported * 10 / total) {
-          *opts.progress << fmt::format("progress: {}/{} {}, {:.0f} s\n", d, count, opts.unit, secs) << std::flush;
-          last_reported = d;
-        }
-      }
+      if (!failure) meter.update(done);
       if (finished) break;
     }
   }
   for (auto& t : pool) t.join();
-  if (tty) *opts.progress << "\n";
+  meter.finish();
   if (failure) std::rethrow_exception(failure);
   if (next.load() < count || done < count) throw WorkCancelled(fmt::format("cancelled after {} of {} {}", done, count, opts.unit));
 }

@@ -28,6 +28,24 @@ struct WorkOptions {
 /// Worker count for a requested --jobs value (0 = one per core, at least 1).
 int resolve_jobs(int jobs);
 
+/// The progress display of a pool: on a terminal one bar line that fits its width, with the elapsed time and an
+/// estimate of the time left; elsewhere one line per tenth done.
+class ProgressMeter {
+ public:
+  ProgressMeter(const WorkOptions& opts, std::size_t count);
+  /// Reports `done` items finished (redrawn at most every 0.1 s on a terminal).
+  void update(std::size_t done);
+  /// Ends the bar's line.
+  void finish();
+
+ private:
+  std::ostream* out_;
+  std::string unit_;
+  std::size_t count_, last_reported_ = 0;
+  bool tty_, drawn_ = false;
+  double start_s_, last_draw_s_ = -1.0;
+};
+
 /// Calls work(i) for i in [0, count) on opts.jobs threads; item i's exception, if any, is kept, the other workers
 /// finish their current item and take no new ones, and the exception of the lowest failing index is rethrown.
 void run_work(std::size_t count, const std::function<void(std::size_t)>& work, const WorkOptions& opts = {});

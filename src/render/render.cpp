@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "app/catalog.hpp"
+#include "engine/controller_runs.hpp"
 #include "app/writers.hpp"
 #include "engine/work_pool.hpp"
 
@@ -168,23 +169,24 @@ int command_render(const RenderOptions& o, std::ostream& log) {
   if (!o.gif.empty() && !ends_with(o.gif, ".gif"))
     throw ConfigError("--gif " + o.gif + ": expected a file name ending in .gif");
   const std::string path = o.out.empty() ? (fs::path(v.out_dir) / (loaded.name + ".mp4")).string() : o.out;
-  const engine::Experiment ex = app::prepare_experiment(std::move(loaded), o.plugins);
+  const engine::Experiment ex =
+      app::prepare_experiment(std::move(loaded), o.plugins, engine::ConfigureWhen::later);
   const sim::Scenario& s = ex.scenario();
   const plant::CartPoleModel& model = ex.model();
 
-  // One run per controller: the frames and the metrics below both come from these traces.
-  const std::vector<sim::RunResult> runs = engine::map_work<sim::RunResult>(
-      ex.size(), [&](std::size_t i) { return engine::Experiment::run(*ex.controller(i).controller, s, model); },
-      {.jobs = v.jobs});
+  // One run per controller (in worker processes: controller code never runs in this one, which renders): the
+  // frames and the metrics below both come from these traces.
+  const std::vector<engine::ControllerOutcome> outcomes =
+      engine::run_controllers(ex, {.jobs = v.jobs}, engine::isolation_for(s, o.isolation));
   bool any_failed = false;
   nlohmann::json metrics = nlohmann::json::object();
-  for (std::size_t i = 0; i < ex.size(); ++i) {
-    metrics[ex.controller(i).entry.name] = app::controller_metrics_json(runs[i], ex.controller(i));
-    any_failed = any_failed || runs[i].failure != sim::FailureReason::none;
-    log << app::run_summary_line(ex.controller(i).entry.name, runs[i]) << "\n";
+  for (const engine::ControllerOutcome& c : outcomes) {
+    metrics[c.entry.name] = app::controller_metrics_json(c.run, c.entry.type);
+    any_failed = any_failed || c.run.failure != sim::FailureReason::none;
+    log << app::run_summary_line(c.entry.name, c.run) << "\n";
   }
   std::vector<Track> tracks;
-  for (std::size_t i = 0; i < ex.size(); ++i) tracks.push_back({ex.controller(i).entry.name, &runs[i]});
+  for (const engine::ControllerOutcome& c : outcomes) tracks.push_back({c.entry.name, &c.run});
   const VideoPlan plan(s, model, v, tracks);
   const cv::Size size = plan.frame_size();
   log << fmt::format("render: {} frames of {}x{} ({}x{} tiles of {}x{}{}), {} fps, camera {} at {:.2f} m\n",

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/process_pool.hpp"
+
 #include "render/frames.hpp"
 #include "render/options.hpp"
 #include "render/video_file.hpp"
@@ -21,6 +23,7 @@ struct RenderOptions {
   std::string out;                    ///< FILE.mp4; default <render.out_dir>/<scenario name>.mp4
   std::string gif;                    ///< optional preview FILE.gif
   VideoOverrides video;               ///< --fps, --size, --layout
+  engine::Isolation isolation = engine::Isolation::process;  ///< where the controllers' runs happen
 };
 
 /// Runs every controller of the scenario once, then writes FILE.mp4 from those runs' traces and FILE.json

@@ -79,6 +79,10 @@ void panel(mglGraph& gr, const std::vector<Series>& series, const std::string& t
   gr.Label('x', xlabel.c_str(), 0);
   gr.ClearLegend();
   for (size_t i = 0; i < series.size(); ++i) {
+    if (series[i].x.empty()) {  // a run whose worker failed: no trace, only its name in the legend
+      if (legend) gr.AddLegend((plain(series[i].label) + " (no trace)").c_str(), (std::string(color(i)) + style_suffix).c_str());
+      continue;
+    }
     mglData x(static_cast<long>(series[i].x.size())), y(static_cast<long>(series[i].y.size()));
     for (size_t k = 0; k < series[i].x.size(); ++k) {
       x.a[k] = series[i].x[k];
@@ -101,6 +105,27 @@ void save(mglGraph& gr, const fs::path& path) {
 const size_t kX = 1, kXd = 2, kTh = 3, kThd = 4, kU = 5;
 
 }  // namespace
+
+namespace {
+
+// Fig. 7 shows KFMPC, or the first controller when KFMPC is not in the table.
+std::string fig7_controller(const std::vector<std::string>& controllers) {
+  return std::find(controllers.begin(), controllers.end(), "kfmpc") != controllers.end() ? "kfmpc" : controllers.front();
+}
+
+std::vector<std::string> fig7_sets(double force_N) {
+  return {fmt::format("disturbances=[{{type: pulse, start_s: 1.0, duration_s: 0.1, amplitude_N: {}}}]", force_N)};
+}
+
+}  // namespace
+
+std::vector<FigureRun> figure_runs(const std::vector<std::string>& controllers, const std::vector<double>& forces_N) {
+  std::vector<FigureRun> runs;
+  for (const auto& c : controllers) runs.push_back({c, {}});
+  if (controllers.empty()) return runs;
+  for (double f : forces_N) runs.push_back({fig7_controller(controllers), fig7_sets(f)});
+  return runs;
+}
 
 void write_figures(const FigureInputs& in, std::ostream& log) {
   const fs::path dir(in.out_dir);
@@ -142,13 +167,10 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     save(gr, dir / "fig6_control.png");
   }
   {  // Fig. 7: KFMPC (or the first controller) under a range of pulse amplitudes.
-    const std::string c = std::find(in.controllers.begin(), in.controllers.end(), "kfmpc") != in.controllers.end()
-                              ? "kfmpc"
-                              : in.controllers.front();
+    const std::string c = fig7_controller(in.controllers);
     std::vector<Series> ap, av;
     for (double f : in.forces_N) {
-      const sim::RunResult r = in.simulate(
-          c, {fmt::format("disturbances=[{{type: pulse, start_s: 1.0, duration_s: 0.1, amplitude_N: {}}}]", f)});
+      const sim::RunResult r = in.simulate(c, fig7_sets(f));
       const std::string label = fmt::format("F = {:g} N{}", f, r.failure != sim::FailureReason::none ? " (failed)" : "");
       ap.push_back(column(r, kTh, label));
       av.push_back(column(r, kThd, label));

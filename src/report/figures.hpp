@@ -23,6 +23,15 @@ struct FigureInputs {
   std::function<DesignReport(const std::string& c)> design;
 };
 
+/// A closed-loop run a figure draws: a controller on the base scenario with --set style overrides.
+struct FigureRun {
+  std::string controller;
+  std::vector<std::string> sets;
+};
+/// Every closed-loop run write_figures() asks in.simulate for, so a caller can compute them beforehand (in
+/// isolated workers, in parallel) and answer from those.
+std::vector<FigureRun> figure_runs(const std::vector<std::string>& controllers, const std::vector<double>& forces_N);
+
 /// Writes fig2_open_loop.png, fig5_states.png, fig6_control.png, fig7_forces.png, fig8_poles.png,
 /// fig9_bode.png into out_dir (atomically, via a temporary name).
 void write_figures(const FigureInputs& in, std::ostream& log);

@@ -4,10 +4,16 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <new>
 
 #include "app/catalog.hpp"
 #include "app/writers.hpp"
+#include "engine/controller_runs.hpp"
+#include "report/table4_rows.hpp"
 #include "engine/work_pool.hpp"
 #include "report/table4_writers.hpp"
 
@@ -19,59 +25,234 @@ namespace {
 
 using Results = std::map<std::string, json>;
 using Timing = std::map<std::string, double>;
+using Blocks = std::map<std::string, std::map<std::string, YAML::Node>>;  // preset -> controller -> resolved block
 
-// Runs the selected items on the engine's worker pool; results by item id. An item's error names the item.
-void run_items(const Table4Runner& runner, const std::vector<const Item*>& todo, int jobs, Results& results,
-               Timing& timing, std::ostream& log) {
-  std::vector<double> cost(todo.size(), -1.0);
-  const std::vector<json> out = engine::map_work<json>(
+// What one item sends back: its result and, for the nominal run, the median step cost (wall time, kept apart
+// from the results so that they stay deterministic).
+struct ItemResult {
+  json value;
+  double step_cost_ns = -1.0;
+};
+
+json item_record(const ItemResult& r) { return {{"v", r.value}, {"c", r.step_cost_ns}}; }
+ItemResult item_from_record(const json& j) { return {j.at("v"), j.at("c").get<double>()}; }
+
+engine::Codec<ItemResult> item_codec(const std::vector<const Item*>& todo) {
+  return {[](const ItemResult& r) {
+            const std::vector<std::uint8_t> b = json::to_cbor(item_record(r));
+            return std::string(b.begin(), b.end());
+          },
+          [](const std::string& s) { return item_from_record(json::from_cbor(s)); },
+          [&todo](std::size_t i, const engine::WorkerFailure& f) { return ItemResult{failed_item_json(*todo[i], f)}; }};
+}
+
+// The finished items of one preset, appended as they finish (one JSON line each, flushed), so that `--resume`
+// after a kill or Ctrl-C runs only the others. Its first line names the run it belongs to.
+class Journal {
+ public:
+  Journal(fs::path path, json run_key, bool resume) : path_(std::move(path)) {
+    const std::string header = json{{"ipbench_table4_journal", 1}, {"run", run_key}}.dump();
+    if (resume) {
+      std::ifstream in(path_);
+      std::string line;
+      if (in && std::getline(in, line)) {
+        if (line != header)
+          throw ConfigError("--resume: " + path_.string() + " was written by another table4 run (other spec, presets, "
+                            "controllers, --set, shard or ipbench revision); run without --resume to start afresh");
+        while (std::getline(in, line)) {
+          if (in.eof()) break;  // a last line without its newline was cut by the kill: that item runs again
+          try {
+            const json j = json::parse(line);
+            loaded_[j.at("id").get<std::string>()] = item_from_record(j);
+          } catch (const std::exception&) {
+            break;
+          }
+        }
+      }
+    }
+    fs::create_directories(path_.parent_path());
+    // Rewritten with what was kept, so a torn last line never sits in the middle of the file.
+    std::string keep = header + "\n";
+    for (const auto& [id, r] : loaded_) {
+      json j = item_record(r);
+      j["id"] = id;
+      keep += j.dump() + "\n";
+    }
+    app::write_file_atomic(path_.string(), keep);
+    file_ = std::fopen(path_.c_str(), "ab");
+    if (!file_) throw std::runtime_error(path_.string() + ": cannot open the resume journal: " + std::strerror(errno));
+  }
+  ~Journal() {
+    if (file_) std::fclose(file_);
+  }
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  const std::map<std::string, ItemResult>& loaded() const { return loaded_; }
+  void append(const std::string& id, const ItemResult& r) {
+    json j = item_record(r);
+    j["id"] = id;
+    const std::string line = j.dump() + "\n";
+    if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
+      throw std::runtime_error(path_.string() + ": cannot write the resume journal: " + std::strerror(errno));
+  }
+  void remove() {
+    std::fclose(file_);
+    file_ = nullptr;
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+
+ private:
+  fs::path path_;
+  std::map<std::string, ItemResult> loaded_;
+  std::FILE* file_ = nullptr;
+};
+
+// Configures every controller of every preset once, in workers, before any item: a bad --set or block is bad
+// input (exit 2) before anything is computed; a controller whose configure() crashes or hangs loses its items.
+Blocks configure_all(const Table4Plan& plan, const Table4Runner& runner, const Table4Options& o,
+                     std::map<std::string, engine::WorkerFailure>& failures, std::ostream& log) {
+  Blocks blocks;
+  for (const auto& preset : plan.presets) {
+    const engine::Experiment& ex = runner.preset(preset);
+    std::vector<sim::ControllerEntry> entries;
+    for (const auto& c : plan.controllers) entries.push_back(runner.entry(preset, c));
+    const std::vector<engine::ConfigureOutcome> out =
+        engine::configure_contained(ex, entries, {.jobs = o.jobs}, engine::isolation_for(ex.scenario(), o.isolation));
+    for (size_t i = 0; i < entries.size(); ++i) {
+      blocks[preset][entries[i].name] = out[i].resolved_block;
+      if (!out[i].failure) continue;
+      failures[preset + "/" + entries[i].name] = *out[i].failure;
+      log << fmt::format("table4: {}/{}: configure() failed in its worker: {}: {}; its items are marked failed\n", preset,
+                         entries[i].name, sim::failure_reason_name(out[i].failure->reason), out[i].failure->detail);
+    }
+  }
+  return blocks;
+}
+
+// Runs the selected items in the engine's workers; results by item id, recorded in the journals as they come.
+void run_items(const Table4Runner& runner, const std::vector<const Item*>& todo, const Table4Options& o,
+               std::map<std::string, Journal>& journals, Results& results, Timing& timing, std::ostream& log) {
+  if (todo.empty()) return;
+  engine::IsolationOptions iso = engine::isolation_for(runner.preset(todo.front()->preset).scenario(), o.isolation);
+  iso.label = [&](std::size_t i) { return todo[i]->id(); };
+  engine::map_contained<ItemResult>(
       todo.size(),
       [&](std::size_t i) {
         try {
-          return runner.run(*todo[i], todo[i]->task == Task::nominal ? &cost[i] : nullptr);
+          ItemResult r;
+          r.value = runner.run(*todo[i], todo[i]->task == Task::nominal ? &r.step_cost_ns : nullptr);
+          return r;
+        } catch (const std::bad_alloc&) {
+          throw;
         } catch (const std::exception& e) {
           throw ConfigError(todo[i]->id() + ": " + e.what());
         }
       },
-      {.jobs = jobs, .unit = "items", .progress = &log});
-  for (size_t i = 0; i < todo.size(); ++i) {
-    results[todo[i]->id()] = out[i];
-    if (cost[i] >= 0) timing[todo[i]->id()] = cost[i];
-  }
+      item_codec(todo), {.jobs = o.jobs, .unit = "items", .progress = &log}, iso,
+      [&](std::size_t i, const ItemResult& r) {
+        results[todo[i]->id()] = r.value;
+        if (r.step_cost_ns >= 0) timing[todo[i]->id()] = r.step_cost_ns;
+        journals.at(todo[i]->preset).append(todo[i]->id(), r);
+      });
 }
 
 void write_all(const Table4Plan& plan, const Table4Options& o, const Table4Runner& runner, const Results& results,
-               const Timing& timing, std::ostream& log) {
+               const Timing& timing, const Blocks& blocks, std::ostream& log) {
   const PaperValues paper = load_paper_values(std::string(IPBENCH_SOURCE_DIR) + "/data/table4_paper.csv");
   for (const auto& preset : plan.presets)
-    write_preset({plan, runner, preset, results, timing, paper, (fs::path(o.out_dir) / preset).string(), o.figures},
+    write_preset({plan, runner, preset, results, timing, paper, (fs::path(o.out_dir) / preset).string(), o.figures,
+                  blocks.at(preset), o.isolation, o.jobs},
                  log);
+}
+
+// One line per controller that failed its own items, naming it and why (the tables say it too).
+bool report_faults(const Table4Plan& plan, const Results& results, std::ostream& log) {
+  bool any = false;
+  for (const auto& preset : plan.presets)
+    for (const auto& c : plan.controllers) {
+      int n = 0, of = 0;
+      std::string first;
+      for (const auto& it : plan.items) {
+        if (it.preset != preset || it.controller != c) continue;
+        const auto r = results.find(it.id());
+        if (r == results.end()) continue;
+        ++of;
+        if (!is_fault(r->second)) continue;
+        if (n++ == 0)
+          first = fmt::format("{}: {}", r->second["failure_reason"].get<std::string>(),
+                              r->second.value("failure_detail", std::string()));
+      }
+      if (n == 0) continue;
+      any = true;
+      log << fmt::format("table4: {}/{} FAILED {} of {} items, first: {}\n", preset, c, n, of, first);
+    }
+  return any;
+}
+
+// What a journal must match to be resumed: everything that decides the items' results.
+json run_key(const Table4Plan& plan, const Table4Options& o) {
+  json provenance = app::provenance_json();
+  return {{"spec", app::yaml_text(plan.spec.resolved)}, {"presets", plan.presets}, {"controllers", plan.controllers},
+          {"sets", plan.sets}, {"plugins", o.plugins}, {"shard", {o.shard_index, o.shard_count}},
+          {"ipbench", provenance.value("ipbench_version", json())}, {"revision", provenance.value("git_revision", json())},
+          {"dirty", provenance.value("git_tree_dirty", json())}};
 }
 
 }  // namespace
 
 int command_table4(const Table4Options& o, std::ostream& log) {
-  const Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), o.presets);
+  const Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), o.presets, o.sets,
+                                    o.controllers);
   const Table4Runner runner(plan);
   std::vector<const Item*> todo;
   for (size_t i = 0; i < plan.items.size(); ++i)
     if (o.shard_count == 0 || static_cast<int>(i % static_cast<size_t>(o.shard_count)) == o.shard_index - 1)
       todo.push_back(&plan.items[i]);
-  log << fmt::format("table4: {} controllers x {} presets, {} of {} items, {} workers\n", plan.controllers.size(),
-                     plan.presets.size(), todo.size(), plan.items.size(), engine::resolve_jobs(o.jobs));
+  std::map<std::string, engine::WorkerFailure> configure_failures;
+  const Blocks blocks = configure_all(plan, runner, o, configure_failures, log);
+
+  std::map<std::string, Journal> journals;
+  const json key = run_key(plan, o);
+  const std::string shard_suffix = o.shard_count > 0 ? fmt::format("-shard-{}-of-{}", o.shard_index, o.shard_count) : "";
+  for (const auto& preset : plan.presets)
+    journals.try_emplace(preset, fs::path(o.out_dir) / ("." + preset + ".resume" + shard_suffix + ".jsonl"), key, o.resume);
   Results results;
   Timing timing;
-  run_items(runner, todo, o.jobs, results, timing, log);
+  std::vector<const Item*> remaining;
+  std::size_t resumed = 0;
+  for (const Item* it : todo) {
+    const Journal& j = journals.at(it->preset);
+    const auto done = j.loaded().find(it->id());
+    const auto failed = configure_failures.find(it->preset + "/" + it->controller);
+    if (done != j.loaded().end()) {
+      results[it->id()] = done->second.value;
+      if (done->second.step_cost_ns >= 0) timing[it->id()] = done->second.step_cost_ns;
+      ++resumed;
+    } else if (failed != configure_failures.end()) {
+      results[it->id()] = failed_item_json(*it, failed->second);
+    } else {
+      remaining.push_back(it);
+    }
+  }
+  log << fmt::format("table4: {} controllers x {} presets, {} of {} items{}, {} workers ({} isolation)\n",
+                     plan.controllers.size(), plan.presets.size(), todo.size(), plan.items.size(),
+                     o.resume ? fmt::format(" ({} done before, resumed)", resumed) : "", engine::resolve_jobs(o.jobs),
+                     engine::isolation_name(o.isolation));
+  run_items(runner, remaining, o, journals, results, timing, log);
+  const bool faults = report_faults(plan, results, log);
   if (o.shard_count > 0) {
     const json shard = {{"shard", o.shard_index}, {"of", o.shard_count}, {"presets", plan.presets},
                         {"controllers", plan.controllers}, {"items", results}, {"timing_ns", timing}};
     const fs::path file = fs::path(o.out_dir) / fmt::format("shard-{}-of-{}.json", o.shard_index, o.shard_count);
     app::write_file_atomic(file.string(), shard.dump(1) + "\n");
     log << "wrote " << file.string() << "\n";
-    return 0;
+  } else {
+    write_all(plan, o, runner, results, timing, blocks, log);
   }
-  write_all(plan, o, runner, results, timing, log);
-  return 0;
+  for (auto& [preset, j] : journals) j.remove();
+  return faults ? 1 : 0;
 }
 
 int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, std::ostream& log) {
@@ -105,7 +286,7 @@ int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, 
       for (const auto& [k, v] : j.at("timing_ns").items()) timing[k] = v.get<double>();
     }
   }
-  const Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), presets);
+  const Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), presets, o.sets);
   if (plan.controllers != controllers)
     throw ConfigError("merge: the shards ran controllers " + json(controllers).dump() + " but this ipbench has " +
                       json(plan.controllers).dump() + " (pass the same --plugin options)");
@@ -113,8 +294,10 @@ int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, 
     if (!results.count(it.id())) throw ConfigError("merge: missing result for item " + it.id() + " (a shard is missing)");
   const Table4Runner runner(plan);
   log << fmt::format("merge: {} items from {} folders\n", results.size(), dirs.size());
-  write_all(plan, o, runner, results, timing, log);
-  return 0;
+  std::map<std::string, engine::WorkerFailure> configure_failures;
+  const Blocks blocks = configure_all(plan, runner, o, configure_failures, log);
+  write_all(plan, o, runner, results, timing, blocks, log);
+  return report_faults(plan, results, log) ? 1 : 0;
 }
 
 }  // namespace ipbench::report

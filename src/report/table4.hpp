@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/process_pool.hpp"
+
 namespace ipbench::report {
 
 struct Table4Options {
@@ -19,6 +21,10 @@ struct Table4Options {
   int shard_count = 0;
   std::vector<std::string> plugins;
   bool figures = true;
+  std::vector<std::string> sets;         ///< --set KEY=VALUE on the base scenario; controllers.NAME.KEY sets a block
+  std::vector<std::string> controllers;  ///< --controller: only these columns (default: every registered one)
+  engine::Isolation isolation = engine::Isolation::process;  ///< where controller code runs
+  bool resume = false;                   ///< --resume: keep the finished items of an interrupted run
 };
 
 /// Runs the table (or one shard of its work list). Returns the exit code.

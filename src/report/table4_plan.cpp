@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "api/config.hpp"
 #include "app/writers.hpp"
 #include "control/frequency.hpp"
 #include "control/lti.hpp"
@@ -22,8 +23,11 @@ std::string num(double v) { return fmt::format("{:.17g}", v); }
 const char* const kPaperOrder[] = {"pid", "fuzzy", "lqr", "hinf", "fsmc", "blqg", "kfmpc"};
 
 // Largest value in (0, max] for which ok() holds, assuming ok is monotone: expand by doubling, then bisect.
+// ok(v, fault) sets *fault for a run the controller itself failed (NaN, throw, ...): the answer then says so.
 template <class Ok>
-json bisect(Ok ok, double first, double max, double tolerance) {
+json bisect(Ok ok_with_fault, double first, double max, double tolerance) {
+  json fault;
+  auto ok = [&](double v) { return ok_with_fault(v, fault.is_null() ? &fault : nullptr); };
   double lo = 0.0, hi = first;
   int runs = 0;
   while (hi < max && (++runs, ok(hi))) {
@@ -37,8 +41,20 @@ json bisect(Ok ok, double first, double max, double tolerance) {
     if (ok(mid)) lo = mid;
     else hi = mid;
   }
-  return {{"largest_passing", lo}, {"first_failing", lo >= max ? json(nullptr) : json(hi)}, {"runs", runs},
-          {"capped", lo >= max}};
+  json out = {{"largest_passing", lo}, {"first_failing", lo >= max ? json(nullptr) : json(hi)}, {"runs", runs},
+              {"capped", lo >= max}};
+  if (!fault.is_null()) {
+    out["failed"] = true;
+    out["failure_reason"] = fault["failure_reason"];
+    out["failure_detail"] = fault["failure_detail"];
+  }
+  return out;
+}
+
+// Records the first run of a bisection that the controller failed.
+void note_fault(const sim::RunResult& r, json* fault) {
+  if (fault && sim::is_controller_fault(r.failure))
+    *fault = {{"failure_reason", sim::failure_reason_name(r.failure)}, {"failure_detail", r.failure_detail}};
 }
 
 }  // namespace
@@ -69,9 +85,22 @@ std::vector<std::string> column_order(const engine::Catalog& catalog) {
   return out;
 }
 
-Table4Plan make_plan(Table4Spec spec, engine::Catalog catalog, std::vector<std::string> presets) {
-  Table4Plan p{std::move(spec), std::move(catalog), {}, std::move(presets), {}};
+Table4Plan make_plan(Table4Spec spec, engine::Catalog catalog, std::vector<std::string> presets,
+                     std::vector<std::string> sets, const std::vector<std::string>& only) {
+  Table4Plan p{std::move(spec), std::move(catalog), {}, std::move(presets), {}, std::move(sets)};
   p.controllers = column_order(p.catalog);
+  for (const auto& c : only)
+    if (std::find(p.controllers.begin(), p.controllers.end(), c) == p.controllers.end())
+      throw ConfigError("--controller " + c + ": not a registered controller; registered: " + json(p.controllers).dump());
+  if (!only.empty())
+    std::erase_if(p.controllers, [&](const std::string& c) { return std::find(only.begin(), only.end(), c) == only.end(); });
+  for (const auto& a : p.sets) {
+    if (a.rfind("controllers.", 0) != 0) continue;
+    const std::string name = a.substr(12, a.find_first_of(".=", 12) - 12);
+    if (std::find(p.controllers.begin(), p.controllers.end(), name) == p.controllers.end())
+      throw ConfigError("--set " + a + ": '" + name + "' is not a controller of this table; its controllers: " +
+                        json(p.controllers).dump());
+  }
   for (const auto& preset : p.presets)
     for (const auto& c : p.controllers) {
       p.items.push_back({preset, c, Task::nominal, 0});
@@ -84,14 +113,60 @@ Table4Plan make_plan(Table4Spec spec, engine::Catalog catalog, std::vector<std::
   return p;
 }
 
+json failed_item_json(const Item& it, const engine::WorkerFailure& f) {
+  json j;
+  switch (it.task) {
+    case Task::nominal:
+    case Task::noise:
+    case Task::monte_carlo:
+      j = app::metrics_json(engine::failed_run(f));
+      if (it.task == Task::monte_carlo) j["within_stable_range"] = false;
+      return j;
+    case Task::pulse:
+    case Task::angle:
+      j = {{"largest_passing", nullptr}, {"first_failing", nullptr}, {"runs", 0}, {"capped", false}};
+      break;
+    case Task::linear:
+      j = {{"linear", false}};
+      break;
+  }
+  j["failed"] = true;
+  j["failure_reason"] = sim::failure_reason_name(f.reason);
+  j["failure_detail"] = f.detail;
+  return j;
+}
+
 Table4Runner::Table4Runner(const Table4Plan& plan) : spec_(plan.spec) {
-  for (const auto& preset : plan.presets) presets_.emplace(preset, engine::Experiment(variant(preset, {}), plan.catalog));
+  for (const auto& a : plan.sets)
+    if (a.rfind("controllers.", 0) != 0) sets_.push_back(a);
+  for (const auto& preset : plan.presets) {
+    // The controllers' blocks: the base scenario's, with --set controllers.NAME.KEY applied (its source records
+    // those keys, so a bad value is reported as "--set controllers.NAME.KEY").
+    sim::ScenarioOverrides o;
+    o.preset = preset;
+    o.set = plan.sets;
+    o.controllers = plan.controllers;
+    o.require_controllers = false;
+    sim::Scenario base = sim::load_scenario(spec_.base_scenario, o);
+    for (const auto& e : base.controllers) entries_[preset][e.name] = e;
+    base.controllers.clear();  // items configure their own controllers
+    presets_.emplace(preset, engine::Experiment(std::move(base), plan.catalog));
+  }
+}
+
+const sim::ControllerEntry& Table4Runner::entry(const std::string& preset, const std::string& name) const {
+  const auto& entries = entries_.at(preset);
+  const auto it = entries.find(name);
+  if (it == entries.end()) throw ConfigError("table4: controller " + name + " is not a column of this table");
+  return it->second;
 }
 
 sim::Scenario Table4Runner::variant(const std::string& preset, std::vector<std::string> sets) const {
   sim::ScenarioOverrides o;
   o.preset = preset;
-  o.set = std::move(sets);
+  // The command line's --set first, so the item's own assignments (noise level, pulse) win where both set a key.
+  o.set = sets_;
+  o.set.insert(o.set.end(), sets.begin(), sets.end());
   o.require_controllers = false;
   o.controllers = {"none"};
   sim::Scenario s = sim::load_scenario(spec_.base_scenario, o);
@@ -102,32 +177,34 @@ sim::Scenario Table4Runner::variant(const std::string& preset, std::vector<std::
 sim::RunResult Table4Runner::simulate(const std::string& preset, const std::string& name, const sim::Scenario& s,
                                       const plant::CartPoleModel* model) const {
   const engine::Experiment& ex = presets_.at(preset);
-  engine::ConfiguredController cc = ex.configure(name);
+  engine::ConfiguredController cc = ex.configure(entry(preset, name));
   return engine::Experiment::run(*cc.controller, s, model ? *model : ex.model());
 }
 
-bool Table4Runner::pulse_ok(const std::string& preset, const std::string& name, double amplitude) const {
+bool Table4Runner::pulse_ok(const std::string& preset, const std::string& name, double amplitude, json* fault) const {
   const sim::Scenario s = variant(preset, {fmt::format("disturbances=[{{type: pulse, start_s: {}, duration_s: {}, "
                                                        "amplitude_N: {}}}]",
                                                        num(spec_.pulse_start_s), num(spec_.pulse_duration_s),
                                                        num(amplitude)),
                                            "sensors.noise_percent=" + num(spec_.pulse_noise_percent)});
   const sim::RunResult r = simulate(preset, name, s);
+  note_fault(r, fault);
   return r.failure == sim::FailureReason::none && r.metrics.max_abs_theta_rad <= spec_.stable_range_rad;
 }
 
-bool Table4Runner::angle_ok(const std::string& preset, const std::string& name, double theta0) const {
+bool Table4Runner::angle_ok(const std::string& preset, const std::string& name, double theta0, json* fault) const {
   const sim::Scenario s = variant(preset, {"disturbances=[]", "sensors.noise_percent=0",
                                            "plant.initial_state.theta=" + num(theta0),
                                            "duration_s=" + num(spec_.angle_duration_s),
                                            "failure.max_abs_theta_rad=" + num(std::max(1.5, 1.25 * spec_.angle_max_rad))});
   const sim::RunResult r = simulate(preset, name, s);
+  note_fault(r, fault);
   return r.failure == sim::FailureReason::none && r.metrics.settled;
 }
 
 json Table4Runner::linear_json(const std::string& preset, const std::string& name) const {
   const engine::Experiment& ex = presets_.at(preset);
-  const DesignReport r = ex.configure(name).controller->design_report();
+  const DesignReport r = engine::watched_design_report(*ex.configure(entry(preset, name)).controller, ex.scenario());
   if (!r.state_space) return {{"linear", false}};
   const control::StateSpace plant = engine::plant_seen_by(ex.context(), r);
   const Eigen::VectorXcd poles = control::sorted_eigenvalues(control::closed_loop_matrix(plant, *r.state_space));
@@ -170,10 +247,10 @@ json Table4Runner::run(const Item& it, double* step_cost_ns) const {
       return app::metrics_json(simulate(it.preset, it.controller, variant(it.preset, {"sensors.noise_percent=" + num(level)})));
     }
     case Task::pulse:
-      return bisect([&](double a) { return pulse_ok(it.preset, it.controller, a); }, 1.0, spec_.pulse_max_N,
+      return bisect([&](double a, json* fault) { return pulse_ok(it.preset, it.controller, a, fault); }, 1.0, spec_.pulse_max_N,
                     spec_.pulse_tolerance);
     case Task::angle:
-      return bisect([&](double a) { return angle_ok(it.preset, it.controller, a); }, 0.05, spec_.angle_max_rad,
+      return bisect([&](double a, json* fault) { return angle_ok(it.preset, it.controller, a, fault); }, 0.05, spec_.angle_max_rad,
                     spec_.angle_tolerance);
     case Task::monte_carlo: {
       const sim::Scenario s = variant(it.preset, monte_carlo_sets(it.preset, it.index));

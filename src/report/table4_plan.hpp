@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/experiment.hpp"
+#include "engine/process_pool.hpp"
 #include "report/table4_spec.hpp"
 
 namespace ipbench::report {
@@ -33,13 +34,20 @@ struct Table4Plan {
   std::vector<std::string> controllers;
   std::vector<std::string> presets;
   std::vector<Item> items;
+  std::vector<std::string> sets;  ///< --set assignments on the base scenario (controllers.NAME.KEY ones set blocks)
 };
 
 /// The paper's column order, then the other controllers of the catalog in listing order.
 std::vector<std::string> column_order(const engine::Catalog& catalog);
 
-/// Every item of the spec for these presets and the catalog's controllers.
-Table4Plan make_plan(Table4Spec spec, engine::Catalog catalog, std::vector<std::string> presets);
+/// Every item of the spec for these presets and the catalog's controllers (only those of `only`, when given, in
+/// column order); `sets` are --set assignments on the base scenario. Throws ConfigError for an unknown controller.
+Table4Plan make_plan(Table4Spec spec, engine::Catalog catalog, std::vector<std::string> presets,
+                     std::vector<std::string> sets = {}, const std::vector<std::string>& only = {});
+
+/// The result of an item whose worker failed (crash, deadline, memory): the item's usual keys with null values,
+/// `failed: true` and the worker's failure_reason and failure_detail.
+nlohmann::json failed_item_json(const Item& item, const engine::WorkerFailure& failure);
 
 /// Runs items: one prepared experiment per preset (base scenario, plant, design context), shared read-only by
 /// the workers; every item configures its own controller instance.
@@ -52,6 +60,8 @@ class Table4Runner {
 
   /// The preset's base experiment (no controllers configured).
   const engine::Experiment& preset(const std::string& preset) const { return presets_.at(preset); }
+  /// Controller `name` as the base scenario of the preset lists it (its block, with --set applied).
+  const sim::ControllerEntry& entry(const std::string& preset, const std::string& name) const;
   /// The base scenario of a preset with --set style overrides.
   sim::Scenario variant(const std::string& preset, std::vector<std::string> sets) const;
   /// Controller `name` designed on the preset's nominal plant, run on `scenario` (and `model` when given).
@@ -59,13 +69,15 @@ class Table4Runner {
                           const plant::CartPoleModel* model = nullptr) const;
 
  private:
-  bool pulse_ok(const std::string& preset, const std::string& name, double amplitude_N) const;
-  bool angle_ok(const std::string& preset, const std::string& name, double theta0_rad) const;
+  bool pulse_ok(const std::string& preset, const std::string& name, double amplitude_N, nlohmann::json* fault) const;
+  bool angle_ok(const std::string& preset, const std::string& name, double theta0_rad, nlohmann::json* fault) const;
   nlohmann::json linear_json(const std::string& preset, const std::string& name) const;
   std::vector<std::string> monte_carlo_sets(const std::string& preset, int k) const;
 
   const Table4Spec& spec_;
+  std::vector<std::string> sets_;
   std::map<std::string, engine::Experiment> presets_;
+  std::map<std::string, std::map<std::string, sim::ControllerEntry>> entries_;
 };
 
 }  // namespace ipbench::report

@@ -114,6 +114,32 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
       fmt::format("steady-state error, mean abs(theta) over the last {:g} s", base.metrics.steady_window_s), "rad",
       "steady_state_error_percent", metric(Task::nominal, 0, "steady_state_error_rad"));
   add("failed", "failed", "", "", metric(Task::nominal, 0, "failed"));
+  // Why: the nominal run's reason, else the first fault of the controller's own (NaN, throw, crash, deadline,
+  // memory) in any item; the count says how many of its items the controller itself failed.
+  auto items_of = [&](const std::string& c) {
+    std::vector<std::string> ids;
+    ids.push_back(Item{preset, c, Task::nominal, 0}.id());
+    for (size_t i = 0; i < spec.noise_levels.size(); ++i) ids.push_back(Item{preset, c, Task::noise, int(i)}.id());
+    ids.push_back(Item{preset, c, Task::pulse, 0}.id());
+    ids.push_back(Item{preset, c, Task::angle, 0}.id());
+    ids.push_back(Item{preset, c, Task::linear, 0}.id());
+    for (int k = 0; k < spec.mc_plants; ++k) ids.push_back(Item{preset, c, Task::monte_carlo, k}.id());
+    return ids;
+  };
+  add("failure_reason", "why it failed: the nominal run's reason, else the controller's first fault in any item", "", "",
+      [&](const std::string& c) {
+        const json& nominal = get(c, Task::nominal, 0);
+        if (nominal.value("failed", false)) return nominal["failure_reason"];
+        for (const auto& id : items_of(c))
+          if (is_fault(results.at(id))) return results.at(id)["failure_reason"];
+        return json(nullptr);
+      });
+  add("faulty_items", "items the controller itself failed (NaN, throw, crash, deadline, memory)", "", "",
+      [&](const std::string& c) {
+        int n = 0;
+        for (const auto& id : items_of(c)) n += is_fault(results.at(id));
+        return json(n);
+      });
   std::string levels;
   for (double l : spec.noise_levels) levels += fmt::format("{}{:g}", levels.empty() ? "" : " ", l);
   add("noise_percent", "sensor noise (paper: what its source used; ours: the sweep below)", "%", "noise_percent",
@@ -131,18 +157,24 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
       fmt::format("Monte Carlo: share of {} plants (+/-{:g} %) within {}", spec.mc_plants, 100 * spec.mc_uncertainty, range),
       "", "", [&](const std::string& c) {
         int ok = 0;
-        for (int k = 0; k < spec.mc_plants; ++k) ok += get(c, Task::monte_carlo, k)["within_stable_range"].get<bool>();
+        for (int k = 0; k < spec.mc_plants; ++k) ok += get(c, Task::monte_carlo, k).value("within_stable_range", false);
         return json(static_cast<double>(ok) / spec.mc_plants);
       });
   add("mc_worst_peak_rad", "Monte Carlo: worst peak abs(theta)", "rad", "", [&](const std::string& c) {
     double worst = 0.0;
-    for (int k = 0; k < spec.mc_plants; ++k)
-      worst = std::max(worst, get(c, Task::monte_carlo, k)["max_abs_theta_rad"].get<double>());
-    return json(worst);
+    bool any = false;
+    for (int k = 0; k < spec.mc_plants; ++k) {
+      const json& v = get(c, Task::monte_carlo, k)["max_abs_theta_rad"];
+      if (!v.is_number()) continue;  // a sample whose worker failed has no peak
+      worst = std::max(worst, v.get<double>());
+      any = true;
+    }
+    return any ? json(worst) : json(nullptr);
   });
   auto lin = [&](const char* k) {
     return [&, k](const std::string& c) {
       const json& j = get(c, Task::linear, 0);
+      if (j.value("failed", false)) return json("failed");
       return j["linear"].get<bool>() ? j[k] : json("n/a");
     };
   };
@@ -154,6 +186,20 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
   add("control_energy_N2s", "control effort, integral of u^2", "N^2 s", "", metric(Task::nominal, 0, "control_energy_N2s"));
   add("max_abs_u_N", "peak abs(u)", "N", "", metric(Task::nominal, 0, "max_abs_u_N"));
   return rows;
+}
+
+bool is_fault(const json& result) {
+  static const std::vector<std::string> faults = [] {
+    std::vector<std::string> names;
+    for (auto r : {sim::FailureReason::controller_failed, sim::FailureReason::controller_nan,
+                   sim::FailureReason::controller_exception, sim::FailureReason::controller_crashed,
+                   sim::FailureReason::controller_timeout, sim::FailureReason::controller_out_of_memory})
+      names.push_back(sim::failure_reason_name(r));
+    return names;
+  }();
+  const auto it = result.find("failure_reason");
+  return it != result.end() && it->is_string() &&
+         std::find(faults.begin(), faults.end(), it->get<std::string>()) != faults.end();
 }
 
 std::string cell(const json& v, int digits) {

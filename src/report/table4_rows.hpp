@@ -34,6 +34,10 @@ std::string paper_column(const std::string& controller);
 /// The paper's text for a row and controller, "" when it gives none.
 std::string paper_value(const PaperValues& paper, const Row& row, const std::string& controller);
 
+/// True when an item's result says the controller itself failed it (NaN, throw, crash, deadline, memory), as
+/// opposed to the loop failing (theta limit, rail end).
+bool is_fault(const nlohmann::json& item_result);
+
 /// A value as a table cell: numbers with `digits` significant digits, '-' for null, yes/no for booleans.
 std::string cell(const nlohmann::json& value, int digits = 4);
 

@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <stdexcept>
 
 #include "app/writers.hpp"
+#include "engine/controller_runs.hpp"
 #include "report/figures.hpp"
 
 namespace ipbench::report {
@@ -64,15 +67,41 @@ void figures(const PresetOutput& o, const fs::path& dir, std::ostream& log) {
   in.controllers = o.plan.controllers;
   in.forces_N = o.plan.spec.figure_forces;
   in.out_dir = (dir / "figures").string();
+  log << "table4: figures of preset " << preset << ": " << figure_runs(o.plan.controllers, o.plan.spec.figure_forces).size()
+      << " runs, then drawing\n";
+  // Controller code runs in workers only: every run and design the figures draw is computed here, contained,
+  // and the drawing code is answered from these.
+  const std::vector<FigureRun> wanted = figure_runs(o.plan.controllers, o.plan.spec.figure_forces);
+  engine::IsolationOptions iso = engine::isolation_for(ex.scenario(), o.isolation);
+  iso.label = [&](std::size_t i) { return preset + "/" + wanted[i].controller + "/figure"; };
+  const std::vector<sim::RunResult> runs = engine::map_contained<sim::RunResult>(
+      wanted.size(),
+      [&](std::size_t i) { return runner.simulate(preset, wanted[i].controller, runner.variant(preset, wanted[i].sets)); },
+      engine::run_codec(), {.jobs = o.jobs}, iso);
+  const std::vector<std::string>& controllers = o.plan.controllers;
+  iso.label = [&](std::size_t i) { return preset + "/" + controllers[i] + "/design"; };
+  const std::vector<DesignReport> designs = engine::map_contained<DesignReport>(
+      controllers.size(),
+      [&](std::size_t i) {
+        return engine::watched_design_report(*ex.configure(runner.entry(preset, controllers[i])).controller, ex.scenario());
+      },
+      {engine::encode_linear_design, engine::decode_linear_design,
+       [](std::size_t, const engine::WorkerFailure&) { return DesignReport{}; }},
+      {.jobs = o.jobs}, iso);
   in.simulate = [&](const std::string& c, const std::vector<std::string>& sets) {
-    return runner.simulate(preset, c, runner.variant(preset, sets));
+    for (std::size_t i = 0; i < wanted.size(); ++i)
+      if (wanted[i].controller == c && wanted[i].sets == sets) return runs[i];
+    throw std::logic_error("figures asked for a run figure_runs() does not list: " + c);
   };
   in.simulate_open_loop = [&](const std::vector<std::string>& sets) {
     engine::ZeroController zero;
     return engine::Experiment::run(zero, runner.variant(preset, sets), ex.model());
   };
   in.context = ex.context();
-  in.design = [&](const std::string& c) { return ex.configure(c).controller->design_report(); };
+  in.design = [&](const std::string& c) {
+    const auto it = std::find(controllers.begin(), controllers.end(), c);
+    return designs.at(static_cast<std::size_t>(it - controllers.begin()));
+  };
   write_figures(in, log);
 }
 
@@ -86,16 +115,38 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   const fs::path dir(o.dir);
   const std::vector<Row> rows = build_rows(spec, base, o.preset, controllers, o.results);
   const std::string caption = table_caption(base, o.preset);
-  const std::string md = markdown(o.preset, caption, controllers, rows, o.paper);
+  std::string md = markdown(o.preset, caption, controllers, rows, o.paper);
   const auto [csv, jrows] = csv_and_json(controllers, rows, o.paper);
+  // Where a controller failed its own runs, the first such item says why, with the worker's or the loop's detail.
+  json failures = json::object();
+  for (const auto& c : controllers) {
+    int count = 0, of = 0;
+    json first;
+    for (const auto& it : o.plan.items) {
+      if (it.preset != o.preset || it.controller != c) continue;
+      ++of;
+      const json& r = o.results.at(it.id());
+      if (!is_fault(r)) continue;
+      if (count++ == 0) first = {{"item", it.id()}, {"reason", r["failure_reason"]}, {"detail", r.value("failure_detail", json(""))}};
+    }
+    if (count > 0) failures[c] = {{"items_failed", count}, {"items", of}, {"first", first}};
+  }
+  if (!failures.empty()) {
+    md += "\n## Controller faults\n\n";
+    for (const auto& [c, f] : failures.items())
+      md += fmt::format("- `{}`: {} of {} items; first `{}`: {}: {}\n", c, f["items_failed"].get<int>(), f["items"].get<int>(),
+                        f["first"]["item"].get<std::string>(), f["first"]["reason"].get<std::string>(),
+                        f["first"]["detail"].is_string() ? f["first"]["detail"].get<std::string>() : std::string());
+  }
   json provenance = app::provenance_json();
   provenance["spec"] = spec.file;
   provenance["base_scenario"] = spec.base_scenario;
   provenance["seed"] = base.seed;
   provenance["monte_carlo_seed"] = spec.mc_seed;
   provenance["date_is"] = "commit date of git_revision, not the clock, so reruns of the same code write the same bytes";
-  const json table = {{"preset", o.preset}, {"caption", caption}, {"controllers", controllers}, {"rows", jrows},
-                      {"provenance", provenance}};
+  json table = {{"preset", o.preset}, {"caption", caption}, {"controllers", controllers}, {"rows", jrows},
+                {"provenance", provenance}};
+  if (!failures.empty()) table["controller_faults"] = failures;
   std::string timing_csv = "controller,step_cost_ns_median\n";
   for (const auto& c : controllers) {
     const auto it = o.timing.find(Item{o.preset, c, Task::nominal, 0}.id());
@@ -103,7 +154,10 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   }
   // Resolved scenario: the base with every controller's resolved block.
   YAML::Node resolved = YAML::Clone(base.resolved);
-  for (const auto& c : controllers) resolved["controllers"][c] = ex.configure(c).resolved_block;
+  for (const auto& c : controllers) {
+    const auto it = o.resolved_blocks.find(c);
+    if (it != o.resolved_blocks.end() && it->second && !it->second.IsNull()) resolved["controllers"][c] = YAML::Clone(it->second);
+  }
   app::write_file_atomic((dir / "table4.md").string(), md);
   app::write_file_atomic((dir / "table4.csv").string(), csv);
   app::write_file_atomic((dir / "table4.json").string(), table.dump(2) + "\n");

@@ -22,6 +22,10 @@ struct PresetOutput {
   const PaperValues& paper;
   std::string dir;
   bool figures = true;
+  /// Controller -> its resolved block, as configured in its worker (null: its configure() failed there).
+  const std::map<std::string, YAML::Node>& resolved_blocks;
+  engine::Isolation isolation = engine::Isolation::process;  ///< for the figures' runs and designs
+  int jobs = 0;
 };
 
 /// Writes every file of the preset (each atomically) into out.dir.

@@ -63,6 +63,15 @@ struct Reference {
   std::string describe() const;
 };
 
+/// What a worker process may spend on one controller (scenario `control.*_deadline_s`, `worker_memory_MiB`);
+/// enforced only with process isolation: a worker over a limit is stopped and the run fails.
+struct WorkerLimits {
+  double step_deadline_s = 1.0;        ///< wall clock of one compute() call [s]
+  double run_deadline_s = 600.0;       ///< wall clock of one closed-loop run [s]
+  double configure_deadline_s = 120.0; ///< wall clock of one configure() [s]
+  double worker_memory_MiB = 4096.0;   ///< address space a worker may add to what it starts with [MiB]
+};
+
 struct Scenario {
   std::string file;         ///< path it was read from
   std::string name;
@@ -77,6 +86,7 @@ struct Scenario {
   double control_period_s = 0.0;
   double u_max_N = 0.0;      ///< inf when unsaturated
   double reference_preview_s = 0.0;  ///< how far ahead controllers see r(t) [s] (0 = only r(t) itself)
+  WorkerLimits limits;
   SensorOptions sensors;
   DisturbanceSet disturbances;
   FailureLimits failure;

@@ -25,6 +25,10 @@ control:
   period_s: 0.01                 # control period [s], a whole multiple of plant.timestep_s; u is held in between
   u_max_N: .inf                  # actuator saturation abs(u) <= u_max_N [N]; .inf: unsaturated
   reference_preview_s: 0.0       # controllers see r(t + k period_s) up to this far ahead [s]; 0: r(t) only
+  step_deadline_s: 1.0           # wall-clock limit of one compute() call in a worker process [s]; over it: controller_timeout
+  run_deadline_s: 600.0          # wall-clock limit of one closed-loop run in a worker process [s]; over it: controller_timeout
+  configure_deadline_s: 120.0    # wall-clock limit of one configure() (the design) in a worker process [s]
+  worker_memory_MiB: 4096        # address space a worker may add to what it starts with [MiB]; over it: controller_out_of_memory
 sensors:
   outputs: [x, theta]            # measured states, in the order controllers receive them
   full_scale:                    # the scale noise_percent refers to, per output

@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
+
+#include "sim/run_watch.hpp"
 
 namespace ipbench::sim {
 
@@ -18,8 +21,23 @@ const char* failure_reason_name(FailureReason r) {
     case FailureReason::controller_nan: return "controller_nan";
     case FailureReason::controller_exception: return "controller_exception";
     case FailureReason::plant_diverged: return "plant_diverged";
+    case FailureReason::controller_crashed: return "controller_crashed";
+    case FailureReason::controller_timeout: return "controller_timeout";
+    case FailureReason::controller_out_of_memory: return "controller_out_of_memory";
   }
   return "unknown";
+}
+
+bool is_controller_fault(FailureReason r) {
+  switch (r) {
+    case FailureReason::controller_failed:
+    case FailureReason::controller_nan:
+    case FailureReason::controller_exception:
+    case FailureReason::controller_crashed:
+    case FailureReason::controller_timeout:
+    case FailureReason::controller_out_of_memory: return true;
+    default: return false;
+  }
 }
 
 ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenario, Controller& controller)
@@ -37,6 +55,15 @@ ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenar
 }
 
 void ClosedLoop::reset() {
+  // The run's deadline covers the controller's reset() too.
+  watch_ = active_watch();
+  if (watch_) {
+    watch_->run_deadline_s.store(scenario_.limits.run_deadline_s, std::memory_order_relaxed);
+    watch_->phase_deadline_s.store(scenario_.limits.step_deadline_s, std::memory_order_relaxed);
+    watch_->t_s.store(0.0, std::memory_order_relaxed);
+    watch_->run_start_ns.store(monotonic_ns(), std::memory_order_relaxed);
+    watch_->phase.store(RunWatch::running, std::memory_order_release);
+  }
   data_.reset(scenario_.initial_state);
   controller_.reset();
   noise_rng_.seed(scenario_.seed);
@@ -83,8 +110,18 @@ bool ClosedLoop::step() {
     double u = 0.0;
     StepStatus status = StepStatus::failed;
     const auto t0 = std::chrono::steady_clock::now();
+    if (watch_) {
+      // steady_clock is CLOCK_MONOTONIC on Linux: the supervisor compares this stamp with its own clock.
+      watch_->t_s.store(t, std::memory_order_relaxed);
+      watch_->phase_start_ns.store(std::chrono::duration_cast<std::chrono::nanoseconds>(t0.time_since_epoch()).count(),
+                                   std::memory_order_relaxed);
+      watch_->phase.store(RunWatch::computing, std::memory_order_release);
+    }
     try {
       status = controller_.compute(in, u);
+    } catch (const std::bad_alloc&) {
+      fail(FailureReason::controller_out_of_memory, "compute() ran out of memory (std::bad_alloc)");
+      return false;
     } catch (const std::exception& e) {
       fail(FailureReason::controller_exception, "compute() threw: %s", e.what());
       return false;
@@ -93,6 +130,7 @@ bool ClosedLoop::step() {
       return false;
     }
     const auto t1 = std::chrono::steady_clock::now();
+    if (watch_) watch_->phase.store(RunWatch::running, std::memory_order_release);
     if (ticks_ < step_cost_ns_.size())
       step_cost_ns_[ticks_++] = static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
     if (status != StepStatus::ok) {
@@ -166,6 +204,8 @@ RunResult ClosedLoop::finish() {
   r.failure = failure_;
   r.failure_time_s = failure_time_s_;
   if (failure_ != FailureReason::none) r.failure_detail = failure_detail_.data();
+  r.controller_statistics = controller_.run_statistics();
+  if (watch_) watch_->phase.store(RunWatch::idle, std::memory_order_release);
   return r;
 }
 

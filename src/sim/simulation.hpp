@@ -14,11 +14,18 @@
 
 namespace ipbench::sim {
 
+struct RunWatch;
+
 /// Why a run ended early; none for a run that reached duration_s.
+/// The controller_crashed/_timeout/_out_of_memory reasons come from the worker supervisor (engine/process_pool):
+/// the worker running the controller died from a signal, ran over a control.*_deadline_s, or over its memory.
 enum class FailureReason { none, theta_limit, rail_end, controller_failed, controller_nan, controller_exception,
-                           plant_diverged };
+                           plant_diverged, controller_crashed, controller_timeout, controller_out_of_memory };
 /// Stable lowercase name used in metrics.json ("" for none).
 const char* failure_reason_name(FailureReason reason);
+/// True for the reasons that are the controller's fault (it failed, returned NaN, threw, crashed, hung or ran out of
+/// memory), as opposed to the loop's outcome (theta limit, rail end, plant diverged).
+bool is_controller_fault(FailureReason reason);
 
 /// What one run produced: the physics-rate trace and its metrics.
 struct RunResult {
@@ -29,6 +36,7 @@ struct RunResult {
   FailureReason failure = FailureReason::none;
   double failure_time_s = 0.0;
   std::string failure_detail;         ///< one line on why, with values (empty for none)
+  RunStatistics controller_statistics; ///< the controller's run_statistics() at the end of the run
 };
 
 /// One closed loop of a scenario with one controller. The plant model, scenario and controller must outlive it.
@@ -69,6 +77,7 @@ class ClosedLoop {
   double failure_time_s_ = 0.0;
   std::array<char, 256> failure_detail_{};  // why the run failed, one line
   bool done_ = false;
+  RunWatch* watch_ = nullptr;        // published progress for a supervising process (null: none)
 };
 
 }  // namespace ipbench::sim
