@@ -491,6 +491,9 @@ class Supervisor {
         std::string payload = w.frame.substr(sizeof h, h.length);
         w.frame.erase(0, sizeof h + h.length);
         if (!w.item || *w.item != h.item) throw std::logic_error("worker answered for an item it was not given");
+        // The worker flushed its output before the frame: read it now, while it is still this item's.
+        if (w.output_fd >= 0) read_output(k);
+        if (!w.output_line.empty()) forward(w, "\n");
         w.item.reset();
         complete(h.item, static_cast<FrameKind>(h.kind), std::move(payload));
         if (h.retire) {

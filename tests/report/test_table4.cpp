@@ -173,3 +173,54 @@ TEST(Table4, LabelsFollowTheSpecAndTheResolvedSpecEchoesEveryValue) {
   EXPECT_NE(spec.find("figure_forces_N: [1, 3]"), std::string::npos) << spec;
   EXPECT_NE(spec.find("uncertainty: 0.2999"), std::string::npos) << spec;  // a default, echoed
 }
+
+TEST(Table4, ResumeAfterKillsFinishesWithTheSameBytesAsAnUninterruptedRun) {
+  const fs::path whole = fresh("resume-whole"), killed = fresh("resume-killed");
+  std::string out;
+  ASSERT_EQ(run("table4" + kCommon + " --jobs 2 --out " + whole.string(), &out), 0) << out;
+  // SIGKILL at two moments of the computing; each restart resumes from the journal the previous one left.
+  for (const char* delay : {"1.0", "2.0"})
+    ipbench::test::run_command(std::string("timeout -s KILL ") + delay + " " + IPBENCH_BIN + " table4" + kCommon +
+                               " --jobs 2 --resume --out " + killed.string());
+  ASSERT_TRUE(fs::exists(killed / ".ctms.resume.jsonl")) << "the kills came too late to test resuming";
+  ASSERT_EQ(run("table4" + kCommon + " --jobs 2 --resume --out " + killed.string(), &out), 0) << out;
+  EXPECT_NE(out.find("done before, resumed"), std::string::npos) << out;
+  EXPECT_EQ(out.find("(0 done before"), std::string::npos) << out;
+  for (const auto& e : fs::directory_iterator(whole / "ctms")) {
+    if (e.path().filename() == "timing.csv") continue;  // wall time
+    EXPECT_EQ(slurp(e.path()), slurp(killed / "ctms" / e.path().filename())) << e.path().filename();
+  }
+  EXPECT_FALSE(fs::exists(killed / ".ctms.resume.jsonl"));  // a finished run leaves no journal
+  // A journal of another run (here: another --set) is not silently mixed in.
+  ipbench::test::run_command(std::string("timeout -s KILL 1.0 ") + IPBENCH_BIN + " table4" + kCommon +
+                             " --jobs 2 --out " + killed.string());
+  EXPECT_EQ(run("table4" + kCommon + " --set control.u_max_N=50 --resume --out " + killed.string(), &out), 2) << out;
+  EXPECT_NE(out.find("another table4 run"), std::string::npos) << out;
+}
+
+TEST(Table4, SetAndControllerConfigurePluginsAndBuiltinsAndBadValuesAreBadInput) {
+  const fs::path d = fresh("set"), e = fresh("set-default");
+  std::string out;
+  ASSERT_EQ(run("table4" + kCommon + " --controller lqr --controller pole_placement"
+                " --set controllers.pole_placement.poles=[-3,-4,-5,-6] --out " + d.string(), &out), 0)
+      << out;
+  ASSERT_EQ(run("table4" + kCommon + " --controller lqr --controller pole_placement --out " + e.string(), &out), 0) << out;
+  const nlohmann::json t = ipbench::test::read_json(d / "ctms" / "table4.json");
+  EXPECT_EQ(t["controllers"], nlohmann::json({"lqr", "pole_placement"}));
+  // The set value reached the plugin: it is in the resolved scenario, and the plugin's numbers changed, lqr's not.
+  const std::string resolved = slurp(d / "ctms" / "resolved_scenario.yaml");
+  EXPECT_NE(resolved.find("-6"), std::string::npos) << resolved;
+  const nlohmann::json u = ipbench::test::read_json(e / "ctms" / "table4.json");
+  for (size_t i = 0; i < t["rows"].size(); ++i) {
+    EXPECT_EQ(t["rows"][i]["values"]["lqr"], u["rows"][i]["values"]["lqr"]);
+    if (t["rows"][i]["metric"] == "settling_time_s")
+      EXPECT_NE(t["rows"][i]["values"]["pole_placement"], u["rows"][i]["values"]["pole_placement"]);
+  }
+  EXPECT_EQ(run("table4" + kCommon + " --set controllers.pole_placement.poles=oops --out " + fresh("bad-set").string(),
+                &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("--set controllers.pole_placement.poles"), std::string::npos) << out;
+  EXPECT_EQ(run("table4" + kCommon + " --controller nosuch --out " + fresh("bad-controller").string(), &out), 2) << out;
+  EXPECT_NE(out.find("--controller nosuch"), std::string::npos) << out;
+}
