@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 
 #include "app/catalog.hpp"
 #include "app/writers.hpp"
@@ -109,9 +110,11 @@ int command_design(const RunOptions& o, const std::string& controller, bool json
       }),
       {.jobs = 1}, engine::isolation_for(ex.scenario(), o.isolation));
   const nlohmann::json j = nlohmann::json::parse(reports[0]);
-  if (j.contains("worker_failure"))
-    throw ConfigError(ex.scenario().file + ": controllers." + entry.name + ": " + j["worker_failure"].get<std::string>() +
-                      ": " + j["detail"].get<std::string>());
+  if (j.contains("worker_failure")) {  // the controller, not the input, failed: exit code 1, as for a failed run
+    std::cerr << "ipbench: design of " << entry.name << " failed: " << j["worker_failure"].get<std::string>() << ": "
+              << j["detail"].get<std::string>() << "\n";
+    return 1;
+  }
   if (json) {
     out << j.dump(2) << "\n";
   } else {
