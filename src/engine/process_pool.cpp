@@ -209,9 +209,10 @@ void install_crash_handlers() {
 
 // ---- the worker ----------------------------------------------------------------------------------------------
 
-[[noreturn]] void worker_main(int cmd_fd, int result_fd, int output_fd, Slot* slot, double memory_MiB,
+[[noreturn]] void worker_main(pid_t supervisor, int cmd_fd, int result_fd, int output_fd, Slot* slot, double memory_MiB,
                               const std::function<std::string(std::size_t)>& work) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the supervisor
+  if (::getppid() != supervisor) ::_exit(0);  // it died before the line above took effect
   ::dup2(output_fd, STDOUT_FILENO);
   ::dup2(output_fd, STDERR_FILENO);
   ::close(output_fd);
@@ -323,11 +324,17 @@ class Supervisor {
     slots_ = static_cast<Slot*>(mem);
     for (std::size_t k = 0; k < workers_.size(); ++k) new (&slots_[k]) Slot();
     out_ = iso.worker_output ? iso.worker_output : &std::cerr;
+    // An item handed to a worker that died a moment before must not kill the supervisor: EPIPE, not SIGPIPE.
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    ::sigaction(SIGPIPE, &ignore, &saved_sigpipe_);
   }
 
   ~Supervisor() {
     for (std::size_t k = 0; k < workers_.size(); ++k) stop(k, true);
     ::munmap(slots_, sizeof(Slot) * workers_.size());
+    ::sigaction(SIGPIPE, &saved_sigpipe_, nullptr);
   }
 
   std::vector<IsolatedResult> run() {
@@ -370,6 +377,7 @@ class Supervisor {
     std::cout.flush();
     std::cerr.flush();
     std::fflush(nullptr);
+    const pid_t supervisor = ::getpid();
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error(std::string("cannot fork a worker: ") + std::strerror(errno));
     if (pid == 0) {
@@ -380,7 +388,7 @@ class Supervisor {
       ::close(cmd[1]);
       ::close(res[0]);
       ::close(out[0]);
-      worker_main(cmd[0], res[1], out[1], slot, iso_.worker_memory_MiB, work_);
+      worker_main(supervisor, cmd[0], res[1], out[1], slot, iso_.worker_memory_MiB, work_);
     }
     ::close(cmd[0]);
     ::close(res[1]);
@@ -645,6 +653,7 @@ class Supervisor {
   FrameKind error_kind_ = frame_other_error;
   std::string error_message_;
   std::size_t forwarded_lines_ = 0, dropped_output_ = 0;
+  struct sigaction saved_sigpipe_ {};
 };
 
 }  // namespace
