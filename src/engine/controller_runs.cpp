@@ -23,6 +23,7 @@ IsolationOptions isolation_for(const sim::Scenario& s, Isolation mode) {
   IsolationOptions iso;
   iso.mode = mode;
   iso.worker_memory_MiB = s.limits.worker_memory_MiB;
+  iso.idle_deadline_s = s.limits.configure_deadline_s;
   return iso;
 }
 

@@ -406,6 +406,8 @@ class Supervisor {
   void dispatch(std::size_t k, std::size_t item) {
     Worker& w = workers_[k];
     w.item = item;
+    slots_[k].watch.phase.store(sim::RunWatch::idle);  // the item's idle time starts now
+    slots_[k].watch.phase_start_ns.store(sim::monotonic_ns());
     const std::uint64_t i = item;
     if (!write_all(w.cmd_fd, &i, sizeof i)) {
       // The worker is gone already (it retired, or died between items): reap it and give the item to a new one.
@@ -589,6 +591,10 @@ class Supervisor {
       else if ((phase == sim::RunWatch::computing || phase == sim::RunWatch::running) && run_s > run_limit)
         detail = fmt::format("the run was still going at t = {:.3f} s after {:.3g} s (control.run_deadline_s = {:g} s)",
                              watch.t_s.load(), run_s, run_limit);
+      else if (phase == sim::RunWatch::idle && phase_s > iso_.idle_deadline_s)
+        detail = fmt::format("the item spent {:.3g} s outside configure(), compute() and its runs (in a controller's "
+                             "reset() or destructor?) (control.configure_deadline_s = {:g} s)",
+                             phase_s, iso_.idle_deadline_s);
       if (detail.empty()) continue;
       const std::size_t item = *w.item;
       const double t_s = run_time_s(watch);

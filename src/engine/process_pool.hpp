@@ -34,6 +34,9 @@ struct WorkerFailure {
 struct IsolationOptions {
   Isolation mode = Isolation::process;
   double worker_memory_MiB = 4096.0;  ///< address space a worker may add to what it inherits (not under ASan)
+  /// Longest stretch an item may spend outside configure(), compute() and runs (a controller's reset() or
+  /// destructor, say) [s]; the scenario's control.configure_deadline_s.
+  double idle_deadline_s = 120.0;
   /// Where the workers' stdout and stderr go, prefixed with the item's label and capped (null: std::cerr).
   std::ostream* worker_output = nullptr;
   /// Names item i in forwarded output (e.g. "ctms/pid/pulse/0"); null: "item i".

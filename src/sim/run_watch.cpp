@@ -25,7 +25,9 @@ WatchedCall::WatchedCall(RunWatch::Phase phase, double deadline_s) : watch_(acti
 }
 
 WatchedCall::~WatchedCall() {
-  if (watch_) watch_->phase.store(RunWatch::idle, std::memory_order_release);
+  if (!watch_) return;
+  watch_->phase_start_ns.store(monotonic_ns(), std::memory_order_relaxed);
+  watch_->phase.store(RunWatch::idle, std::memory_order_release);
 }
 
 }  // namespace ipbench::sim

@@ -12,7 +12,7 @@ namespace ipbench::sim {
 struct RunWatch {
   enum Phase : int { idle = 0, configuring = 1, running = 2, computing = 3, reporting = 4 };
   std::atomic<int> phase{idle};
-  std::atomic<std::int64_t> phase_start_ns{0};  ///< monotonic clock when configure() or compute() began [ns]
+  std::atomic<std::int64_t> phase_start_ns{0};  ///< monotonic clock when the phase began [ns]
   std::atomic<std::int64_t> run_start_ns{0};    ///< monotonic clock when the current closed-loop run began [ns]
   std::atomic<double> t_s{0.0};                 ///< simulated time of the compute() call in progress [s]
   std::atomic<double> phase_deadline_s{0.0};    ///< limit of configure() or of one compute() [s] (inf: none)

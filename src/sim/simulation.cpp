@@ -205,7 +205,10 @@ RunResult ClosedLoop::finish() {
   r.failure_time_s = failure_time_s_;
   if (failure_ != FailureReason::none) r.failure_detail = failure_detail_.data();
   r.controller_statistics = controller_.run_statistics();
-  if (watch_) watch_->phase.store(RunWatch::idle, std::memory_order_release);
+  if (watch_) {
+    watch_->phase_start_ns.store(monotonic_ns(), std::memory_order_relaxed);
+    watch_->phase.store(RunWatch::idle, std::memory_order_release);
+  }
   return r;
 }
 

@@ -17,15 +17,20 @@
 namespace {
 
 const char* kDefaults = R"(
-fault: none        # none, segfault, abort, hang_compute, hang_configure, crash_configure, alloc, throw, nan, spam
+fault: none        # none, segfault, abort, hang_compute, hang_configure, crash_configure, hang_destructor, alloc,
+                   # throw, nan, spam
 after_s: 0.5       # the fault starts at this simulated time [s]
 )";
 
 class Faulty final : public ipbench::Controller {
  public:
+  ~Faulty() override {
+    if (fault_ == "hang_destructor")
+      for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
   void configure(ipbench::ConfigBlock& block, const ipbench::ControllerContext&) override {
     fault_ = block.get_string("fault", {"none", "segfault", "abort", "hang_compute", "hang_configure",
-                                        "crash_configure", "alloc", "throw", "nan", "spam"});
+                                        "crash_configure", "hang_destructor", "alloc", "throw", "nan", "spam"});
     after_s_ = block.get_double("after_s", ipbench::Range::non_negative());
     block.finish();
     if (fault_ == "hang_configure")

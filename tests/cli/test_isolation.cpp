@@ -43,6 +43,7 @@ const Fault kFaults[] = {
     {"hang_compute", "controller_timeout", "control.step_deadline_s"},
     {"hang_configure", "controller_timeout", "configure()"},
     {"crash_configure", "controller_crashed", "configure()"},
+    {"hang_destructor", "controller_timeout", "destructor"},
     {"alloc", "controller_out_of_memory", "memory"},
     {"throw", "controller_exception", "gave up"},
     {"nan", "controller_nan", "u = nan"},
