@@ -68,12 +68,15 @@ add_library(ipbench_api SHARED
 target_link_libraries(ipbench_api PUBLIC ipbench_control yaml-cpp)
 set_target_properties(ipbench_api PROPERTIES EXPORT_NAME api)
 target_compile_definitions(ipbench_api PUBLIC IPBENCH_VERSION_STRING="${PROJECT_VERSION}")
-if(IPBENCH_SANITIZE)
-  # A sanitized SDK needs sanitized plugins: Eigen's allocations cross the boundary, and mixing instrumented
-  # and plain code makes ASan see frees of memory it did not allocate.
-  target_compile_options(ipbench_api INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined -fno-omit-frame-pointer>)
-  target_link_options(ipbench_api INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
-endif()
+
+# The plugin SDK: header-only. api/ipbench_plugin.h is the plain-C ABI (only PODs cross it, so plugins need not
+# match ipbench's compiler, standard library or sanitizer flags) and api/plugin.hpp its C++ wrapper over Eigen.
+add_library(ipbench_plugin_sdk INTERFACE)
+target_include_directories(ipbench_plugin_sdk INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipbench>)
+target_link_libraries(ipbench_plugin_sdk INTERFACE Eigen3::Eigen)
+set_target_properties(ipbench_plugin_sdk PROPERTIES EXPORT_NAME plugin_sdk)
+add_library(ipbench::plugin_sdk ALIAS ipbench_plugin_sdk)
 
 # Built-in controllers: one folder each under controllers/.
 add_library(ipbench_controllers STATIC
@@ -172,14 +175,21 @@ set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTA
 include(CMakePackageConfigHelpers)
 install(TARGETS ipbench_control ipbench_api EXPORT ipbenchTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS ipbench_plugin_sdk EXPORT ipbenchPluginSdkTargets)
 install(TARGETS ipbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The public SDK: what a plugin includes (the controller interface, config blocks, the entry point) and the design
-# tools it may use (linear models, LTI helpers, Riccati/LQR/Kalman). Everything else in src/ is internal and is
-# not installed; tests/cli's sdk_headers test checks that the installed tree is exactly this list, self-contained.
+# The public SDK. For plugins: the C ABI and its header-only C++ wrapper (IPBENCH_PLUGIN_HEADERS, target
+# ipbench::plugin_sdk). Kept for C++ code that links ipbench's libraries (ipbench::api, ipbench::control): the
+# in-tree controller interface, config blocks and the design tools (linear models, LTI helpers, Riccati/LQR/Kalman),
+# which are bound to this ipbench build. Everything else in src/ is internal and is not installed; tests/cli's
+# sdk_headers test checks that the installed tree is exactly this list, self-contained, and that the plugin headers
+# include nothing but each other, Eigen and the standard library.
+set(IPBENCH_PLUGIN_HEADERS
+  api/ipbench_plugin.h
+  api/plugin.hpp)
 set(IPBENCH_PUBLIC_HEADERS
+  ${IPBENCH_PLUGIN_HEADERS}
   api/config.hpp
   api/controller.hpp
-  api/plugin.hpp
   control/linear_model.hpp
   control/lti.hpp
   control/riccati.hpp)
@@ -188,6 +198,7 @@ foreach(h ${IPBENCH_PUBLIC_HEADERS})
   install(FILES src/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ipbench/${dir})
 endforeach()
 install(EXPORT ipbenchTargets NAMESPACE ipbench:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
+install(EXPORT ipbenchPluginSdkTargets NAMESPACE ipbench:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
 configure_package_config_file(cmake/ipbenchConfig.cmake.in ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake COMPATIBILITY SameMinorVersion)

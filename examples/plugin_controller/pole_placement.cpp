@@ -1,7 +1,6 @@
 // Example plugin: state feedback by pole placement (Ackermann's formula on the design model) with filtered
-// derivatives of the measured x and theta standing in for the velocities.
+// derivatives of the measured x and theta standing in for the velocities. Needs only the header-only plugin SDK.
 #include <api/plugin.hpp>
-#include <control/lti.hpp>
 
 #include <cmath>
 #include <complex>

@@ -362,6 +362,18 @@ YAML::Node ConfigBlock::raw(const std::string& key) {
   return lookup(key, nullptr);
 }
 
+std::string ConfigBlock::yaml_text() const {
+  YAML::Node merged(YAML::NodeType::Map);
+  if (node_.IsMap())
+    for (const auto& kv : node_) merged[kv.first.Scalar()] = kv.second;
+  if (defaults_.IsMap())
+    for (const auto& kv : defaults_)
+      if (!user_has(kv.first.Scalar()) && !kv.second.IsNull()) merged[kv.first.Scalar()] = kv.second;
+  YAML::Emitter out;
+  out << merged;
+  return out.c_str();
+}
+
 void ConfigBlock::finish() const {
   const YAML::Node& user = node_;
   if (!user.IsDefined() || !user.IsMap()) return;

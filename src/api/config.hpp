@@ -84,6 +84,9 @@ class ConfigBlock {
   void finish() const;
   /// Everything read (defaults included), as YAML.
   YAML::Node resolved() const { return resolved_; }
+  /// The block as YAML text: the user's keys, then the defaults' keys the user did not set (null defaults left out).
+  /// For plugins that parse their block themselves (the C plugin ABI hands it over next to the typed reads).
+  std::string yaml_text() const;
   const std::string& path() const { return path_; }
 
   /// "FILE:LINE: PATH.KEY" for messages about this key (uses the user's node, else the defaults').

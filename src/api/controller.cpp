@@ -1,7 +1,3 @@
-// Anchors the API library; the interface itself is header-only.
+// Anchors the API library; the interface itself is header-only. (The plugin SDK, api/plugin.hpp, is a separate
+// header-only layer over api/ipbench_plugin.h and is never included together with this interface.)
 #include "api/controller.hpp"
-#include "api/plugin.hpp"
-
-namespace ipbench {
-static_assert(IPBENCH_PLUGIN_ABI_VERSION == 1u, "bump the entry symbol name with the ABI version");
-}  // namespace ipbench

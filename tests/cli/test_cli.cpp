@@ -210,11 +210,17 @@ TEST(Cli, ExamplePluginBuiltAgainstTheInstalledSdkRunsEndToEnd) {
 }
 
 TEST(Cli, BrokenPluginsAreRefusedWithAClearLine) {
-  const Result none = run(std::string("list --plugin ") + BROKEN_NO_ENTRY);
-  EXPECT_EQ(none.code, 2);
-  EXPECT_NE(none.out.find("no entry point 'ipbench_plugin_entry_v1'"), std::string::npos) << none.out;
-  const Result abi = run(std::string("list --plugin ") + BROKEN_WRONG_ABI);
-  EXPECT_EQ(abi.code, 2);
-  EXPECT_NE(abi.out.find("plugin ABI version 2, expected 1"), std::string::npos) << abi.out;
-  EXPECT_EQ(run("list --plugin /nonexistent/plugin.so").code, 2);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {BROKEN_NO_ENTRY, "not an ipbench plugin: no entry point 'ipbench_plugin_entry'"},
+      {BROKEN_WRONG_ABI, "plugin ABI 3.0 is newer than this ipbench's plugin ABI 2.0"},
+      {BROKEN_OLD_ABI, "plugin uses the old C++ plugin ABI 1 ('ipbench_plugin_entry_v1')"},
+      {BROKEN_MALFORMED, "malformed plugin table: 'compute' is missing"},
+      {"/nonexistent/plugin.so", "/nonexistent/plugin.so: plugin file not found"},
+  };
+  for (const auto& [path, expected] : cases) {
+    const Result r = run("list --plugin " + path);
+    EXPECT_EQ(r.code, 2) << path << ": " << r.out;
+    EXPECT_NE(r.out.find(path + ": " + expected), std::string::npos) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line
+  }
 }

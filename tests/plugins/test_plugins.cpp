@@ -1,0 +1,215 @@
+// The plain-C plugin ABI end to end through the real binary: a C plugin, the C++ example built with g++, clang++
+// and a debug-mode libstdc++, ipbench's own config messages for a plugin's keys, and how statuses, exceptions, run
+// statistics and design reports cross the boundary.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "run_binary.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Result = ipbench::test::CommandResult;
+using ipbench::test::read_json;
+using ipbench::test::slurp;
+using ipbench::test::write_file;
+
+Result run(const std::string& args) { return ipbench::test::run_command(std::string(IPBENCH_BIN) + " " + args); }
+
+std::string scenario(const std::string& name) { return std::string(IPBENCH_SOURCE_DIR) + "/scenarios/" + name; }
+
+fs::path tmp_dir(const std::string& name) {
+  fs::path d = fs::path(IPBENCH_TEST_TMP) / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+
+// metrics.json of `ipbench run scenarios/impulse_1N.yaml --plugin PLUGIN --controller CONTROLLER`.
+nlohmann::json impulse_metrics(const std::string& plugin, const std::string& controller, const std::string& out_name) {
+  const fs::path out = tmp_dir(out_name);
+  const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + plugin + " --controller " + controller +
+                       " --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  return r.code == 0 ? read_json(out / "metrics.json") : nlohmann::json();
+}
+
+bool one_line(const std::string& s) { return std::count(s.begin(), s.end(), '\n') == 1; }
+
+}  // namespace
+
+TEST(Plugins, CPluginLoadsRunsAndEchoesItsKeys) {
+  const Result list = run(std::string("list --plugin ") + C_PLUGIN);
+  ASSERT_EQ(list.code, 0) << list.out;
+  EXPECT_NE(list.out.find("pole_placement_c\n"), std::string::npos) << list.out;
+  const fs::path out = tmp_dir("c_plugin_run");
+  const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + C_PLUGIN +
+                       " --controller pole_placement_c --set controllers.pole_placement_c.derivative_filter_s=0.03"
+                       " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json m = read_json(out / "metrics.json");
+  EXPECT_FALSE(m["controllers"]["pole_placement_c"]["failed"].get<bool>());
+  EXPECT_LE(m["controllers"]["pole_placement_c"]["max_abs_theta_rad"].get<double>(), 0.05);
+  // Every value the plugin read through the host, defaults included, is in the resolved scenario.
+  const std::string resolved = slurp(out / "resolved_scenario.yaml");
+  EXPECT_NE(resolved.find("derivative_filter_s: 0.03"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("poles:"), std::string::npos) << resolved;
+}
+
+TEST(Plugins, CppExampleGivesIdenticalMetricsWithGccClangAndDebugLibstdcxx) {
+  const nlohmann::json gcc = impulse_metrics(EXAMPLE_PLUGIN, "pole_placement", "cpp_gcc");
+  ASSERT_TRUE(gcc.contains("controllers")) << "g++ Release build of the example";
+  const std::string reference = gcc["controllers"]["pole_placement"].dump();
+  EXPECT_FALSE(gcc["controllers"]["pole_placement"]["failed"].get<bool>());
+  std::vector<std::pair<std::string, std::string>> others = {{"-O0 -D_GLIBCXX_DEBUG", EXAMPLE_PLUGIN_DEBUG}};
+  if (std::string(EXAMPLE_PLUGIN_CLANG).empty())
+    ADD_FAILURE() << "clang++ not found at configure time: the clang++ build was not compared";
+  else
+    others.emplace_back("clang++", EXAMPLE_PLUGIN_CLANG);
+  for (const auto& [build, plugin] : others) {
+    ASSERT_TRUE(fs::exists(plugin)) << plugin;
+    const nlohmann::json m = impulse_metrics(plugin, "pole_placement", "cpp_other");
+    ASSERT_TRUE(m.contains("controllers")) << build;
+    EXPECT_EQ(m["controllers"]["pole_placement"].dump(), reference) << build;
+  }
+}
+
+TEST(Plugins, CPluginAgreesWithTheCppExample) {
+  const fs::path out = tmp_dir("c_vs_cpp");
+  const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + EXAMPLE_PLUGIN + " --plugin " + C_PLUGIN +
+                       " --controller pole_placement --controller pole_placement_c --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json m = read_json(out / "metrics.json");
+  const nlohmann::json& cpp = m["controllers"]["pole_placement"];
+  const nlohmann::json& c = m["controllers"]["pole_placement_c"];
+  int compared = 0;
+  for (const auto& [key, v] : cpp.items()) {
+    if (key == "type") continue;
+    ASSERT_TRUE(c.contains(key)) << key;
+    if (v.is_number_float()) {
+      const double a = v.get<double>(), b = c[key].get<double>();
+      EXPECT_LE(std::abs(a - b), 1e-9 * std::max(std::abs(a), std::abs(b))) << key << ": " << a << " vs " << b;
+      ++compared;
+    } else {
+      EXPECT_EQ(c[key], v) << key;
+    }
+  }
+  EXPECT_GE(compared, 8);
+  // The design reports (YAML text across the boundary, parsed by the host) give the same gain.
+  const Result dcpp = run("design " + scenario("impulse_1N.yaml") + " --plugin " + EXAMPLE_PLUGIN +
+                          " --controller pole_placement --json");
+  const Result dc = run("design " + scenario("impulse_1N.yaml") + " --plugin " + C_PLUGIN +
+                        " --controller pole_placement_c --json");
+  ASSERT_EQ(dcpp.code, 0) << dcpp.out;
+  ASSERT_EQ(dc.code, 0) << dc.out;
+  const auto kcpp = nlohmann::json::parse(dcpp.out)["gains"]["K"], kc = nlohmann::json::parse(dc.out)["gains"]["K"];
+  ASSERT_EQ(kcpp.size(), 1u);
+  ASSERT_EQ(kcpp[0].size(), 4u);
+  for (int j = 0; j < 4; ++j) {
+    const double a = kcpp[0][j].get<double>(), b = kc[0][j].get<double>();
+    EXPECT_LE(std::abs(a - b), 1e-9 * std::abs(a)) << "K[" << j << "]";
+  }
+}
+
+TEST(Plugins, APluginsBadKeysGetTheHostsFileLineKeyMessage) {
+  const fs::path dir = tmp_dir("bad_plugin_keys");
+  const std::vector<std::pair<std::string, std::string>> plugins = {{EXAMPLE_PLUGIN, "pole_placement"},
+                                                                    {C_PLUGIN, "pole_placement_c"}};
+  for (const auto& [plugin, name] : plugins) {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"derivative_filter_s: -1", ":5: controllers." + name + ".derivative_filter_s: expected a number > 0, got '-1'"},
+        {"typo: 1", ":5: controllers." + name + ".typo: unknown key; expected one of: "},
+        {"poles: [1, 2]", ":5: controllers." + name + ".poles: expected a 1x4 matrix"},
+    };
+    int i = 0;
+    for (const auto& [line, expected] : cases) {
+      const std::string file = write_file(dir / (name + std::to_string(i++) + ".yaml"),
+                                          "name: bad\nplugins: [" + plugin + "]\ncontrollers:\n  " + name + ":\n    " +
+                                              line + "\n");
+      const Result r = run("run " + file + " --out " + (dir / "out").string());
+      EXPECT_EQ(r.code, 2) << r.out;
+      EXPECT_NE(r.out.find(file + expected), std::string::npos) << "expected '" << file + expected << "' in: " << r.out;
+      EXPECT_TRUE(one_line(r.out)) << r.out;
+      EXPECT_FALSE(fs::exists(dir / "out"));
+    }
+  }
+}
+
+TEST(Plugins, StatusesAndExceptionsCrossTheBoundaryAsRunFailures) {
+  const struct {
+    std::string mode, reason, detail;
+  } cases[] = {
+      {"failed", "controller_failed", "StepStatus::failed"},
+      {"exception", "controller_exception", "deliberate exception from compute"},
+      {"non_std_exception", "controller_exception", "unknown exception"},
+      {"out_of_memory", "", ""},  // controller_exception or controller_out_of_memory, as the closed loop maps it
+  };
+  for (const auto& c : cases) {
+    const fs::path out = tmp_dir("faulty_" + c.mode);
+    const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + FAULTY_PLUGIN +
+                         " --controller faulty --set controllers.faulty.mode=" + c.mode + " --out " + out.string());
+    EXPECT_EQ(r.code, 1) << c.mode << ": " << r.out;
+    const nlohmann::json m = read_json(out / "metrics.json")["controllers"]["faulty"];
+    EXPECT_TRUE(m["failed"].get<bool>()) << c.mode;
+    const std::string reason = m["failure_reason"].get<std::string>();
+    if (c.reason.empty())
+      EXPECT_TRUE(reason == "controller_exception" || reason == "controller_out_of_memory") << reason;
+    else
+      EXPECT_EQ(reason, c.reason) << c.mode;
+    EXPECT_NEAR(m["failure_time_s"].get<double>(), 0.5, 1e-6) << c.mode;
+    EXPECT_NE(m["failure_detail"].get<std::string>().find(c.detail), std::string::npos) << m.dump();
+    // Run statistics come back through the C table: compute() ran at t = 0, 0.01, ..., 0.5.
+    EXPECT_EQ(m["controller_statistics"]["steps"].get<double>(), 51.0) << m.dump();
+  }
+}
+
+TEST(Plugins, ConfigureErrorsExitTwoWithOneLine) {
+  const fs::path dir = tmp_dir("faulty_configure");
+  const struct {
+    std::string set, expected;
+  } cases[] = {
+      // A design failure (any exception but ConfigError) names the scenario and the controller.
+      {"controllers.faulty.mode=design_error", "controllers.faulty: design failed: deliberate design failure"},
+      // A ConfigError the plugin throws itself, placed with the host's where().
+      {"controllers.faulty.mode=config_error", "--set controllers.faulty.mode: deliberate config error"},
+      // The host's allowed-strings, integer-range and bool checks, and a child block's unknown key.
+      {"controllers.faulty.mode=sometimes", "--set controllers.faulty.mode: expected one of none, failed"},
+      {"controllers.faulty.repeat=11", "--set controllers.faulty.repeat: expected an integer in [0, 10]"},
+      {"controllers.faulty.verbose=maybe", "--set controllers.faulty.verbose: expected true or false"},
+      {"controllers.faulty.extra.colour=red", "--set controllers.faulty.extra.colour: unknown key"},
+  };
+  for (const auto& c : cases) {
+    const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + FAULTY_PLUGIN +
+                         " --controller faulty --set " + c.set + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.code, 2) << c.set << ": " << r.out;
+    EXPECT_NE(r.out.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << r.out;
+    EXPECT_TRUE(one_line(r.out)) << r.out;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
+}
+
+TEST(Plugins, DesignReportCrossesAsYamlTextIntact) {
+  const Result r = run("design " + scenario("impulse_1N.yaml") + " --plugin " + FAULTY_PLUGIN +
+                       " --controller faulty --set controllers.faulty.extra.note=N --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  // Shortest round-trip numbers: the host reads back exactly the plugin's doubles.
+  EXPECT_EQ(j["gains"]["K"][0][1].get<double>(), 1.0 / 3.0);
+  EXPECT_EQ(j["gains"]["K"][0][0].get<double>(), 0.1);
+  EXPECT_TRUE(j["gains"].contains("empty"));
+  EXPECT_EQ(j["scalars"]["third"].get<double>(), 1.0 / 3.0);
+  EXPECT_TRUE(j["scalars"].contains("unbounded"));
+  ASSERT_TRUE(j["state_space"].is_object()) << j.dump();
+  EXPECT_EQ(j["state_space"]["A"][0][0].get<double>(), -100.0);
+  EXPECT_EQ(j["closed_loop_poles"].size(), 5u);  // plant 4 + the report's 1 state
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_EQ(j["warnings"][0].get<std::string>(), "a \"quoted\" warning\nwith a newline and a tab\t and N");
+  EXPECT_EQ(j["parameters"]["mode"], "none");  // details: top-level keys become keys of design --json
+}
