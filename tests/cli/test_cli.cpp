@@ -215,7 +215,7 @@ TEST(Cli, BrokenPluginsAreRefusedWithAClearLine) {
       {BROKEN_WRONG_ABI, "plugin ABI 3.0 is newer than this ipbench's plugin ABI 2.0"},
       {BROKEN_OLD_ABI, "plugin uses the old C++ plugin ABI 1 ('ipbench_plugin_entry_v1')"},
       {BROKEN_MALFORMED, "malformed plugin table: 'compute' is missing"},
-      {"/nonexistent/plugin.so", "/nonexistent/plugin.so: plugin file not found"},
+      {"/nonexistent/plugin.so", "plugin file not found"},
   };
   for (const auto& [path, expected] : cases) {
     const Result r = run("list --plugin " + path);

@@ -46,6 +46,11 @@ add_test(NAME example_plugin_debug_build COMMAND ${CMAKE_COMMAND} --build ${IPBE
 set_tests_properties(example_plugin_debug_build PROPERTIES FIXTURES_REQUIRED example_plugin_debug_configured
                      FIXTURES_SETUP example_plugin_debug)
 
+# One fixture for all builds of the example (gtest_discover_tests cannot pass a list of fixtures).
+add_test(NAME example_plugin_builds COMMAND ${CMAKE_COMMAND} -E true)
+set_tests_properties(example_plugin_builds PROPERTIES FIXTURES_REQUIRED "${example_fixtures}"
+                     FIXTURES_SETUP example_plugin_all_builds)
+
 set(plugin_definitions
   IPBENCH_BIN="$<TARGET_FILE:ipbench>"
   IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -60,7 +65,7 @@ add_executable(test_plugins test_plugins.cpp)
 target_link_libraries(test_plugins PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ipbench_test_common)
 add_dependencies(test_plugins ipbench c_pole_placement_plugin faulty_plugin)
 target_compile_definitions(test_plugins PRIVATE ${plugin_definitions})
-gtest_discover_tests(test_plugins PROPERTIES FIXTURES_REQUIRED "${example_fixtures}")
+gtest_discover_tests(test_plugins PROPERTIES FIXTURES_REQUIRED example_plugin_all_builds)
 
 # compute() through the adapter allocates nothing (its own binary: it replaces operator new and malloc & co.).
 add_executable(test_plugins_alloc test_plugin_no_allocation.cpp)

@@ -59,8 +59,10 @@ TEST(Plugins, CPluginLoadsRunsAndEchoesItsKeys) {
   EXPECT_LE(m["controllers"]["pole_placement_c"]["max_abs_theta_rad"].get<double>(), 0.05);
   // Every value the plugin read through the host, defaults included, is in the resolved scenario.
   const std::string resolved = slurp(out / "resolved_scenario.yaml");
-  EXPECT_NE(resolved.find("derivative_filter_s: 0.03"), std::string::npos) << resolved;
-  EXPECT_NE(resolved.find("poles:"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("  pole_placement_c:\n    type: pole_placement_c\n    poles:\n      - [-2, -3, -4, -5]\n"
+                          "    derivative_filter_s: 0.029999999999999999\n"),
+            std::string::npos)
+      << resolved;
 }
 
 TEST(Plugins, CppExampleGivesIdenticalMetricsWithGccClangAndDebugLibstdcxx) {
