@@ -8,3 +8,5 @@ set(CMAKE_C_EXTENSIONS OFF)
 find_package(ipbench 0.1 REQUIRED)
 add_library(pole_placement_c_plugin MODULE pole_placement.c)
 target_link_libraries(pole_placement_c_plugin PRIVATE ipbench::plugin_sdk m)
+# Export only the entry point (IPBENCH_PLUGIN_EXPORT marks it visible).
+set_target_properties(pole_placement_c_plugin PROPERTIES C_VISIBILITY_PRESET hidden)

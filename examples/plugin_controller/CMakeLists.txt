@@ -8,3 +8,5 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(ipbench 0.1 REQUIRED)
 add_library(pole_placement_plugin MODULE pole_placement.cpp)
 target_link_libraries(pole_placement_plugin PRIVATE ipbench::plugin_sdk)
+# Export only the entry point (IPBENCH_DEFINE_PLUGIN marks it visible): nothing else of the plugin can clash.
+set_target_properties(pole_placement_plugin PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -46,7 +46,18 @@ add_test(NAME example_plugin_debug_build COMMAND ${CMAKE_COMMAND} --build ${IPBE
 set_tests_properties(example_plugin_debug_build PROPERTIES FIXTURES_REQUIRED example_plugin_debug_configured
                      FIXTURES_SETUP example_plugin_debug)
 
-# One fixture for all builds of the example (gtest_discover_tests cannot pass a list of fixtures).
+# The C example built with its own CMake project against the installed SDK: find_package(ipbench) works in a
+# C-only project and ipbench::plugin_sdk is all it needs.
+set(IPBENCH_EXAMPLE_C_BUILD ${CMAKE_BINARY_DIR}/example-c-plugin-build)
+add_test(NAME example_c_plugin_configure COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/examples/plugin_c
+         -B ${IPBENCH_EXAMPLE_C_BUILD} -DCMAKE_PREFIX_PATH=${IPBENCH_TEST_PREFIX} -DCMAKE_BUILD_TYPE=Release)
+set_tests_properties(example_c_plugin_configure PROPERTIES FIXTURES_REQUIRED sdk FIXTURES_SETUP example_c_plugin_configured)
+add_test(NAME example_c_plugin_build COMMAND ${CMAKE_COMMAND} --build ${IPBENCH_EXAMPLE_C_BUILD})
+set_tests_properties(example_c_plugin_build PROPERTIES FIXTURES_REQUIRED example_c_plugin_configured
+                     FIXTURES_SETUP example_c_plugin)
+list(APPEND example_fixtures example_c_plugin)
+
+# One fixture for all builds of the examples (gtest_discover_tests cannot pass a list of fixtures).
 add_test(NAME example_plugin_builds COMMAND ${CMAKE_COMMAND} -E true)
 set_tests_properties(example_plugin_builds PROPERTIES FIXTURES_REQUIRED "${example_fixtures}"
                      FIXTURES_SETUP example_plugin_all_builds)
@@ -59,6 +70,7 @@ set(plugin_definitions
   EXAMPLE_PLUGIN_CLANG="${clang_plugin}"
   EXAMPLE_PLUGIN_DEBUG="${IPBENCH_EXAMPLE_DEBUG_BUILD}/libpole_placement_plugin.so"
   C_PLUGIN="$<TARGET_FILE:c_pole_placement_plugin>"
+  C_PLUGIN_INSTALLED_SDK="${IPBENCH_EXAMPLE_C_BUILD}/libpole_placement_c_plugin.so"
   FAULTY_PLUGIN="$<TARGET_FILE:faulty_plugin>")
 
 add_executable(test_plugins test_plugins.cpp)

@@ -46,9 +46,12 @@ bool one_line(const std::string& s) { return std::count(s.begin(), s.end(), '\n'
 }  // namespace
 
 TEST(Plugins, CPluginLoadsRunsAndEchoesItsKeys) {
-  const Result list = run(std::string("list --plugin ") + C_PLUGIN);
-  ASSERT_EQ(list.code, 0) << list.out;
-  EXPECT_NE(list.out.find("pole_placement_c\n"), std::string::npos) << list.out;
+  // Built in-tree as strict C11, and with examples/plugin_c's own CMake project against the installed SDK.
+  for (const std::string plugin : {C_PLUGIN, C_PLUGIN_INSTALLED_SDK}) {
+    const Result list = run("list --plugin " + plugin);
+    ASSERT_EQ(list.code, 0) << list.out;
+    EXPECT_NE(list.out.find("pole_placement_c\n"), std::string::npos) << list.out;
+  }
   const fs::path out = tmp_dir("c_plugin_run");
   const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + C_PLUGIN +
                        " --controller pole_placement_c --set controllers.pole_placement_c.derivative_filter_s=0.03"
