@@ -10,6 +10,11 @@ set_target_properties(c_pole_placement_plugin PROPERTIES C_STANDARD 11 C_STANDAR
 target_compile_options(c_pole_placement_plugin PRIVATE -Wall -Wextra -Wpedantic -Werror)
 target_link_libraries(c_pole_placement_plugin PRIVATE ipbench_plugin_sdk m)
 
+# The C example claiming ABI 2.7 with a longer table: loads into this 2.0 host.
+add_library(newer_minor_plugin MODULE newer_minor_plugin.c)
+set_target_properties(newer_minor_plugin PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(newer_minor_plugin PRIVATE ipbench_plugin_sdk m)
+
 # Misbehaves on request (statuses, exceptions) and reports every part of a design report.
 add_library(faulty_plugin MODULE faulty_plugin.cpp)
 target_link_libraries(faulty_plugin PRIVATE ipbench_plugin_sdk)
@@ -71,11 +76,12 @@ set(plugin_definitions
   EXAMPLE_PLUGIN_DEBUG="${IPBENCH_EXAMPLE_DEBUG_BUILD}/libpole_placement_plugin.so"
   C_PLUGIN="$<TARGET_FILE:c_pole_placement_plugin>"
   C_PLUGIN_INSTALLED_SDK="${IPBENCH_EXAMPLE_C_BUILD}/libpole_placement_c_plugin.so"
-  FAULTY_PLUGIN="$<TARGET_FILE:faulty_plugin>")
+  FAULTY_PLUGIN="$<TARGET_FILE:faulty_plugin>"
+  NEWER_MINOR_PLUGIN="$<TARGET_FILE:newer_minor_plugin>")
 
 add_executable(test_plugins test_plugins.cpp)
 target_link_libraries(test_plugins PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ipbench_test_common)
-add_dependencies(test_plugins ipbench c_pole_placement_plugin faulty_plugin)
+add_dependencies(test_plugins ipbench c_pole_placement_plugin faulty_plugin newer_minor_plugin)
 target_compile_definitions(test_plugins PRIVATE ${plugin_definitions})
 gtest_discover_tests(test_plugins PROPERTIES FIXTURES_REQUIRED example_plugin_all_builds)
 

@@ -68,6 +68,15 @@ TEST(Plugins, CPluginLoadsRunsAndEchoesItsKeys) {
       << resolved;
 }
 
+TEST(Plugins, ANewerMinorVersionOfTheSameMajorLoadsAndRuns) {
+  // ABI 2.7 with a field appended to its table: the host reads the 2.0 fields and ignores the rest.
+  const fs::path out = tmp_dir("newer_minor");
+  const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + NEWER_MINOR_PLUGIN +
+                       " --controller pole_placement_c_2_7 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(read_json(out / "metrics.json")["controllers"]["pole_placement_c_2_7"]["failed"].get<bool>());
+}
+
 TEST(Plugins, CppExampleGivesIdenticalMetricsWithGccClangAndDebugLibstdcxx) {
   const nlohmann::json gcc = impulse_metrics(EXAMPLE_PLUGIN, "pole_placement", "cpp_gcc");
   ASSERT_TRUE(gcc.contains("controllers")) << "g++ Release build of the example";
