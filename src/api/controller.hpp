@@ -1,5 +1,6 @@
 #pragma once
-// The controller interface shared by built-in controllers and plugins: configure, reset, compute.
+// The controller interface of the built-in controllers, configure, reset, compute; plugins are adapted to it from the
+// plain-C plugin ABI (api/ipbench_plugin.h) by app/plugins.cpp.
 #include <Eigen/Dense>
 #include <cstdint>
 #include <functional>
@@ -40,7 +41,7 @@ struct StepInput {
   double x_ref_m = 0.0;                ///< cart position reference
   const double* true_state = nullptr;  ///< x, x_dot, theta, theta_dot of the plant (for ideal full-state mode)
   /// r(t + k T) [m] for k = 0 .. ControllerContext::x_ref_preview_samples - 1, T the control period; null without
-  /// preview. Appended after the ABI v1 fields, which keep their layout, so older plugins are unaffected.
+  /// preview. (Plugins see these fields as the C struct ipbench_step_input, api/ipbench_plugin.h.)
   const double* x_ref_preview_m = nullptr;
 };
 
