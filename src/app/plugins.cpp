@@ -263,7 +263,9 @@ class PluginController final : public Controller {
     // truncated it) or left the buffer empty.
     const std::size_t n = std::strlen(error);
     const bool host_message = !session.error.empty() && (n == 0 || session.error.compare(0, n, error) == 0);
-    const std::string message = host_message ? session.error : (n ? std::string(error) : "no message");
+    const std::string message = host_message ? session.error
+                                : n         ? std::string(error)
+                                            : library_->path + ": configure of '" + table_->name + "' failed without a message";
     if (s == IPBENCH_STATUS_CONFIG_ERROR) throw ConfigError(message);
     // Not a ConfigError: the engine reports it as "FILE: controllers.NAME: design failed: ...".
     if (s == IPBENCH_STATUS_DESIGN_ERROR) throw std::runtime_error(message);
