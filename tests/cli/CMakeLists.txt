@@ -43,15 +43,15 @@ target_compile_definitions(test_cli PRIVATE
 gtest_discover_tests(test_cli PROPERTIES FIXTURES_REQUIRED example_plugin)
 
 # Process isolation: a plugin that misbehaves on purpose, run beside lqr by `run` and `table4`.
-add_library(faulty_plugin MODULE faulty_plugin.cpp)
-target_link_libraries(faulty_plugin PRIVATE ipbench_api)
+add_library(isolation_fault_plugin MODULE faulty_plugin.cpp)
+target_link_libraries(isolation_fault_plugin PRIVATE ipbench_plugin_sdk)
 add_executable(test_isolation test_isolation.cpp)
 target_link_libraries(test_isolation PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ipbench_test_common)
-add_dependencies(test_isolation ipbench faulty_plugin)
+add_dependencies(test_isolation ipbench isolation_fault_plugin)
 target_compile_definitions(test_isolation PRIVATE
   IPBENCH_BIN="$<TARGET_FILE:ipbench>"
   IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IPBENCH_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-  FAULTY_PLUGIN="$<TARGET_FILE:faulty_plugin>"
+  FAULTY_PLUGIN="$<TARGET_FILE:isolation_fault_plugin>"
   $<$<BOOL:${IPBENCH_SANITIZE}>:IPBENCH_SANITIZED>)
 gtest_discover_tests(test_isolation PROPERTIES TIMEOUT 300)
