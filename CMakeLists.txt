@@ -131,6 +131,8 @@ add_library(ipbench_app STATIC
   src/app/catalog.cpp
   src/app/plugins.cpp
   src/app/writers.cpp
+  src/app/output_folder.cpp
+  src/app/data_files.cpp
   src/app/commands.cpp)
 target_link_libraries(ipbench_app PUBLIC ipbench_engine ipbench_controllers nlohmann_json::nlohmann_json
   spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
@@ -138,6 +140,8 @@ target_compile_definitions(ipbench_app PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOU
 
 # Layer 5b: Table 4 (spec, plan, rows, writers) and the paper's figures.
 find_library(MGL_LIBRARY NAMES mgl REQUIRED)
+# OpenCV encodes the figures' PNGs from MathGL's pixels (MathGL's own PNG writer aborts on a full disk).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 add_library(ipbench_report STATIC
   src/report/table4_spec.cpp
   src/report/table4_plan.cpp
@@ -145,8 +149,8 @@ add_library(ipbench_report STATIC
   src/report/table4_writers.cpp
   src/report/table4.cpp
   src/report/figures.cpp)
-target_link_libraries(ipbench_report PUBLIC ipbench_app ${MGL_LIBRARY} Threads::Threads)
-target_compile_definitions(ipbench_report PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ipbench_report PUBLIC ipbench_app ${MGL_LIBRARY} Threads::Threads
+  PRIVATE opencv_core opencv_imgcodecs)
 
 # Layer 5c: videos (MuJoCo off-screen rendering through OSMesa; OpenCV draws overlays and encodes; giflib previews).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
@@ -173,6 +177,9 @@ include(CMakePackageConfigHelpers)
 install(TARGETS ipbench_control ipbench_api EXPORT ipbenchTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ipbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The program's own files (the default Table 4 spec and its scenarios, the paper's values): an installed ipbench
+# finds them in <prefix>/share/ipbench from any working folder (src/app/data_files.hpp).
+install(DIRECTORY scenarios data DESTINATION ${CMAKE_INSTALL_DATADIR}/ipbench)
 # The public SDK: what a plugin includes (the controller interface, config blocks, the entry point) and the design
 # tools it may use (linear models, LTI helpers, Riccati/LQR/Kalman). Everything else in src/ is internal and is
 # not installed; tests/cli's sdk_headers test checks that the installed tree is exactly this list, self-contained.

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "app/catalog.hpp"
+#include "app/output_folder.hpp"
 #include "app/writers.hpp"
 #include "control/lti.hpp"
 #include "engine/work_pool.hpp"
@@ -23,6 +24,9 @@ int command_run(const RunOptions& o, std::ostream& log) {
   engine::Experiment ex = load_experiment(o.scenario_path, o.overrides, o.plugins);
   const sim::Scenario& s = ex.scenario();
   const std::string out_dir = o.out_dir.empty() ? (fs::path("results") / s.name).string() : o.out_dir;
+  // The output folder is checked, locked and staged before the runs (an unwritable one fails now, not after
+  // them) and replaced as a unit: no trace folder of an earlier run survives beside this run's.
+  OutputFolder out(out_dir);
   const std::vector<sim::RunResult> runs = engine::map_work<sim::RunResult>(
       ex.size(), [&](std::size_t i) { return ex.run(i); }, {.jobs = o.jobs});
 
@@ -45,17 +49,18 @@ int command_run(const RunOptions& o, std::ostream& log) {
     const sim::RunResult& r = runs[i];
     metrics["controllers"][cc.entry.name] = controller_metrics_json(r, cc);
     timing_csv += fmt::format("{},{}\n", cc.entry.name, r.metrics.step_cost_ns);
-    files.emplace_back((fs::path(out_dir) / cc.entry.name / "trace.csv").string(), trace_csv(r, every));
+    files.emplace_back((fs::path(cc.entry.name) / "trace.csv").string(), trace_csv(r, every));
     any_failed = any_failed || r.failure != sim::FailureReason::none;
     log << run_summary_line(cc.entry.name, r) << "\n";
   }
   metrics["provenance"] = provenance_json();
-  files.emplace_back((fs::path(out_dir) / "metrics.json").string(), metrics.dump(2) + "\n");
-  files.emplace_back((fs::path(out_dir) / "timing.csv").string(), timing_csv);
-  files.emplace_back((fs::path(out_dir) / "resolved_scenario.yaml").string(),
+  files.emplace_back("metrics.json", metrics.dump(2) + "\n");
+  files.emplace_back("timing.csv", timing_csv);
+  files.emplace_back("resolved_scenario.yaml",
                      "# Resolved from " + s.file + " by ipbench run: every default filled in.\n" +
                          yaml_text(ex.resolved_with_controllers()));
-  for (const auto& [path, content] : files) write_file_atomic(path, content);
+  for (const auto& [path, content] : files) out.write(path, content);
+  out.commit();
   log << "wrote " << out_dir << "/metrics.json\n";
   return any_failed ? 1 : 0;
 }

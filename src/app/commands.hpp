@@ -1,6 +1,7 @@
 #pragma once
 // The commands of the ipbench program, callable from the CLI and from tests. Each returns the exit code:
-// 0 success, 1 a run failed, 2 bad input (ConfigError and the like are caught by the CLI).
+// 0 success, 1 a run failed, 2 bad input (ConfigError and the like are caught by the CLI), 3 an output could not be
+// written (IoError).
 #include <ostream>
 #include <string>
 #include <vector>

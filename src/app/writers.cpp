@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include <stdexcept>
 
 #include "api/config.hpp"
+#include "app/output_folder.hpp"
 #include "control/hinf.hpp"
 #include "control/lti.hpp"
 
@@ -23,19 +25,18 @@ namespace fs = std::filesystem;
 
 void write_file_atomic(const std::string& path, const std::string& content) {
   const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const fs::path tmp = target.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + target.filename().string());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot open for writing");
-    out << content;
-    out.flush();
-    if (!out) {
-      fs::remove(tmp);
-      throw std::runtime_error(tmp.string() + ": write failed");
-    }
+  if (target.has_parent_path()) {
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw io_error(path, "cannot create the folder " + target.parent_path().string(), ec.value());
   }
-  fs::rename(tmp, target);
+  const fs::path tmp = target.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + target.filename().string());
+  write_whole_file(tmp.string(), content, path);  // names `path`, not the temporary name, and removes it on failure
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw io_error(path, "cannot move into place", e);
+  }
 }
 
 nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
@@ -218,21 +219,37 @@ nlohmann::json debian_versions() {
   return out;
 }
 
+// The revision of the code, not of the results: results/ and README.md (whose tables the main job copies in)
+// are excluded, so committing what a run wrote does not change what the next run records.
+struct CodeRevision {
+  std::string rev, date;
+  bool dirty = false;
+};
+CodeRevision code_revision() {
+  const std::string git = "git -C '" + std::string(IPBENCH_SOURCE_DIR) + "' ";
+  const std::string code = " -- . ':(exclude)results' ':(exclude)README.md'";
+  CodeRevision r;
+  r.rev = run_capture(git + "log -1 --format=%H" + code + " 2>/dev/null");
+  r.dirty = !run_capture(git + "status --porcelain --untracked-files=no" + code + " 2>/dev/null").empty();
+  if (r.rev.empty()) r.rev = "unknown";
+  r.date = run_capture(git + "log -1 --format=%cI" + code + " 2>/dev/null");
+  return r;
+}
+
 }  // namespace
 
+std::string version_line() {
+  const CodeRevision r = code_revision();
+  return fmt::format("ipbench {} (git {}{})", IPBENCH_VERSION_STRING, r.rev, r.dirty ? ", uncommitted changes" : "");
+}
+
 nlohmann::json provenance_json() {
-  const std::string src = IPBENCH_SOURCE_DIR;
-  const std::string git = "git -C '" + src + "' ";
-  // The revision of the code, not of the results: results/ and README.md (whose tables the main job copies in)
-  // are excluded, so committing what a run wrote does not change what the next run records.
-  const std::string code = " -- . ':(exclude)results' ':(exclude)README.md'";
-  std::string rev = run_capture(git + "log -1 --format=%H" + code + " 2>/dev/null");
-  const std::string dirty = run_capture(git + "status --porcelain --untracked-files=no" + code + " 2>/dev/null");
-  if (rev.empty()) rev = "unknown";
-  const std::string date = run_capture(git + "log -1 --format=%cI" + code + " 2>/dev/null");
+  const CodeRevision r = code_revision();
+  const std::string& rev = r.rev;
+  const std::string& date = r.date;
   return {{"ipbench_version", IPBENCH_VERSION_STRING},
           {"git_revision", rev},
-          {"git_tree_dirty", !dirty.empty()},
+          {"git_tree_dirty", r.dirty},
           {"date", date.empty() ? nlohmann::json(nullptr) : nlohmann::json(date)},
           {"mujoco_version", fmt::format("{}.{}.{}", mj_version() / 100, (mj_version() / 10) % 10, mj_version() % 10)},
           {"eigen_version", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},

@@ -13,7 +13,8 @@
 
 namespace ipbench::app {
 
-/// Writes content to path atomically (temporary file in the same folder, then rename). Creates parent folders.
+/// Writes content to path atomically (temporary file in the same folder, fsync, rename). Creates parent folders.
+/// Throws IoError naming `path` and errno's text. Outputs of one run that belong together use OutputFolder.
 void write_file_atomic(const std::string& path, const std::string& content);
 
 /// Matrix as nested JSON lists (rows).
@@ -33,6 +34,10 @@ nlohmann::json metrics_json(const sim::RunResult& result);
 /// How results were made: ipbench version, the last git revision that changed anything outside results/ and README.md,
 /// whether that tree had uncommitted changes, library versions.
 nlohmann::json provenance_json();
+
+/// `ipbench --version`: "ipbench VERSION (git REVISION[, uncommitted changes])", the revision as provenance_json
+/// records it ("unknown" without the source tree's git history).
+std::string version_line();
 
 /// One log line about a finished run: its peak angle, settling and peak force, or why and when it failed.
 std::string run_summary_line(const std::string& controller, const sim::RunResult& result);

@@ -1,4 +1,5 @@
-// ipbench command line: run, list, linearize, design, table4, merge, render. Exit codes: 0 ok, 1 a run failed, 2 bad input.
+// ipbench command line: run, list, linearize, design, table4, merge, render. Exit codes: 0 ok, 1 a run failed, 2 bad input,
+// 3 an output could not be written (kExitCodes).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -10,8 +11,15 @@
 #include "render/render.hpp"
 #include "report/table4.hpp"
 #include "app/commands.hpp"
+#include "app/output_folder.hpp"
+#include "app/writers.hpp"
 
 namespace {
+
+const char* kExitCodes =
+    "Exit codes: 0 ok; 1 a run failed (its results are still written); 2 bad input (one line naming file, line\n"
+    "and key; nothing written); 3 an output could not be written (one line naming it and the system's reason,\n"
+    "e.g. a read-only folder or a full disk, or another ipbench is writing it; the previous output is kept).";
 
 void add_overrides(CLI::App* cmd, ipbench::sim::ScenarioOverrides& o, std::string& preset) {
   cmd->add_option("--preset", preset, "plant preset, overrides the scenario's")->check(CLI::IsMember({"paper", "ctms"}));
@@ -23,6 +31,8 @@ void add_overrides(CLI::App* cmd, ipbench::sim::ScenarioOverrides& o, std::strin
 int main(int argc, char** argv) {
   CLI::App app{"ipbench: one MuJoCo cart-pole plant, many controllers, honest metrics"};
   app.require_subcommand(1);
+  app.footer(kExitCodes);
+  app.set_version_flag("--version", [] { return ipbench::app::version_line(); }, "print the version and git revision");
   std::vector<std::string> plugins;
   app.add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
 
@@ -63,7 +73,7 @@ int main(int argc, char** argv) {
   table_cmd->add_option("--out", table.out_dir, "output folder (default results/table4)");
   table_cmd->add_option("--jobs", table.jobs, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   table_cmd->add_option("--shard", shard, "run only slice K of N of the work list and write a partial result (K/N)");
-  table_cmd->add_option("--spec", table.spec_path, "what to measure (default scenarios/table4.yaml)");
+  table_cmd->add_option("--spec", table.spec_path, "what to measure (default: scenarios/table4.yaml of the ipbench installation or source tree)");
   table_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
   table_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
 
@@ -71,7 +81,7 @@ int main(int argc, char** argv) {
   auto* merge_cmd = app.add_subcommand("merge", "combine --shard outputs into the tables of a single run");
   merge_cmd->add_option("dirs", merge_dirs, "folders holding shard-K-of-N.json files")->required();
   merge_cmd->add_option("--out", table.out_dir, "output folder (default results/table4)");
-  merge_cmd->add_option("--spec", table.spec_path, "the spec the shards ran (default scenarios/table4.yaml)");
+  merge_cmd->add_option("--spec", table.spec_path, "the spec the shards ran (default: scenarios/table4.yaml of the installation or source tree)");
   merge_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
   merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with; repeatable");
 
@@ -128,6 +138,9 @@ int main(int argc, char** argv) {
       if (*table_cmd) return ipbench::report::command_table4(table, std::cerr);
       return ipbench::report::command_merge(merge_dirs, table, std::cerr);
     }
+  } catch (const ipbench::IoError& e) {
+    std::cerr << "ipbench: error: " << e.what() << "\n";
+    return 3;
   } catch (const ipbench::ConfigError& e) {
     std::cerr << "ipbench: error: " << e.what() << "\n";
     return 2;

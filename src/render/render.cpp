@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "app/catalog.hpp"
@@ -46,10 +47,19 @@ int default_jobs(int jobs) {
 
 WrittenVideo write_video(const VideoPlan& plan, const std::string& path, std::ostream& log,
                          std::vector<cv::Mat>* preview, int preview_every) {
+  app::OutputFile out(path);
+  WrittenVideo w = write_video(plan, out, log, preview, preview_every);
+  out.commit();
+  return w;
+}
+
+WrittenVideo write_video(const VideoPlan& plan, app::OutputFile& output, std::ostream& log,
+                         std::vector<cv::Mat>* preview, int preview_every) {
   const auto start = std::chrono::steady_clock::now();
   const int n = plan.frame_count();
   const int workers = std::clamp(default_jobs(plan.options().jobs), 1, std::max(n, 1));
-  VideoFile file(path, plan.options().fps, plan.frame_size(), plan.options().codecs, log);
+  VideoFile file(output.final_path(), output.temp_path(), plan.options().fps, plan.frame_size(),
+                 plan.options().codecs, log);
   WrittenVideo out;
   out.codec = file.codec();
   out.refused = file.refused();
@@ -169,6 +179,12 @@ int command_render(const RenderOptions& o, std::ostream& log) {
     throw ConfigError("--gif " + o.gif + ": expected a file name ending in .gif");
   const std::string path = o.out.empty() ? (fs::path(v.out_dir) / (loaded.name + ".mp4")).string() : o.out;
   const engine::Experiment ex = app::prepare_experiment(std::move(loaded), o.plugins);
+  // Every output is checked and locked before the runs and the frames (an unwritable folder fails now), written
+  // to a temporary name beside it and renamed into place.
+  const std::string side_path = (fs::path(path).replace_extension(".json")).string();
+  app::OutputFile video_out(path), side_out(side_path);
+  std::optional<app::OutputFile> gif_out;
+  if (!o.gif.empty()) gif_out.emplace(o.gif);
   const sim::Scenario& s = ex.scenario();
   const plant::CartPoleModel& model = ex.model();
 
@@ -195,7 +211,8 @@ int command_render(const RenderOptions& o, std::ostream& log) {
 
   const int every = std::max(1, static_cast<int>(std::lround(static_cast<double>(v.fps) / v.preview_fps)));
   std::vector<cv::Mat> preview;
-  const WrittenVideo w = write_video(plan, path, log, o.gif.empty() ? nullptr : &preview, every);
+  const WrittenVideo w = write_video(plan, video_out, log, o.gif.empty() ? nullptr : &preview, every);
+  video_out.commit();
   const auto bytes = fs::file_size(path);
   log << fmt::format("wrote {}: {} frames, {}x{}, {} ({}), {:.2f} MB, {:.1f} s ({:.1f} frames/s, {} workers, {})\n",
                      path, w.info.frames, w.info.width, w.info.height, w.info.fourcc, codec_name(w.info.fourcc),
@@ -220,12 +237,13 @@ int command_render(const RenderOptions& o, std::ostream& log) {
                          {"disturbance", s.disturbances.describe()},
                          {"controllers", metrics},
                          {"provenance", app::provenance_json()}};
-  const std::string side_path = (fs::path(path).replace_extension(".json")).string();
-  app::write_file_atomic(side_path, side.dump(2) + "\n");
+  side_out.write(side.dump(2) + "\n");
+  side_out.commit();
   log << "wrote " << side_path << "\n";
-  if (!o.gif.empty()) {
+  if (gif_out) {
     const int delay_cs = std::max(2, static_cast<int>(std::lround(100.0 * every / v.fps)));
-    write_gif(o.gif, preview, delay_cs);
+    gif_out->write(encode_gif(preview, delay_cs, o.gif));
+    gif_out->commit();
     log << fmt::format("wrote {}: {} frames, {:.2f} MB\n", o.gif, preview.size(), fs::file_size(o.gif) / 1e6);
   }
   return any_failed ? 1 : 0;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/output_folder.hpp"
 #include "render/frames.hpp"
 #include "render/options.hpp"
 #include "render/video_file.hpp"
@@ -39,8 +40,12 @@ struct WrittenVideo {
 };
 
 /// Paints every frame of the plan with a pool of workers (one FramePainter, one OSMesa context each) and
-/// encodes them in order into `path` (atomically). Every `preview_every`-th frame is also appended to
-/// `preview` when it is not null. Progress goes to `log` (a bar on a terminal, plain lines otherwise).
+/// encodes them in order into out's temporary file; the caller commits `out`. Every `preview_every`-th frame is
+/// also appended to `preview` when it is not null. Progress goes to `log` (a bar on a terminal, plain lines
+/// otherwise).
+WrittenVideo write_video(const VideoPlan& plan, app::OutputFile& out, std::ostream& log,
+                         std::vector<cv::Mat>* preview = nullptr, int preview_every = 1);
+/// The same into `path`, committed (temporary name beside it, then rename).
 WrittenVideo write_video(const VideoPlan& plan, const std::string& path, std::ostream& log,
                          std::vector<cv::Mat>* preview = nullptr, int preview_every = 1);
 

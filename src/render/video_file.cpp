@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gif_lib.h>
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <opencv2/imgproc.hpp>
@@ -11,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+
+#include "app/output_folder.hpp"
 
 namespace ipbench::render {
 namespace fs = std::filesystem;
@@ -27,20 +30,13 @@ std::string fourcc_text(double v) {
   return s;
 }
 
-// A temporary name in the same folder (rename is atomic there) with the same extension (FFmpeg picks the
-// container from it).
-std::string temp_name(const std::string& path) {
-  const fs::path p(path);
-  return (p.parent_path() / fmt::format(".{}.partial-{}{}", p.stem().string(), ::getpid(), p.extension().string()))
-      .string();
-}
-
-void make_parent(const std::string& path) {
-  const fs::path parent = fs::path(path).parent_path();
-  if (parent.empty()) return;
-  std::error_code ec;
-  fs::create_directories(parent, ec);
-  if (ec) throw std::runtime_error(path + ": cannot create the folder " + parent.string() + ": " + ec.message());
+// True when the filesystem holding `file` is (nearly) full. OpenCV's FFmpeg writer drops write errors, so a
+// video that does not read back is blamed on a full disk when there is no room left where it was written.
+bool disk_full(const std::string& file) {
+  struct statvfs st{};
+  if (::statvfs(fs::path(file).parent_path().c_str(), &st) != 0) return false;
+  const unsigned long long blocks = ::geteuid() == 0 ? st.f_bfree : st.f_bavail;  // root may use the reserve
+  return blocks * st.f_frsize < (1ull << 20);
 }
 
 }  // namespace
@@ -65,15 +61,9 @@ VideoInfo probe_video(const std::string& path) {
   return v;
 }
 
-VideoFile::VideoFile(const std::string& path, double fps, cv::Size size, const std::vector<std::string>& codecs,
-                     std::ostream& log)
-    : path_(path), temp_(temp_name(path)), size_(size) {
-  make_parent(path_);
-  {  // a folder we cannot write to would otherwise read as "no codec opened"
-    const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) throw std::runtime_error(path_ + ": cannot write " + temp_ + ": " + std::strerror(errno));
-    ::close(fd);
-  }
+VideoFile::VideoFile(const std::string& path, const std::string& file, double fps, cv::Size size,
+                     const std::vector<std::string>& codecs, std::ostream& log)
+    : path_(path), temp_(file), size_(size) {
   for (const auto& c : codecs) {
     if (c.size() == 4 &&
         writer_.open(temp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]), fps, size, true)) {
@@ -81,8 +71,6 @@ VideoFile::VideoFile(const std::string& path, double fps, cv::Size size, const s
       break;
     }
     refused_.push_back(c);
-    std::error_code ec;
-    fs::remove(temp_, ec);
   }
   if (codec_.empty())
     throw std::runtime_error(fmt::format(
@@ -95,10 +83,7 @@ VideoFile::VideoFile(const std::string& path, double fps, cv::Size size, const s
 }
 
 VideoFile::~VideoFile() {
-  if (finished_) return;
-  writer_.release();
-  std::error_code ec;
-  fs::remove(temp_, ec);
+  if (!finished_) writer_.release();
 }
 
 void VideoFile::write(const cv::Mat& frame) {
@@ -109,41 +94,42 @@ void VideoFile::write(const cv::Mat& frame) {
 
 VideoInfo VideoFile::finish() {
   writer_.release();
+  finished_ = true;
   VideoInfo info;
   try {
     info = probe_video(temp_);
   } catch (const std::exception& e) {
+    if (disk_full(temp_)) throw app::io_error(path_, "cannot write", ENOSPC);
     throw std::runtime_error(path_ + ": the video written cannot be read back: " + e.what());
   }
-  if (info.frames != written_ || info.width != size_.width || info.height != size_.height)
+  if (info.frames != written_ || info.width != size_.width || info.height != size_.height) {
+    if (disk_full(temp_)) throw app::io_error(path_, "cannot write", ENOSPC);
     throw std::runtime_error(fmt::format("{}: read back {} frames of {}x{}, wrote {} of {}x{}", path_, info.frames,
                                          info.width, info.height, written_, size_.width, size_.height));
-  std::error_code ec;
-  fs::rename(temp_, path_, ec);
-  if (ec) throw std::runtime_error(path_ + ": cannot move the finished video into place: " + ec.message());
-  finished_ = true;
+  }
   return info;
 }
 
-void write_gif(const std::string& path, const std::vector<cv::Mat>& frames, int delay_cs) {
+namespace {
+
+// giflib's output callback: appends to the std::string in UserData.
+int append_bytes(GifFileType* gif, const GifByteType* bytes, int n) {
+  static_cast<std::string*>(gif->UserData)->append(reinterpret_cast<const char*>(bytes), static_cast<size_t>(n));
+  return n;
+}
+
+}  // namespace
+
+std::string encode_gif(const std::vector<cv::Mat>& frames, int delay_cs, const std::string& path) {
   if (frames.empty()) throw std::runtime_error(path + ": no frames for the GIF");
-  make_parent(path);
-  const std::string temp = temp_name(path);
+  std::string bytes;
   int error = 0;
-  // open(2) with 0666 and the umask, like every other output (EGifOpenFileName would make it 0600).
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (fd < 0) throw std::runtime_error(path + ": cannot write " + temp + ": " + std::strerror(errno));
-  GifFileType* gif = EGifOpenFileHandle(fd, &error);
-  if (!gif) {
-    ::close(fd);
-    throw std::runtime_error(path + ": cannot write: " + GifErrorString(error));
-  }
+  GifFileType* gif = EGifOpen(&bytes, append_bytes, &error);
+  if (!gif) throw std::runtime_error(path + ": cannot encode: " + GifErrorString(error));
   auto fail = [&](const char* what) {
     const std::string reason = GifErrorString(gif->Error) ? GifErrorString(gif->Error) : "unknown error";
     int e = 0;
     EGifCloseFile(gif, &e);
-    std::error_code ec;
-    fs::remove(temp, ec);
     throw std::runtime_error(fmt::format("{}: GIF {} failed: {}", path, what, reason));
   };
   const int w = frames.front().cols, h = frames.front().rows;
@@ -186,14 +172,8 @@ void write_gif(const std::string& path, const std::vector<cv::Mat>& frames, int 
     GifFreeMapObject(map);
     if (!ok) fail("frame");
   }
-  if (EGifCloseFile(gif, &error) == GIF_ERROR) {
-    std::error_code ec;
-    fs::remove(temp, ec);
-    throw std::runtime_error(path + ": GIF close failed: " + GifErrorString(error));
-  }
-  std::error_code ec;
-  fs::rename(temp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot move the GIF into place: " + ec.message());
+  if (EGifCloseFile(gif, &error) == GIF_ERROR) throw std::runtime_error(path + ": GIF close failed: " + GifErrorString(error));
+  return bytes;
 }
 
 }  // namespace ipbench::render

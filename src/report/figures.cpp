@@ -2,19 +2,19 @@
 
 #include <fmt/format.h>
 #include <mgl2/mgl.h>
-#include <unistd.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
+#include <stdexcept>
 
 #include "control/frequency.hpp"
 #include "control/lti.hpp"
 #include "engine/experiment.hpp"
 
 namespace ipbench::report {
-namespace fs = std::filesystem;
-
 namespace {
 
 const char* kColors[] = {"b", "r", "G", "m", "c", "k", "q", "e", "h", "n", "p", "u"};
@@ -91,19 +91,29 @@ void panel(mglGraph& gr, const std::vector<Series>& series, const std::string& t
   if (legend) gr.Legend(1, 1, "#", "size 3");
 }
 
-void save(mglGraph& gr, const fs::path& path) {
-  fs::create_directories(path.parent_path());
-  const fs::path tmp = path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
-  gr.WritePNG(tmp.c_str(), "", false);
-  fs::rename(tmp, path);
+// The picture from MathGL's memory, encoded and written by our code: MathGL's own WritePNG aborts the process
+// through libpng when the disk is full.
+void save(mglGraph& gr, const FigureInputs& in, const std::string& name) {
+  in.write(name, png_from_rgb(gr.GetRGB(), gr.GetWidth(), gr.GetHeight()));
 }
 
 const size_t kX = 1, kXd = 2, kTh = 3, kThd = 4, kU = 5;
 
 }  // namespace
 
-void write_figures(const FigureInputs& in, std::ostream& log) {
-  const fs::path dir(in.out_dir);
+std::string png_from_rgb(const unsigned char* rgb, int width_px, int height_px) {
+  // OpenCV wants BGR; a copy, so MathGL's buffer is left alone.
+  const cv::Mat image(height_px, width_px, CV_8UC3, const_cast<unsigned char*>(rgb));
+  cv::Mat bgr(image.size(), CV_8UC3);
+  cv::mixChannels(std::vector<cv::Mat>{image}, std::vector<cv::Mat>{bgr}, {0, 2, 1, 1, 2, 0});
+  std::vector<unsigned char> png;
+  // Level 9: the figures are committed under results/; OpenCV's PNG encoder writes no time stamp.
+  if (!cv::imencode(".png", bgr, png, {cv::IMWRITE_PNG_COMPRESSION, 9}))
+    throw std::runtime_error("PNG encoding of a figure failed");
+  return std::string(png.begin(), png.end());
+}
+
+void write_figures(const FigureInputs& in) {
   const std::string pre = fmt::format(" (preset {})", in.preset);
 
   {  // Fig. 2: open loop under the 1 N pulse.
@@ -116,7 +126,7 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
       gr.SubPlot(2, 2, i);
       panel(gr, {column(r, cols[i], "open loop")}, std::string("Fig. 2") + names[i], "t [s]", units[i], false);
     }
-    save(gr, dir / "fig2_open_loop.png");
+    save(gr, in, "fig2_open_loop.png");
   }
 
   std::vector<sim::RunResult> runs;
@@ -132,14 +142,14 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
       gr.SubPlot(2, 2, i);
       panel(gr, s, std::string("Fig. 5") + names[i] + pre, "t [s]", units[i], i == 0);
     }
-    save(gr, dir / "fig5_states.png");
+    save(gr, in, "fig5_states.png");
   }
   {  // Fig. 6: control signal.
     mglGraph gr(0, 1200, 600);
     std::vector<Series> s;
     for (size_t k = 0; k < runs.size(); ++k) s.push_back(column(runs[k], kU, in.controllers[k]));
     panel(gr, s, "Fig. 6: control force u(t)" + pre, "t [s]", "u [N]", true);
-    save(gr, dir / "fig6_control.png");
+    save(gr, in, "fig6_control.png");
   }
   {  // Fig. 7: KFMPC (or the first controller) under a range of pulse amplitudes.
     const std::string c = std::find(in.controllers.begin(), in.controllers.end(), "kfmpc") != in.controllers.end()
@@ -158,7 +168,7 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     panel(gr, ap, "Fig. 7a: AP, " + c + ", 0.1 s pulses" + pre, "t [s]", "theta [rad]", true, false, "", -0.85);
     gr.SubPlot(2, 1, 1);
     panel(gr, av, "Fig. 7b: AV, " + c, "t [s]", "theta dot [rad/s]", false, false, "", -0.85);
-    save(gr, dir / "fig7_forces.png");
+    save(gr, in, "fig7_forces.png");
   }
   {  // Fig. 8: open- and closed-loop poles.
     mglGraph gr(0, 1400, 600);
@@ -188,7 +198,7 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     gr.SubPlot(2, 1, 1);
     panel(gr, closed, "Fig. 8b: closed-loop poles (linear controllers)", "Re [1/s]", "Im [1/s]", true, false, " x",
           -0.85);
-    save(gr, dir / "fig8_poles.png");
+    save(gr, in, "fig8_poles.png");
   }
   {  // Fig. 9: Bode magnitude and phase from F to theta, open loop and closed loop with KFMPC (or each linear one).
     const std::vector<double> w = control::log_frequencies(1e-2, 1e3, 400);
@@ -231,9 +241,8 @@ void write_figures(const FigureInputs& in, std::ostream& log) {
     panel(gr, mag, "Fig. 9: |theta / F|" + pre, "omega [rad/s]", "magnitude [dB]", true, true, "", -0.85);
     gr.SubPlot(2, 1, 1);
     panel(gr, phase, "Fig. 9: phase of theta / F", "omega [rad/s]", "phase [deg]", false, true, "", -0.85);
-    save(gr, dir / "fig9_bode.png");
+    save(gr, in, "fig9_bode.png");
   }
-  log << "wrote figures to " << dir.string() << "\n";
 }
 
 }  // namespace ipbench::report

@@ -14,7 +14,8 @@ struct FigureInputs {
   std::string preset;
   std::vector<std::string> controllers;
   std::vector<double> forces_N;   ///< Fig. 7 pulse amplitudes
-  std::string out_dir;
+  /// Writes one figure (file name, PNG bytes), e.g. into an app::OutputFolder; throws IoError on a write failure.
+  std::function<void(const std::string& file_name, const std::string& png)> write;
   /// Runs controller c on the base scenario with --set style overrides.
   std::function<sim::RunResult(const std::string& c, const std::vector<std::string>& sets)> simulate;
   /// Runs the uncontrolled plant (u = 0) on the base scenario with overrides.
@@ -23,8 +24,11 @@ struct FigureInputs {
   std::function<DesignReport(const std::string& c)> design;
 };
 
-/// Writes fig2_open_loop.png, fig5_states.png, fig6_control.png, fig7_forces.png, fig8_poles.png,
-/// fig9_bode.png into out_dir (atomically, via a temporary name).
-void write_figures(const FigureInputs& in, std::ostream& log);
+/// Draws fig2_open_loop.png, fig5_states.png, fig6_control.png, fig7_forces.png, fig8_poles.png and
+/// fig9_bode.png in memory and hands each to in.write: no library writes a file, so a full disk is our IoError.
+void write_figures(const FigureInputs& in);
+
+/// An 8-bit RGB image (rows top to bottom, 3 bytes a pixel) as PNG bytes; deterministic.
+std::string png_from_rgb(const unsigned char* rgb, int width_px, int height_px);
 
 }  // namespace ipbench::report

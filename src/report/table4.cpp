@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "app/catalog.hpp"
+#include "app/data_files.hpp"
+#include "app/output_folder.hpp"
 #include "app/writers.hpp"
 #include "engine/work_pool.hpp"
 #include "report/table4_writers.hpp"
@@ -40,12 +42,28 @@ void run_items(const Table4Runner& runner, const std::vector<const Item*>& todo,
   }
 }
 
+// What a command writes, opened (checked, locked, staged) before any computing: the shard file, or one folder
+// per preset, each replaced as a unit.
+struct Outputs {
+  std::unique_ptr<app::OutputFile> shard;
+  std::map<std::string, std::unique_ptr<app::OutputFolder>> presets;
+};
+
+Outputs open_outputs(const Table4Options& o, const std::vector<std::string>& presets) {
+  Outputs out;
+  if (o.shard_count > 0)
+    out.shard = std::make_unique<app::OutputFile>(
+        (fs::path(o.out_dir) / fmt::format("shard-{}-of-{}.json", o.shard_index, o.shard_count)).string());
+  else
+    for (const auto& p : presets) out.presets[p] = std::make_unique<app::OutputFolder>((fs::path(o.out_dir) / p).string());
+  return out;
+}
+
 void write_all(const Table4Plan& plan, const Table4Options& o, const Table4Runner& runner, const Results& results,
-               const Timing& timing, std::ostream& log) {
-  const PaperValues paper = load_paper_values(std::string(IPBENCH_SOURCE_DIR) + "/data/table4_paper.csv");
+               const Timing& timing, Outputs& outputs, std::ostream& log) {
+  const PaperValues paper = load_paper_values(app::data_file("data/table4_paper.csv"));
   for (const auto& preset : plan.presets)
-    write_preset({plan, runner, preset, results, timing, paper, (fs::path(o.out_dir) / preset).string(), o.figures},
-                 log);
+    write_preset({plan, runner, preset, results, timing, paper, *outputs.presets.at(preset), o.figures}, log);
 }
 
 }  // namespace
@@ -53,6 +71,7 @@ void write_all(const Table4Plan& plan, const Table4Options& o, const Table4Runne
 int command_table4(const Table4Options& o, std::ostream& log) {
   const Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), o.presets);
   const Table4Runner runner(plan);
+  Outputs outputs = open_outputs(o, plan.presets);
   std::vector<const Item*> todo;
   for (size_t i = 0; i < plan.items.size(); ++i)
     if (o.shard_count == 0 || static_cast<int>(i % static_cast<size_t>(o.shard_count)) == o.shard_index - 1)
@@ -65,12 +84,12 @@ int command_table4(const Table4Options& o, std::ostream& log) {
   if (o.shard_count > 0) {
     const json shard = {{"shard", o.shard_index}, {"of", o.shard_count}, {"presets", plan.presets},
                         {"controllers", plan.controllers}, {"items", results}, {"timing_ns", timing}};
-    const fs::path file = fs::path(o.out_dir) / fmt::format("shard-{}-of-{}.json", o.shard_index, o.shard_count);
-    app::write_file_atomic(file.string(), shard.dump(1) + "\n");
-    log << "wrote " << file.string() << "\n";
+    outputs.shard->write(shard.dump(1) + "\n");
+    outputs.shard->commit();
+    log << "wrote " << outputs.shard->final_path() << "\n";
     return 0;
   }
-  write_all(plan, o, runner, results, timing, log);
+  write_all(plan, o, runner, results, timing, outputs, log);
   return 0;
 }
 
@@ -112,8 +131,9 @@ int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, 
   for (const auto& it : plan.items)
     if (!results.count(it.id())) throw ConfigError("merge: missing result for item " + it.id() + " (a shard is missing)");
   const Table4Runner runner(plan);
+  Outputs outputs = open_outputs(o, plan.presets);
   log << fmt::format("merge: {} items from {} folders\n", results.size(), dirs.size());
-  write_all(plan, o, runner, results, timing, log);
+  write_all(plan, o, runner, results, timing, outputs, log);
   return 0;
 }
 

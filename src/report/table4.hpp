@@ -11,7 +11,7 @@
 namespace ipbench::report {
 
 struct Table4Options {
-  std::string spec_path = "scenarios/table4.yaml";
+  std::string spec_path;    ///< relative to the current folder; "" = scenarios/table4.yaml of the data folder
   std::vector<std::string> presets{"paper", "ctms"};
   std::string out_dir = "results/table4";
   int jobs = 0;             ///< 0: all cores

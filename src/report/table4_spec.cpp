@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "api/config.hpp"
+#include "app/data_files.hpp"
 
 namespace ipbench::report {
 namespace fs = std::filesystem;
@@ -42,14 +43,19 @@ YAML::Node flow_list(const std::vector<double>& values) {
 
 }  // namespace
 
-Table4Spec load_table4_spec(const std::string& path) {
+Table4Spec load_table4_spec(const std::string& given) {
+  // The default is found in the data folder, from any working folder, and recorded by its relative name so
+  // the outputs do not depend on where ipbench is installed.
+  const std::string path = given.empty() ? app::data_file(kDefaultTable4Spec) : given;
+  const std::string shown = given.empty() ? std::string(kDefaultTable4Spec) : given;
   auto src = std::make_shared<ConfigSource>();
   src->file = path;
   ConfigBlock top(load_yaml_file(path), src, "");
   Table4Spec s;
-  s.file = path;
+  s.file = shown;
   const std::string base = top.get_string("base_scenario");
   s.base_scenario = (fs::path(path).parent_path() / base).lexically_normal().string();
+  s.base_scenario_shown = (fs::path(shown).parent_path() / base).lexically_normal().string();
   if (!fs::exists(s.base_scenario)) top.fail("base_scenario", "an existing scenario file relative to " + path);
   s.stable_range_rad = top.get_double("stable_range_rad", 0.05, Range::positive().finite());
   s.noise_levels = number_list(top, "noise_levels_percent", "a non-empty list of noise levels in %", true);

@@ -10,8 +10,9 @@
 namespace ipbench::report {
 
 struct Table4Spec {
-  std::string file;                     ///< the spec's path
-  std::string base_scenario;            ///< scenario path, resolved against the spec's folder
+  std::string file;                     ///< the spec's path as recorded in the outputs (the default: relative to the data folder)
+  std::string base_scenario;            ///< scenario path to load, resolved against the spec's folder
+  std::string base_scenario_shown;      ///< the same, as recorded in the outputs (relative like `file`)
   double stable_range_rad = 0.0;        ///< peak abs(theta) that counts as staying in the stable range
   std::vector<double> noise_levels;     ///< sensor noise sweep [%]
   double pulse_start_s = 0.0, pulse_duration_s = 0.0, pulse_noise_percent = 0.0, pulse_max_N = 0.0,
@@ -24,7 +25,11 @@ struct Table4Spec {
   YAML::Node resolved;                  ///< the spec with every default filled in
 };
 
-/// Reads and checks the spec; ConfigError "FILE:LINE: KEY: expected ..." on bad input.
+/// The default spec, relative to the data folder (app::data_dir()).
+inline constexpr const char* kDefaultTable4Spec = "scenarios/table4.yaml";
+
+/// Reads and checks the spec at `path` (relative to the current folder; "" for the default spec of the data
+/// folder, recorded as kDefaultTable4Spec); ConfigError "FILE:LINE: KEY: expected ..." on bad input.
 Table4Spec load_table4_spec(const std::string& path);
 
 }  // namespace ipbench::report

@@ -55,7 +55,7 @@ std::pair<std::string, json> csv_and_json(const std::vector<std::string>& contro
   return {csv, jrows};
 }
 
-void figures(const PresetOutput& o, const fs::path& dir, std::ostream& log) {
+void figures(const PresetOutput& o) {
   const Table4Runner& runner = o.runner;
   const std::string& preset = o.preset;
   const engine::Experiment& ex = runner.preset(preset);
@@ -63,7 +63,7 @@ void figures(const PresetOutput& o, const fs::path& dir, std::ostream& log) {
   in.preset = preset;
   in.controllers = o.plan.controllers;
   in.forces_N = o.plan.spec.figure_forces;
-  in.out_dir = (dir / "figures").string();
+  in.write = [&](const std::string& name, const std::string& png) { o.out.write("figures/" + name, png); };
   in.simulate = [&](const std::string& c, const std::vector<std::string>& sets) {
     return runner.simulate(preset, c, runner.variant(preset, sets));
   };
@@ -73,7 +73,7 @@ void figures(const PresetOutput& o, const fs::path& dir, std::ostream& log) {
   };
   in.context = ex.context();
   in.design = [&](const std::string& c) { return ex.configure(c).controller->design_report(); };
-  write_figures(in, log);
+  write_figures(in);
 }
 
 }  // namespace
@@ -83,14 +83,13 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   const std::vector<std::string>& controllers = o.plan.controllers;
   const engine::Experiment& ex = o.runner.preset(o.preset);
   const sim::Scenario& base = ex.scenario();
-  const fs::path dir(o.dir);
   const std::vector<Row> rows = build_rows(spec, base, o.preset, controllers, o.results);
   const std::string caption = table_caption(base, o.preset);
   const std::string md = markdown(o.preset, caption, controllers, rows, o.paper);
   const auto [csv, jrows] = csv_and_json(controllers, rows, o.paper);
   json provenance = app::provenance_json();
   provenance["spec"] = spec.file;
-  provenance["base_scenario"] = spec.base_scenario;
+  provenance["base_scenario"] = spec.base_scenario_shown;
   provenance["seed"] = base.seed;
   provenance["monte_carlo_seed"] = spec.mc_seed;
   provenance["date_is"] = "commit date of git_revision, not the clock, so reruns of the same code write the same bytes";
@@ -104,17 +103,18 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   // Resolved scenario: the base with every controller's resolved block.
   YAML::Node resolved = YAML::Clone(base.resolved);
   for (const auto& c : controllers) resolved["controllers"][c] = ex.configure(c).resolved_block;
-  app::write_file_atomic((dir / "table4.md").string(), md);
-  app::write_file_atomic((dir / "table4.csv").string(), csv);
-  app::write_file_atomic((dir / "table4.json").string(), table.dump(2) + "\n");
-  app::write_file_atomic((dir / "resolved_scenario.yaml").string(),
-                         "# Resolved from " + spec.base_scenario + " for preset " + o.preset + " by ipbench table4.\n" +
-                             app::yaml_text(resolved));
-  app::write_file_atomic((dir / "resolved_table4_spec.yaml").string(), app::yaml_text(spec.resolved));
-  app::write_file_atomic((dir / "provenance.json").string(), provenance.dump(2) + "\n");
-  if (!o.timing.empty()) app::write_file_atomic((dir / "timing.csv").string(), timing_csv);
-  if (o.figures) figures(o, dir, log);
-  log << "wrote " << (dir / "table4.md").string() << "\n";
+  o.out.write("table4.md", md);
+  o.out.write("table4.csv", csv);
+  o.out.write("table4.json", table.dump(2) + "\n");
+  o.out.write("resolved_scenario.yaml", "# Resolved from " + spec.base_scenario_shown + " for preset " + o.preset +
+                                            " by ipbench table4.\n" + app::yaml_text(resolved));
+  o.out.write("resolved_table4_spec.yaml", app::yaml_text(spec.resolved));
+  o.out.write("provenance.json", provenance.dump(2) + "\n");
+  if (!o.timing.empty()) o.out.write("timing.csv", timing_csv);
+  if (o.figures) figures(o);
+  o.out.commit();
+  if (o.figures) log << "wrote figures to " << o.out.final_path("figures") << "\n";
+  log << "wrote " << o.out.final_path("table4.md") << "\n";
 }
 
 }  // namespace ipbench::report

@@ -7,6 +7,7 @@
 #include <ostream>
 #include <string>
 
+#include "app/output_folder.hpp"
 #include "report/table4_plan.hpp"
 #include "report/table4_rows.hpp"
 
@@ -20,11 +21,11 @@ struct PresetOutput {
   const std::map<std::string, nlohmann::json>& results;
   const std::map<std::string, double>& timing;
   const PaperValues& paper;
-  std::string dir;
+  app::OutputFolder& out;       ///< the preset's folder, committed here when every file is written
   bool figures = true;
 };
 
-/// Writes every file of the preset (each atomically) into out.dir.
+/// Writes every file of the preset into out.out and commits it (the folder is replaced as a unit).
 void write_preset(const PresetOutput& out, std::ostream& log);
 
 }  // namespace ipbench::report
