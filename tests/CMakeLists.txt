@@ -10,7 +10,7 @@ add_library(ipbench_test_common INTERFACE)
 target_include_directories(ipbench_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(ipbench_test_common INTERFACE nlohmann_json::nlohmann_json)
 
-foreach(area control plant api controllers sim engine cli report render)
+foreach(area control plant api controllers sim engine app cli report render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -20,7 +20,7 @@ add_library(broken_plugin_no_entry MODULE broken_no_entry.cpp)
 add_library(broken_plugin_wrong_abi MODULE broken_wrong_abi.cpp)
 target_link_libraries(broken_plugin_wrong_abi PRIVATE ipbench_api)
 
-add_executable(test_cli test_cli.cpp)
+add_executable(test_cli test_cli.cpp test_cli_outputs.cpp)
 target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ipbench_test_common)
 add_dependencies(test_cli ipbench broken_plugin_no_entry broken_plugin_wrong_abi)
 target_compile_definitions(test_cli PRIVATE

@@ -1,5 +1,5 @@
 find_package(GIF REQUIRED)
-add_executable(test_render test_render.cpp)
+add_executable(test_render test_render.cpp test_render_outputs.cpp)
 target_link_libraries(test_render PRIVATE ipbench_render GIF::GIF GTest::gtest_main ipbench_test_common)
 add_dependencies(test_render ipbench)
 target_compile_definitions(test_render PRIVATE
