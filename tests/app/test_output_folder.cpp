@@ -24,7 +24,7 @@ namespace {
 
 fs::path fresh(const std::string& name) {
   const fs::path d = fs::path(IPBENCH_TEST_TMP) / name;
-  fs::remove_all(d);
+  ipbench::test::remove_tree(d);  // also detaches a tmpfs left by a killed run of the test
   fs::create_directories(d);
   return d;
 }

@@ -41,7 +41,7 @@ const std::string kEight = scenario("render_example.yaml") + " --set duration_s=
 
 fs::path fresh(const std::string& name) {
   const fs::path d = fs::path(IPBENCH_TEST_TMP) / "outputs" / name;
-  fs::remove_all(d);
+  ipbench::test::remove_tree(d);  // also detaches a tmpfs left by a killed run of the test
   fs::create_directories(d);
   return d;
 }
@@ -125,7 +125,7 @@ TEST(CliOutputs, RunOnAFullDiskIsExitThreeNamingTheFinalFileAndKeepsThePreviousR
   ASSERT_EQ(r.code, 0) << r.out;
   const Snapshot before = snapshot(out);
   const std::string timing = slurp(out / "timing.csv");
-  r = run("run " + kEight + " --out " + out.string());  // eight traces: do not fit
+  r = run("run " + scenario("render_example.yaml") + " --out " + out.string());  // eight 5 s traces: do not fit
   EXPECT_EQ(r.code, 3) << r.out;
   const std::string last = r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1);
   EXPECT_EQ(last.rfind("ipbench: error: " + out.string() + "/", 0), 0u) << r.out;

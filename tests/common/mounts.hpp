@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,17 @@ class ScratchMount {
   bool mounted_ = false;
   std::string error_;
 };
+
+/// Removes `dir` and everything below it, first detaching mounts a killed test left there (they would make
+/// the removal fail with "Device or resource busy").
+inline void remove_tree(const std::filesystem::path& dir) {
+  std::ifstream mounts("/proc/self/mounts");
+  std::string device, point, rest;
+  const std::string prefix = std::filesystem::absolute(dir).lexically_normal().string() + "/";
+  while (mounts >> device >> point && std::getline(mounts, rest))
+    if (point.rfind(prefix, 0) == 0) ::umount2(point.c_str(), MNT_DETACH);
+  std::filesystem::remove_all(dir);
+}
 
 /// Every entry under `dir` (recursively, dotfiles included), as paths relative to it, sorted.
 inline std::vector<std::string> tree(const std::filesystem::path& dir) {

@@ -23,7 +23,7 @@ const std::string kTwo = std::string(IPBENCH_SOURCE_DIR) + "/tests/render/data/t
 
 fs::path fresh(const std::string& name) {
   const fs::path d = fs::path(IPBENCH_TEST_TMP) / "outputs" / name;
-  fs::remove_all(d);
+  ipbench::test::remove_tree(d);  // also detaches a tmpfs left by a killed run of the test
   fs::create_directories(d);
   return d;
 }
