@@ -26,7 +26,7 @@ int command_run(const RunOptions& o, std::ostream& log) {
   const std::string out_dir = o.out_dir.empty() ? (fs::path("results") / s.name).string() : o.out_dir;
   // The output folder is checked, locked and staged before the runs (an unwritable one fails now, not after
   // them) and replaced as a unit: no trace folder of an earlier run survives beside this run's.
-  OutputFolder out(out_dir);
+  OutputFolder out(out_dir, "metrics.json");
   const std::vector<sim::RunResult> runs = engine::map_work<sim::RunResult>(
       ex.size(), [&](std::size_t i) { return ex.run(i); }, {.jobs = o.jobs});
 

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <thread>
 
+#include "api/config.hpp"
+
 namespace ipbench::app {
 namespace fs = std::filesystem;
 
@@ -162,7 +164,7 @@ OutputLock::~OutputLock() {
   ::close(fd_);
 }
 
-OutputFolder::OutputFolder(const std::string& dir, bool use_exchange)
+OutputFolder::OutputFolder(const std::string& dir, const std::string& marker, bool use_exchange)
     : shown_(shown_name(dir)),
       final_(absolute_name(shown_)),
       parent_(make_parent(final_, shown_)),
@@ -177,6 +179,12 @@ OutputFolder::OutputFolder(const std::string& dir, bool use_exchange)
     if (!S_ISDIR(st.st_mode)) throw io_error(shown_, "cannot replace it with a folder", ENOTDIR);
     if (::stat(parent_.c_str(), &parent_st) == 0 && parent_st.st_dev != st.st_dev)
       throw IoError(shown_ + ": a mount point cannot be replaced as a unit; name a folder inside it");
+    // The whole folder is replaced: one that is not this command's output (a home folder, a source tree) is not.
+    std::error_code ec;
+    if (!marker.empty() && !fs::is_empty(final_, ec) && !exists_no_follow((fs::path(final_) / marker).string()))
+      throw ConfigError(shown_ + ": the folder exists and holds no " + marker +
+                        ", so it is not an ipbench output; outputs replace their folder as a whole: name a new or "
+                        "empty folder, or remove this one");
   }
   recover();
   if (::mkdir(staging_.c_str(), 0777) != 0) {

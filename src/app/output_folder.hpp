@@ -50,9 +50,11 @@ class OutputLock {
 /// belong to the caller (sibling()) and are never touched.
 class OutputFolder {
  public:
-  /// `dir` is the final folder; `use_exchange` false takes the two-rename path (filesystems without
+  /// `dir` is the final folder. `marker` is a file every whole output of the command holds (run: metrics.json):
+  /// an existing non-empty folder without it is refused (ConfigError), so an --out naming some other folder is
+  /// never replaced; "" replaces any folder. `use_exchange` false takes the two-rename path (filesystems without
   /// RENAME_EXCHANGE; tests). Throws IoError when the folder cannot be written or another writer holds it.
-  explicit OutputFolder(const std::string& dir, bool use_exchange = true);
+  explicit OutputFolder(const std::string& dir, const std::string& marker = "", bool use_exchange = true);
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;

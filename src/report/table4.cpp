@@ -55,7 +55,8 @@ Outputs open_outputs(const Table4Options& o, const std::vector<std::string>& pre
     out.shard = std::make_unique<app::OutputFile>(
         (fs::path(o.out_dir) / fmt::format("shard-{}-of-{}.json", o.shard_index, o.shard_count)).string());
   else
-    for (const auto& p : presets) out.presets[p] = std::make_unique<app::OutputFolder>((fs::path(o.out_dir) / p).string());
+    for (const auto& p : presets)
+      out.presets[p] = std::make_unique<app::OutputFolder>((fs::path(o.out_dir) / p).string(), "table4.json");
   return out;
 }
 

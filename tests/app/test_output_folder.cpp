@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "api/config.hpp"
 #include "app/output_folder.hpp"
 #include "app/writers.hpp"
 #include "mounts.hpp"
@@ -70,7 +71,7 @@ TEST(OutputFolder, CommitReplacesAFolderWithStaleEntries) {
     put(out / "metrics.json", "old");
     put(out / "pid" / "trace.csv", "old pid trace");  // a controller the new run does not have
     {
-      OutputFolder f(out.string(), exchange);
+      OutputFolder f(out.string(), "metrics.json", exchange);
       f.write("metrics.json", "new");
       f.write("lqr/trace.csv", "new lqr trace");
       EXPECT_EQ(get(out / "metrics.json"), "old");  // nothing visible before commit
@@ -83,6 +84,28 @@ TEST(OutputFolder, CommitReplacesAFolderWithStaleEntries) {
     // Nothing beside the folder once the writer is gone: no staging, no previous run, no lock.
     EXPECT_EQ(tree(dir), (std::vector<std::string>{"out", "out/lqr", "out/lqr/trace.csv", "out/metrics.json"}));
   }
+}
+
+TEST(OutputFolder, AFolderThatIsNotTheCommandsOutputIsNeverReplaced) {
+  const fs::path dir = fresh("not_ours");
+  put(dir / "home" / "notes.txt", "precious");
+  try {
+    OutputFolder f((dir / "home").string(), "metrics.json");
+    ADD_FAILURE() << "replaced a folder without metrics.json";
+  } catch (const ipbench::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "home").string() +
+                                         ": the folder exists and holds no metrics.json, so it is not an ipbench "
+                                         "output; outputs replace their folder as a whole: name a new or empty "
+                                         "folder, or remove this one");
+  }
+  EXPECT_EQ(tree(dir), (std::vector<std::string>{"home", "home/notes.txt"}));
+  fs::create_directories(dir / "empty");  // an empty folder is fine
+  {
+    OutputFolder f((dir / "empty").string(), "metrics.json");
+    f.write("metrics.json", "{}");
+    f.commit();
+  }
+  EXPECT_EQ(get(dir / "empty" / "metrics.json"), "{}");
 }
 
 TEST(OutputFolder, ANewFolderAndItsMissingParentsAreCreated) {
@@ -176,13 +199,13 @@ TEST(OutputFolder, AKillBetweenTheTwoRenamesOfTheFallbackBringsThePreviousRunBac
   put(dir / ".out.old" / "a.txt", "previous");
   put(dir / ".out.staging" / "a.txt", "next");
   {
-    OutputFolder f((dir / "out").string(), false);
+    OutputFolder f((dir / "out").string(), "", false);
     EXPECT_EQ(get(dir / "out" / "a.txt"), "previous");
   }
   EXPECT_EQ(tree(dir), (std::vector<std::string>{"out", "out/a.txt"}));
   // A kill after both renames: the previous run under .old is removed, the new folder stays.
   put(dir / ".out.old" / "a.txt", "previous");
-  { OutputFolder f((dir / "out").string(), false); }
+  { OutputFolder f((dir / "out").string(), "", false); }
   EXPECT_EQ(tree(dir), (std::vector<std::string>{"out", "out/a.txt"}));
   EXPECT_EQ(get(dir / "out" / "a.txt"), "previous");
 }

@@ -155,6 +155,14 @@ TEST(CliOutputs, ASecondRunReplacesTheWholeFolder) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(tree(dir), (std::vector<std::string>{"out", "out/lqr", "out/lqr/trace.csv", "out/metrics.json",
                                                  "out/resolved_scenario.yaml", "out/timing.csv"}));
+  // A folder that is not an ipbench output is never replaced: bad input, before computing, nothing touched.
+  ipbench::test::write_file(dir / "mine" / "notes.txt", "precious");
+  const Result mine = run("run " + kEight + " --out " + (dir / "mine").string());
+  EXPECT_EQ(mine.code, 2) << mine.out;
+  EXPECT_EQ(std::count(mine.out.begin(), mine.out.end(), '\n'), 1) << mine.out;
+  EXPECT_NE(mine.out.find((dir / "mine").string() + ": the folder exists and holds no metrics.json"), std::string::npos)
+      << mine.out;
+  EXPECT_EQ(tree(dir / "mine"), (std::vector<std::string>{"notes.txt"}));
 }
 
 TEST(CliOutputs, Table4IntoAReadOnlyMountIsRefusedBeforeComputing) {
