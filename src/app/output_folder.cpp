@@ -287,16 +287,23 @@ void OutputFolder::swap_into_place() {
 
 namespace {
 
+// ".<stem>.partial-" (appended, not "." + ...: GCC 12 warns falsely on that concatenation, -Wrestrict).
+std::string partial_prefix(const fs::path& p) {
+  std::string prefix(1, '.');
+  prefix += p.stem().string();
+  prefix += ".partial-";
+  return prefix;
+}
+
 std::string temp_beside(const std::string& final_path) {
   const fs::path p(final_path);
-  return (p.parent_path() / ("." + p.stem().string() + ".partial-" + std::to_string(::getpid()) + p.extension().string()))
-      .string();
+  return (p.parent_path() / (partial_prefix(p) + std::to_string(::getpid()) + p.extension().string())).string();
 }
 
 // Removes ".<stem>.partial-<digits><ext>" files that killed writers of `final_path` left.
 void remove_stale_partials(const std::string& final_path) {
   const fs::path p(final_path);
-  const std::string prefix = "." + p.stem().string() + ".partial-", ext = p.extension().string();
+  const std::string prefix = partial_prefix(p), ext = p.extension().string();
   std::error_code ec;
   for (auto it = fs::directory_iterator(p.parent_path(), ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
     const std::string n = it->path().filename().string();
