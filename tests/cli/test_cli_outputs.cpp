@@ -165,6 +165,22 @@ TEST(CliOutputs, ASecondRunReplacesTheWholeFolder) {
   EXPECT_EQ(tree(dir / "mine"), (std::vector<std::string>{"notes.txt"}));
 }
 
+TEST(CliOutputs, Table4ReplacesEachPresetFolderAsAUnit) {
+  const fs::path dir = fresh("table4_unit");
+  // An earlier run's ctms folder with figures and a stray entry, and a paper folder this run does not write.
+  ipbench::test::write_file(dir / "t4" / "ctms" / "table4.json", "{}");
+  ipbench::test::write_file(dir / "t4" / "ctms" / "figures" / "fig5_states.png", "old figure");
+  ipbench::test::write_file(dir / "t4" / "ctms" / "stray" / "x.csv", "old");
+  ipbench::test::write_file(dir / "t4" / "paper" / "table4.json", "{\"paper\": 1}");
+  const Result r = run("table4 --spec " + kSmallSpec + " --preset ctms --no-figures --jobs 2 --out " + (dir / "t4").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(tree(dir / "t4"),
+            (std::vector<std::string>{"ctms", "ctms/provenance.json", "ctms/resolved_scenario.yaml",
+                                      "ctms/resolved_table4_spec.yaml", "ctms/table4.csv", "ctms/table4.json",
+                                      "ctms/table4.md", "ctms/timing.csv", "paper", "paper/table4.json"}));
+  EXPECT_EQ(slurp(dir / "t4" / "paper" / "table4.json"), "{\"paper\": 1}");
+}
+
 TEST(CliOutputs, Table4IntoAReadOnlyMountIsRefusedBeforeComputing) {
   const fs::path dir = fresh("table4_read_only");
   ScratchMount ro(dir / "ro", "64k", true);
