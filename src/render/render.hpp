@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "app/output_folder.hpp"
+#include "engine/process_pool.hpp"
+
 #include "render/frames.hpp"
 #include "render/options.hpp"
 #include "render/video_file.hpp"
@@ -22,6 +24,7 @@ struct RenderOptions {
   std::string out;                    ///< FILE.mp4; default <render.out_dir>/<scenario name>.mp4
   std::string gif;                    ///< optional preview FILE.gif
   VideoOverrides video;               ///< --fps, --size, --layout
+  engine::Isolation isolation = engine::Isolation::process;  ///< where the controllers' runs happen
 };
 
 /// Runs every controller of the scenario once, then writes FILE.mp4 from those runs' traces and FILE.json

@@ -24,6 +24,15 @@ struct FigureInputs {
   std::function<DesignReport(const std::string& c)> design;
 };
 
+/// A closed-loop run a figure draws: a controller on the base scenario with --set style overrides.
+struct FigureRun {
+  std::string controller;
+  std::vector<std::string> sets;
+};
+/// Every closed-loop run write_figures() asks in.simulate for, so a caller can compute them beforehand (in
+/// isolated workers, in parallel) and answer from those.
+std::vector<FigureRun> figure_runs(const std::vector<std::string>& controllers, const std::vector<double>& forces_N);
+
 /// Draws fig2_open_loop.png, fig5_states.png, fig6_control.png, fig7_forces.png, fig8_poles.png and
 /// fig9_bode.png in memory and hands each to in.write: no library writes a file, so a full disk is our IoError.
 void write_figures(const FigureInputs& in);

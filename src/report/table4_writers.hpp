@@ -23,6 +23,10 @@ struct PresetOutput {
   const PaperValues& paper;
   app::OutputFolder& out;       ///< the preset's folder, committed here when every file is written
   bool figures = true;
+  /// Controller -> its resolved block, as configured in its worker (null: its configure() failed there).
+  const std::map<std::string, YAML::Node>& resolved_blocks;
+  engine::Isolation isolation = engine::Isolation::process;  ///< for the figures' runs and designs
+  int jobs = 0;
 };
 
 /// Writes every file of the preset into out.out and commits it (the folder is replaced as a unit).
