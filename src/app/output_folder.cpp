@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <stdio.h>
-#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,6 +9,8 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <thread>
 
 #include "api/config.hpp"
@@ -71,8 +72,18 @@ bool exists_no_follow(const std::string& path) {
   return ::lstat(path.c_str(), &st) == 0;
 }
 
-// What the pid line of a held lock says ("unknown" while its holder has not written it yet).
-std::string holder_pid(const std::string& file) {
+// Lock files this process holds: POSIX locks do not conflict within a process (and closing any descriptor of
+// the file would drop them), so a second writer in the same process is refused here.
+std::mutex held_mutex;
+std::set<std::string> held_files;
+
+// The pid holding the lock on `fd`'s file, from the kernel, else from the pid line the holder wrote ("unknown"
+// while it has not yet).
+std::string holder_pid(int fd, const std::string& file) {
+  struct flock query{};
+  query.l_type = F_WRLCK;
+  query.l_whence = SEEK_SET;
+  if (::fcntl(fd, F_GETLK, &query) == 0 && query.l_type != F_UNLCK && query.l_pid > 0) return std::to_string(query.l_pid);
   for (int attempt = 0; attempt < 20; ++attempt) {
     const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd >= 0) {
@@ -121,16 +132,40 @@ void write_whole_file(const std::string& file, const std::string& content, const
 
 OutputLock::OutputLock(const std::string& lock_file, const std::string& shown)
     : file_(lock_file), owner_pid_(::getpid()) {
+  const std::string busy = "is writing it; wait for that one to finish or choose another output";
+  {
+    const std::lock_guard<std::mutex> guard(held_mutex);
+    if (!held_files.insert(file_).second)
+      throw IoError(shown + ": another writer in this ipbench (pid " + std::to_string(owner_pid_) + ") " + busy);
+  }
+  try {
+    acquire(shown, busy);
+  } catch (...) {
+    const std::lock_guard<std::mutex> guard(held_mutex);
+    held_files.erase(file_);
+    throw;
+  }
+}
+
+void OutputLock::acquire(const std::string& shown, const std::string& busy) {
   const std::string parent = fs::path(shown).parent_path().empty() ? "." : fs::path(shown).parent_path().string();
+  // A POSIX record lock (fcntl), not flock: it belongs to this process alone, so worker processes forked while
+  // it is held (process isolation) neither hold it nor keep it after this process is killed.
+  struct flock whole{};
+  whole.l_type = F_WRLCK;
+  whole.l_whence = SEEK_SET;
   for (int attempt = 0;; ++attempt) {
     const int fd = ::open(file_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
     if (fd < 0) throw io_error(shown, "cannot write in " + parent, errno);
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (::fcntl(fd, F_SETLK, &whole) != 0) {
       const int e = errno;
+      if (e != EACCES && e != EAGAIN) {
+        ::close(fd);
+        throw io_error(shown, "cannot lock " + file_, e);
+      }
+      const std::string pid = holder_pid(fd, file_);
       ::close(fd);
-      if (e != EWOULDBLOCK) throw io_error(shown, "cannot lock " + file_, e);
-      throw IoError(shown + ": another ipbench (pid " + holder_pid(file_) +
-                    ") is writing it; wait for that one to finish or choose another output");
+      throw IoError(shown + ": another ipbench (pid " + pid + ") " + busy);
     }
     // A releasing holder unlinks the file before it closes it: when ours is no longer the file at that name,
     // the lock we got guards nothing, so take it again on the file now there.
@@ -158,10 +193,13 @@ OutputLock::OutputLock(const std::string& lock_file, const std::string& shown)
 }
 
 OutputLock::~OutputLock() {
-  if (fd_ < 0) return;
-  // Unlinked while still held (see the constructor); a forked child leaves its parent's lock alone.
-  if (::getpid() == owner_pid_) ::unlink(file_.c_str());
-  ::close(fd_);
+  if (::getpid() != owner_pid_) return;  // a forked child holds no part of its parent's lock
+  if (fd_ >= 0) {
+    ::unlink(file_.c_str());  // while still held: see the inode check in acquire()
+    ::close(fd_);
+  }
+  const std::lock_guard<std::mutex> guard(held_mutex);
+  held_files.erase(file_);
 }
 
 OutputFolder::OutputFolder(const std::string& dir, const std::string& marker, bool use_exchange)

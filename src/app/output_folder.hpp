@@ -26,8 +26,9 @@ IoError io_error(const std::string& shown, const std::string& what, int error_nu
 /// removes it and throws IoError naming `shown` (the path the user will look for) and errno's text.
 void write_whole_file(const std::string& file, const std::string& content, const std::string& shown, bool sync = true);
 
-/// An exclusive lock on "<parent>/.<name>.lock" (flock, the holder's pid written in it), held for the lifetime
-/// of the object; the file is removed on release. A second holder fails at once.
+/// An exclusive lock on "<parent>/.<name>.lock" (a POSIX record lock, the holder's pid written in it), held for
+/// the lifetime of the object by this process only (not by children it forks); the file is removed on release.
+/// A second holder, in another process or this one, fails at once.
 class OutputLock {
  public:
   /// `lock_file` is the lock's path; `shown` names the guarded output in the refusal. Throws IoError.
@@ -37,6 +38,8 @@ class OutputLock {
   OutputLock& operator=(const OutputLock&) = delete;
 
  private:
+  void acquire(const std::string& shown, const std::string& busy);
+
   std::string file_;
   int fd_ = -1;
   long owner_pid_ = 0;

@@ -1,6 +1,7 @@
 // OutputFolder and OutputFile: one output replaced as a unit, kept whole when not committed, locked against a
 // second writer, repaired after a killed writer; I/O errors name the final path and errno's text.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -172,8 +173,42 @@ TEST(OutputFolder, TheLockRefusesASecondWriterWithOneLineNamingTheFolderAndTheOt
   // Released: the next writer gets it, and an OutputFile is locked the same way.
   EXPECT_NO_THROW(OutputFolder again(out));
   OutputFile file((dir / "f.json").string());
-  EXPECT_NE(io_error_of([&] { OutputFile second((dir / "f.json").string()); }).find("another ipbench (pid "),
+  EXPECT_NE(io_error_of([&] { OutputFile second((dir / "f.json").string()); })
+                .find("f.json: another writer in this ipbench (pid " + std::to_string(::getpid()) + ") is writing it"),
             std::string::npos);
+}
+
+TEST(OutputFolder, AKilledWritersForkedWorkersDoNotKeepItsLock) {
+  const fs::path dir = fresh("lock_workers");
+  const std::string out = (dir / "out").string();
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t writer = ::fork();
+  if (writer == 0) {  // a writer with a worker process forked while it holds the folder, as process isolation does
+    OutputFolder f(out);
+    const pid_t worker = ::fork();
+    if (worker == 0) {
+      ::sleep(30);
+      ::_exit(0);
+    }
+    (void)!::write(ready[1], &worker, sizeof worker);
+    ::pause();
+    ::_exit(0);
+  }
+  pid_t worker = 0;
+  ASSERT_EQ(::read(ready[0], &worker, sizeof worker), static_cast<ssize_t>(sizeof worker));
+  EXPECT_NE(io_error_of([&] { OutputFolder second(out); }).find("(pid " + std::to_string(writer) + ")"), std::string::npos);
+  ::kill(writer, SIGKILL);
+  int status = 0;
+  ::waitpid(writer, &status, 0);
+  EXPECT_EQ(::kill(worker, 0), 0) << "the worker is still alive";
+  EXPECT_NO_THROW({
+    OutputFolder next(out);
+    next.write("a.txt", "next");
+    next.commit();
+  });
+  ::kill(worker, SIGKILL);
+  EXPECT_EQ(get(dir / "out" / "a.txt"), "next");
 }
 
 TEST(OutputFolder, StaleStagingOfADeadPidIsCleanedAndResumeFilesAreKept) {
