@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app/catalog.hpp"
+#include "app/output_folder.hpp"
 #include "app/writers.hpp"
 #include "control/lti.hpp"
 #include "engine/controller_runs.hpp"
@@ -25,6 +26,9 @@ int command_run(const RunOptions& o, std::ostream& log) {
   const engine::Experiment ex = load_experiment(o.scenario_path, o.overrides, o.plugins, engine::ConfigureWhen::later);
   const sim::Scenario& s = ex.scenario();
   const std::string out_dir = o.out_dir.empty() ? (fs::path("results") / s.name).string() : o.out_dir;
+  // The output folder is checked, locked and staged before the runs (an unwritable one fails now, not after
+  // them) and replaced as a unit: no trace folder of an earlier run survives beside this run's.
+  OutputFolder out(out_dir, "metrics.json");
   const std::vector<engine::ControllerOutcome> outcomes =
       engine::run_controllers(ex, {.jobs = o.jobs}, engine::isolation_for(s, o.isolation));
 
@@ -47,18 +51,19 @@ int command_run(const RunOptions& o, std::ostream& log) {
     const sim::RunResult& r = c.run;
     metrics["controllers"][c.entry.name] = controller_metrics_json(r, c.entry.type);
     timing_csv += fmt::format("{},{}\n", c.entry.name, r.metrics.step_cost_ns);
-    files.emplace_back((fs::path(out_dir) / c.entry.name / "trace.csv").string(), trace_csv(r, every));
+    files.emplace_back((fs::path(c.entry.name) / "trace.csv").string(), trace_csv(r, every));
     any_failed = any_failed || r.failure != sim::FailureReason::none;
     resolved_blocks.push_back(c.resolved_block);
     log << run_summary_line(c.entry.name, r) << "\n";
   }
   metrics["provenance"] = provenance_json();
-  files.emplace_back((fs::path(out_dir) / "metrics.json").string(), metrics.dump(2) + "\n");
-  files.emplace_back((fs::path(out_dir) / "timing.csv").string(), timing_csv);
-  files.emplace_back((fs::path(out_dir) / "resolved_scenario.yaml").string(),
+  files.emplace_back("metrics.json", metrics.dump(2) + "\n");
+  files.emplace_back("timing.csv", timing_csv);
+  files.emplace_back("resolved_scenario.yaml",
                      "# Resolved from " + s.file + " by ipbench run: every default filled in.\n" +
                          yaml_text(ex.resolved_with(resolved_blocks)));
-  for (const auto& [path, content] : files) write_file_atomic(path, content);
+  for (const auto& [path, content] : files) out.write(path, content);
+  out.commit();
   log << "wrote " << out_dir << "/metrics.json\n";
   return any_failed ? 1 : 0;
 }

@@ -11,6 +11,8 @@
 #include <new>
 
 #include "app/catalog.hpp"
+#include "app/data_files.hpp"
+#include "app/output_folder.hpp"
 #include "app/writers.hpp"
 #include "engine/controller_runs.hpp"
 #include "report/table4_rows.hpp"
@@ -158,11 +160,29 @@ void run_items(const Table4Runner& runner, const std::vector<const Item*>& todo,
       });
 }
 
+// What a command writes, opened (checked, locked, staged) before any computing: the shard file, or one folder
+// per preset, each replaced as a unit.
+struct Outputs {
+  std::unique_ptr<app::OutputFile> shard;
+  std::map<std::string, std::unique_ptr<app::OutputFolder>> presets;
+};
+
+Outputs open_outputs(const Table4Options& o, const std::vector<std::string>& presets) {
+  Outputs out;
+  if (o.shard_count > 0)
+    out.shard = std::make_unique<app::OutputFile>(
+        (fs::path(o.out_dir) / fmt::format("shard-{}-of-{}.json", o.shard_index, o.shard_count)).string());
+  else
+    for (const auto& p : presets)
+      out.presets[p] = std::make_unique<app::OutputFolder>((fs::path(o.out_dir) / p).string(), "table4.json");
+  return out;
+}
+
 void write_all(const Table4Plan& plan, const Table4Options& o, const Table4Runner& runner, const Results& results,
-               const Timing& timing, const Blocks& blocks, std::ostream& log) {
-  const PaperValues paper = load_paper_values(std::string(IPBENCH_SOURCE_DIR) + "/data/table4_paper.csv");
+               const Timing& timing, const Blocks& blocks, Outputs& outputs, std::ostream& log) {
+  const PaperValues paper = load_paper_values(app::data_file("data/table4_paper.csv"));
   for (const auto& preset : plan.presets)
-    write_preset({plan, runner, preset, results, timing, paper, (fs::path(o.out_dir) / preset).string(), o.figures,
+    write_preset({plan, runner, preset, results, timing, paper, *outputs.presets.at(preset), o.figures,
                   blocks.at(preset), o.isolation, o.jobs},
                  log);
 }
@@ -212,6 +232,9 @@ int command_table4(const Table4Options& o, std::ostream& log) {
       todo.push_back(&plan.items[i]);
   std::map<std::string, engine::WorkerFailure> configure_failures;
   const Blocks blocks = configure_all(plan, runner, o, configure_failures, log);
+  // Every output is checked, locked and staged before any item runs (an unwritable --out fails now); the
+  // journals beside the preset folders are written under the same locks.
+  Outputs outputs = open_outputs(o, plan.presets);
 
   std::map<std::string, Journal> journals;
   const json key = run_key(plan, o);
@@ -245,11 +268,11 @@ int command_table4(const Table4Options& o, std::ostream& log) {
   if (o.shard_count > 0) {
     const json shard = {{"shard", o.shard_index}, {"of", o.shard_count}, {"presets", plan.presets},
                         {"controllers", plan.controllers}, {"items", results}, {"timing_ns", timing}};
-    const fs::path file = fs::path(o.out_dir) / fmt::format("shard-{}-of-{}.json", o.shard_index, o.shard_count);
-    app::write_file_atomic(file.string(), shard.dump(1) + "\n");
-    log << "wrote " << file.string() << "\n";
+    outputs.shard->write(shard.dump(1) + "\n");
+    outputs.shard->commit();
+    log << "wrote " << outputs.shard->final_path() << "\n";
   } else {
-    write_all(plan, o, runner, results, timing, blocks, log);
+    write_all(plan, o, runner, results, timing, blocks, outputs, log);
   }
   for (auto& [preset, j] : journals) j.remove();
   return faults ? 1 : 0;
@@ -296,7 +319,8 @@ int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, 
   log << fmt::format("merge: {} items from {} folders\n", results.size(), dirs.size());
   std::map<std::string, engine::WorkerFailure> configure_failures;
   const Blocks blocks = configure_all(plan, runner, o, configure_failures, log);
-  write_all(plan, o, runner, results, timing, blocks, log);
+  Outputs outputs = open_outputs(o, plan.presets);
+  write_all(plan, o, runner, results, timing, blocks, outputs, log);
   return report_faults(plan, results, log) ? 1 : 0;
 }
 

@@ -58,7 +58,7 @@ std::pair<std::string, json> csv_and_json(const std::vector<std::string>& contro
   return {csv, jrows};
 }
 
-void figures(const PresetOutput& o, const fs::path& dir, std::ostream& log) {
+void figures(const PresetOutput& o, std::ostream& log) {
   const Table4Runner& runner = o.runner;
   const std::string& preset = o.preset;
   const engine::Experiment& ex = runner.preset(preset);
@@ -66,7 +66,7 @@ void figures(const PresetOutput& o, const fs::path& dir, std::ostream& log) {
   in.preset = preset;
   in.controllers = o.plan.controllers;
   in.forces_N = o.plan.spec.figure_forces;
-  in.out_dir = (dir / "figures").string();
+  in.write = [&](const std::string& name, const std::string& png) { o.out.write("figures/" + name, png); };
   log << "table4: figures of preset " << preset << ": " << figure_runs(o.plan.controllers, o.plan.spec.figure_forces).size()
       << " runs, then drawing\n";
   // Controller code runs in workers only: every run and design the figures draw is computed here, contained,
@@ -102,7 +102,7 @@ void figures(const PresetOutput& o, const fs::path& dir, std::ostream& log) {
     const auto it = std::find(controllers.begin(), controllers.end(), c);
     return designs.at(static_cast<std::size_t>(it - controllers.begin()));
   };
-  write_figures(in, log);
+  write_figures(in);
 }
 
 }  // namespace
@@ -112,7 +112,6 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   const std::vector<std::string>& controllers = o.plan.controllers;
   const engine::Experiment& ex = o.runner.preset(o.preset);
   const sim::Scenario& base = ex.scenario();
-  const fs::path dir(o.dir);
   const std::vector<Row> rows = build_rows(spec, base, o.preset, controllers, o.results);
   const std::string caption = table_caption(base, o.preset);
   std::string md = markdown(o.preset, caption, controllers, rows, o.paper);
@@ -140,7 +139,7 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   }
   json provenance = app::provenance_json();
   provenance["spec"] = spec.file;
-  provenance["base_scenario"] = spec.base_scenario;
+  provenance["base_scenario"] = spec.base_scenario_shown;
   provenance["seed"] = base.seed;
   provenance["monte_carlo_seed"] = spec.mc_seed;
   provenance["date_is"] = "commit date of git_revision, not the clock, so reruns of the same code write the same bytes";
@@ -158,17 +157,18 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
     const auto it = o.resolved_blocks.find(c);
     if (it != o.resolved_blocks.end() && it->second && !it->second.IsNull()) resolved["controllers"][c] = YAML::Clone(it->second);
   }
-  app::write_file_atomic((dir / "table4.md").string(), md);
-  app::write_file_atomic((dir / "table4.csv").string(), csv);
-  app::write_file_atomic((dir / "table4.json").string(), table.dump(2) + "\n");
-  app::write_file_atomic((dir / "resolved_scenario.yaml").string(),
-                         "# Resolved from " + spec.base_scenario + " for preset " + o.preset + " by ipbench table4.\n" +
-                             app::yaml_text(resolved));
-  app::write_file_atomic((dir / "resolved_table4_spec.yaml").string(), app::yaml_text(spec.resolved));
-  app::write_file_atomic((dir / "provenance.json").string(), provenance.dump(2) + "\n");
-  if (!o.timing.empty()) app::write_file_atomic((dir / "timing.csv").string(), timing_csv);
-  if (o.figures) figures(o, dir, log);
-  log << "wrote " << (dir / "table4.md").string() << "\n";
+  o.out.write("table4.md", md);
+  o.out.write("table4.csv", csv);
+  o.out.write("table4.json", table.dump(2) + "\n");
+  o.out.write("resolved_scenario.yaml", "# Resolved from " + spec.base_scenario_shown + " for preset " + o.preset +
+                                            " by ipbench table4.\n" + app::yaml_text(resolved));
+  o.out.write("resolved_table4_spec.yaml", app::yaml_text(spec.resolved));
+  o.out.write("provenance.json", provenance.dump(2) + "\n");
+  if (!o.timing.empty()) o.out.write("timing.csv", timing_csv);
+  if (o.figures) figures(o, log);
+  o.out.commit();
+  if (o.figures) log << "wrote figures to " << o.out.final_path("figures") << "\n";
+  log << "wrote " << o.out.final_path("table4.md") << "\n";
 }
 
 }  // namespace ipbench::report

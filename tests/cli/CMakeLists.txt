@@ -27,7 +27,7 @@ foreach(t broken_plugin_wrong_abi broken_plugin_malformed)
   target_link_libraries(${t} PRIVATE ipbench_plugin_sdk)
 endforeach()
 
-add_executable(test_cli test_cli.cpp)
+add_executable(test_cli test_cli.cpp test_cli_outputs.cpp)
 target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ipbench_test_common)
 add_dependencies(test_cli ipbench broken_plugin_no_entry broken_plugin_wrong_abi broken_plugin_old_abi
   broken_plugin_malformed)

@@ -50,9 +50,9 @@ class Faulty final : public ipbench::Controller {
     } else if (fault_ == "hang_compute") {
       for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
     } else if (fault_ == "alloc") {
-      // 64 MiB more on every call, without bound, touching every page so the memory is really used.
-      char* p = new char[64 << 20];
-      std::memset(p, 1, 64 << 20);
+      // 16 MiB more on every call, without bound, touching every page so the memory is really used.
+      char* p = new char[16 << 20];
+      std::memset(p, 1, 16 << 20);
       hoard_.push_back(p);
     } else if (fault_ == "throw") {
       throw std::runtime_error("faulty controller gave up");

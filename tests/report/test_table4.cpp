@@ -178,11 +178,17 @@ TEST(Table4, ResumeAfterKillsFinishesWithTheSameBytesAsAnUninterruptedRun) {
   const fs::path whole = fresh("resume-whole"), killed = fresh("resume-killed");
   std::string out;
   ASSERT_EQ(run("table4" + kCommon + " --jobs 2 --out " + whole.string(), &out), 0) << out;
-  // SIGKILL at two moments of the computing; each restart resumes from the journal the previous one left.
-  for (const char* delay : {"1.0", "2.0"})
-    ipbench::test::run_command(std::string("timeout -s KILL ") + delay + " " + IPBENCH_BIN + " table4" + kCommon +
-                               " --jobs 2 --resume --out " + killed.string());
-  ASSERT_TRUE(fs::exists(killed / ".ctms.resume.jsonl")) << "the kills came too late to test resuming";
+  // SIGKILL once the journal holds a few and then more items; each restart resumes from what the last one left.
+  const fs::path journal = killed / ".ctms.resume.jsonl";
+  auto run_and_kill_after = [&](int lines, const std::string& extra) {
+    ipbench::test::run_command("bash -c '" + std::string(IPBENCH_BIN) + " table4" + kCommon + extra + " --out " +
+                               killed.string() + " & pid=$!; for i in $(seq 1200); do n=$(cat " + journal.string() +
+                               " 2>/dev/null | wc -l); [ "$n" -ge " + std::to_string(lines) +
+                               " ] && break; sleep 0.05; done; kill -9 $pid; wait $pid'");
+  };
+  run_and_kill_after(4, " --jobs 2 --resume");
+  run_and_kill_after(20, " --jobs 2 --resume");
+  ASSERT_TRUE(fs::exists(journal)) << "the kills came too late to test resuming";
   ASSERT_EQ(run("table4" + kCommon + " --jobs 2 --resume --out " + killed.string(), &out), 0) << out;
   EXPECT_NE(out.find("done before, resumed"), std::string::npos) << out;
   EXPECT_EQ(out.find("(0 done before"), std::string::npos) << out;
@@ -192,8 +198,7 @@ TEST(Table4, ResumeAfterKillsFinishesWithTheSameBytesAsAnUninterruptedRun) {
   }
   EXPECT_FALSE(fs::exists(killed / ".ctms.resume.jsonl"));  // a finished run leaves no journal
   // A journal of another run (here: another --set) is not silently mixed in.
-  ipbench::test::run_command(std::string("timeout -s KILL 1.0 ") + IPBENCH_BIN + " table4" + kCommon +
-                             " --jobs 2 --out " + killed.string());
+  run_and_kill_after(3, " --jobs 2");
   EXPECT_EQ(run("table4" + kCommon + " --set control.u_max_N=50 --resume --out " + killed.string(), &out), 2) << out;
   EXPECT_NE(out.find("another table4 run"), std::string::npos) << out;
 }
