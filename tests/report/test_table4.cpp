@@ -183,7 +183,7 @@ TEST(Table4, ResumeAfterKillsFinishesWithTheSameBytesAsAnUninterruptedRun) {
   auto run_and_kill_after = [&](int lines, const std::string& extra) {
     ipbench::test::run_command("bash -c '" + std::string(IPBENCH_BIN) + " table4" + kCommon + extra + " --out " +
                                killed.string() + " & pid=$!; for i in $(seq 1200); do n=$(cat " + journal.string() +
-                               " 2>/dev/null | wc -l); [ "$n" -ge " + std::to_string(lines) +
+                               " 2>/dev/null | wc -l); [ \"$n\" -ge " + std::to_string(lines) +
                                " ] && break; sleep 0.05; done; kill -9 $pid; wait $pid'");
   };
   run_and_kill_after(4, " --jobs 2 --resume");
