@@ -27,6 +27,10 @@ control:
   period_s: 0.01
   u_max_N: .inf
   reference_preview_s: 0
+  step_deadline_s: 1
+  run_deadline_s: 600
+  configure_deadline_s: 120
+  worker_memory_MiB: 4096
 sensors:
   outputs: [x, theta]
   full_scale:
