@@ -29,7 +29,8 @@ packages=(
   libosmesa6-dev libopencv-dev libgif-dev libfuzzylite-dev libmgl-dev
 )
 # The tests and benchmarks need these; the main job does not.
-[ "$main_only" -eq 1 ] || packages+=(libgtest-dev libgmock-dev libbenchmark-dev)
+# clang: the plugin tests build the example plugin with a second compiler (the C ABI must not care).
+[ "$main_only" -eq 1 ] || packages+=(libgtest-dev libgmock-dev libbenchmark-dev clang)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -82,7 +82,7 @@ class Journal {
     }
     app::write_file_atomic(path_.string(), keep);
     file_ = std::fopen(path_.c_str(), "ab");
-    if (!file_) throw std::runtime_error(path_.string() + ": cannot open the resume journal: " + std::strerror(errno));
+    if (!file_) throw app::io_error(path_.string(), "cannot open the resume journal", errno);
   }
   ~Journal() {
     if (file_) std::fclose(file_);
@@ -96,7 +96,7 @@ class Journal {
     j["id"] = id;
     const std::string line = j.dump() + "\n";
     if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
-      throw std::runtime_error(path_.string() + ": cannot write the resume journal: " + std::strerror(errno));
+      throw app::io_error(path_.string(), "cannot write the resume journal", errno);
   }
   void remove() {
     std::fclose(file_);
