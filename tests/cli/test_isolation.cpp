@@ -52,6 +52,15 @@ const Fault kFaults[] = {
 
 void PrintTo(const Fault& f, std::ostream* os) { *os << f.name; }
 
+// What the failure detail must contain. Under the sanitizers UBSan reports the null store first and ends the worker
+// with exit status 1 instead of SIGSEGV: still controller_crashed, with the exit status in the detail.
+std::string detail_expected(const Fault& f) {
+#ifdef IPBENCH_SANITIZED
+  if (f.name == "segfault") return "worker exited with status";
+#endif
+  return f.detail_has;
+}
+
 bool skip_fault(const Fault& f) {
 #ifdef IPBENCH_SANITIZED
   // Under ASan there is no address-space limit (its shadow memory needs terabytes), so nothing stops the hoarder.
@@ -92,7 +101,7 @@ TEST_P(IsolationRun, OnlyTheFaultyControllerFailsAndLqrIsUntouched) {
   const json& faulty = m["controllers"]["faulty"];
   EXPECT_EQ(faulty["failure_reason"].get<std::string>(), f.reason) << faulty.dump(1);
   if (!f.reason.empty()) {
-    EXPECT_NE(faulty["failure_detail"].get<std::string>().find(f.detail_has), std::string::npos) << faulty.dump(1);
+    EXPECT_NE(faulty["failure_detail"].get<std::string>().find(detail_expected(f)), std::string::npos) << faulty.dump(1);
     EXPECT_NE(r.out.find("faulty: FAILED"), std::string::npos) << r.out;  // one line names the culprit
   }
   const json lqr_alone = read_json(base / "out" / "metrics.json")["controllers"]["lqr"];
@@ -139,7 +148,7 @@ TEST_P(IsolationTable4, OnlyTheFaultyColumnFailsWithItsReasonInEveryOutput) {
   const std::string md = slurp(dir / "ctms" / "table4.md");
   EXPECT_NE(md.find("Controller faults"), std::string::npos);
   EXPECT_NE(md.find(f.reason), std::string::npos);
-  EXPECT_NE(table["controller_faults"]["faulty"]["first"]["detail"].get<std::string>().find(f.detail_has),
+  EXPECT_NE(table["controller_faults"]["faulty"]["first"]["detail"].get<std::string>().find(detail_expected(f)),
             std::string::npos)
       << table["controller_faults"].dump(1);
   EXPECT_NE(r.out.find("ctms/faulty FAILED"), std::string::npos) << r.out;
