@@ -20,9 +20,15 @@ namespace {
 const std::string kBin = IPBENCH_BIN;
 const std::string kFaulty = FAULTY_PLUGIN;
 const std::string kSpec = std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/small_spec.yaml";
-// Deadlines short enough for a test, long enough for any honest controller.
+// Deadlines short enough for a test, long enough for any honest controller. Under the sanitizers a crashing
+// worker spends seconds symbolizing its report, which must not turn the crash into a timeout.
+#ifdef IPBENCH_SANITIZED
+const std::string kLimits = " --set control.step_deadline_s=6 --set control.configure_deadline_s=8"
+                            " --set control.worker_memory_MiB=256";
+#else
 const std::string kLimits = " --set control.step_deadline_s=1 --set control.configure_deadline_s=3"
                             " --set control.worker_memory_MiB=256";
+#endif
 
 fs::path fresh(const std::string& name) {
   const fs::path d = fs::path(IPBENCH_TEST_TMP) / name;
