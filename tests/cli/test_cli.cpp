@@ -19,16 +19,10 @@ using Result = ipbench::test::CommandResult;
 using ipbench::test::read_json;
 using ipbench::test::write_file;
 
-Result run(const std::string& args) { return ipbench::test::run_command(std::string(IPBENCH_BIN) + " " + args); }
+Result run(const std::string& args) { return ipbench::test::run_ipbench(args); }
+using ipbench::test::tmp_dir;
 
 std::string scenario(const std::string& name) { return std::string(IPBENCH_SOURCE_DIR) + "/scenarios/" + name; }
-
-fs::path tmp_dir(const std::string& name) {
-  fs::path d = fs::path(IPBENCH_TEST_TMP) / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d;
-}
 
 // `ipbench run` on each scenario text: exit 2, one line naming the file and holding the expected text (right
 // after the file name when `after_file`), no output folder.

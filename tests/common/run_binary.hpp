@@ -49,4 +49,19 @@ inline std::string write_file(const std::filesystem::path& p, const std::string&
   return p.string();
 }
 
+#ifdef IPBENCH_BIN
+/// Runs the ipbench binary under test with `args` (stderr folded into stdout).
+inline CommandResult run_ipbench(const std::string& args) { return run_command(std::string(IPBENCH_BIN) + " " + args); }
+#endif
+
+#ifdef IPBENCH_TEST_TMP
+/// A scratch path IPBENCH_TEST_TMP/name, removed first; its parent exists.
+inline std::filesystem::path tmp_dir(const std::string& name) {
+  std::filesystem::path d = std::filesystem::path(IPBENCH_TEST_TMP) / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d.parent_path());
+  return d;
+}
+#endif
+
 }  // namespace ipbench::test

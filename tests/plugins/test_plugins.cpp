@@ -21,16 +21,10 @@ using ipbench::test::read_json;
 using ipbench::test::slurp;
 using ipbench::test::write_file;
 
-Result run(const std::string& args) { return ipbench::test::run_command(std::string(IPBENCH_BIN) + " " + args); }
+Result run(const std::string& args) { return ipbench::test::run_ipbench(args); }
+using ipbench::test::tmp_dir;
 
 std::string scenario(const std::string& name) { return std::string(IPBENCH_SOURCE_DIR) + "/scenarios/" + name; }
-
-fs::path tmp_dir(const std::string& name) {
-  fs::path d = fs::path(IPBENCH_TEST_TMP) / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d;
-}
 
 // metrics.json of `ipbench run scenarios/impulse_1N.yaml --plugin PLUGIN --controller CONTROLLER`.
 nlohmann::json impulse_metrics(const std::string& plugin, const std::string& controller, const std::string& out_name) {
