@@ -154,6 +154,7 @@ add_library(ipbench_report STATIC
   src/report/table4_rows.cpp
   src/report/table4_writers.cpp
   src/report/table4.cpp
+  src/report/plot.cpp
   src/report/figures.cpp)
 target_link_libraries(ipbench_report PUBLIC ipbench_app ${MGL_LIBRARY} Threads::Threads
   PRIVATE opencv_core opencv_imgcodecs)
@@ -173,9 +174,18 @@ target_link_libraries(ipbench_render PUBLIC ipbench_app opencv_core opencv_imgpr
   PRIVATE PkgConfig::OSMESA GIF::GIF Threads::Threads)
 ipbench_embed_text(ipbench_render render_default_yaml ${PROJECT_SOURCE_DIR}/src/render/default.yaml)
 
+# Layer 5d: tuning (`ipbench tune`): every controller by pagmo's CMA-ES / NSGA-II on one cost and budget.
+find_package(Pagmo REQUIRED)
+add_library(ipbench_tuner STATIC
+  src/tune/tunables.cpp
+  src/tune/tune_report.cpp
+  src/tune/tune.cpp)
+target_link_libraries(ipbench_tuner PUBLIC ipbench_report PRIVATE Pagmo::pagmo ${MGL_LIBRARY})
+ipbench_embed_text(ipbench_tuner tune_default_yaml ${PROJECT_SOURCE_DIR}/src/tune/default.yaml)
+
 # Layer 6: the ipbench program (the command line over app, report and render).
 add_executable(ipbench src/cli/main.cpp)
-target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render CLI11::CLI11)
+target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render ipbench_tuner CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Install and export the SDK so out-of-tree controllers can find_package(ipbench).
@@ -214,13 +224,6 @@ configure_package_config_file(cmake/ipbenchConfig.cmake.in ${CMAKE_BINARY_DIR}/i
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/ipbenchConfig.cmake ${CMAKE_BINARY_DIR}/ipbenchConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ipbench)
-
-# Tuning of the pid, fuzzy and fsmc baselines (scripts/tune_baselines1.sh writes results/tuning/).
-add_library(ipbench_tuning STATIC tools/tuning/sampled_lq.cpp tools/tuning/scenario_problem.cpp)
-target_include_directories(ipbench_tuning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ipbench_tuning PUBLIC ipbench_app)
-add_executable(ipbench_tune tools/tuning/tune_main.cpp)
-target_link_libraries(ipbench_tune PRIVATE ipbench_tuning CLI11::CLI11)
 
 if(IPBENCH_BUILD_TESTS)
   enable_testing()

@@ -14,3 +14,11 @@ backstepping:                     # c3 = c4 = c with b4 * disturbance_bound_N / 
 estimator:                        # Kalman filter as lqr's (same defaults): the "G" of LQG
   process_noise: 1.0
   measurement_noise: 1.0e-4
+tunables:   # what `ipbench tune` may change (docs/tuning.md): the values above are its first candidate
+  - {key: outer_lqr.Q.diag.0, range: [1.0e-1, 1.0e+7], scale: log}  # zeta; outer_lqr.R stays 1000
+  - {key: outer_lqr.Q.diag.1, range: [1.0e-4, 1.0e+5], scale: log}  # eta (default 0)
+  - {key: outer_lqr.R, range: [1.0, 1.0e+6], scale: log}
+  - {key: backstepping.theta_per_newton_rad, range: [1.0e-4, 0.1], scale: log}
+  - {key: backstepping.min_gain_per_s, range: [0.1, 100.0], scale: log}
+  - {key: estimator.process_noise, range: [1.0e-3, 1.0e+5], scale: log}
+  - {key: estimator.measurement_noise, range: [1.0e-9, 1.0e-1], scale: log}

@@ -19,6 +19,16 @@ rule_base: builtin               # builtin = controllers/fsmc/gain_rules.fll (em
 estimator:                       # the lqr baseline's Kalman filter weights
   process_noise: 1.0
   measurement_noise: 1.0e-4
+tunables:   # what `ipbench tune` may change (docs/tuning.md): the values above are its first candidate
+  # A complex pair is one pole and its mirror: `also` writes the conjugate.
+  - {key: sliding_poles.0.0, range: [-100.0, -0.1], scale: log, also: [{key: sliding_poles.1.0}]}
+  - {key: sliding_poles.0.1, range: [1.0e-2, 50.0], scale: log, also: [{key: sliding_poles.1.1, factor: -1}]}
+  - {key: sliding_poles.2.0, range: [-300.0, -0.1], scale: log}
+  - {key: reaching_rate_per_s, range: [0.1, 1000.0], scale: log}
+  - {key: switching.boundary_layer_Ns, range: [1.0e-4, 1.0], scale: log}
+  - {key: switching.gain_max_N, range: [0.1, 10.0], scale: log}
+  - {key: estimator.process_noise, range: [1.0e-3, 1.0e+5], scale: log}
+  - {key: estimator.measurement_noise, range: [1.0e-9, 1.0e-1], scale: log}
 by_preset:
   paper: {sliding_poles: [[-1.8684, 1.76921], [-1.8684, -1.76921], [-4.2355, 0]], reaching_rate_per_s: 28.6838,
           switching: {boundary_layer_Ns: 0.0122683}}

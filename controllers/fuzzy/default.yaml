@@ -19,6 +19,14 @@ output_gains:                    # force of a full (+-1) output of each rule blo
 derivative_filter:               # time constants of the filtered derivatives [s]
   theta_s: 0.101012
   x_s: 0.714188
+tunables:   # what `ipbench tune` may change (docs/tuning.md): the values above are its first candidate
+  - {key: universes.theta_dot_radps, range: [0.02, 50.0], scale: log}
+  - {key: universes.x_dot_mps, range: [0.02, 50.0], scale: log}
+  - {key: output_gains.pendulum_N, range: [0.1, 1000.0], scale: log}
+  - {key: output_gains.cart_N, range: [0.1, 1000.0], scale: log}
+  - {key: derivative_filter.theta_s, range: [2.0e-3, 1.0], scale: log}
+  - {key: derivative_filter.x_s, range: [2.0e-3, 10.0], scale: log}
+  - {key: universes.x_m, range: [0.02, 2.0], scale: log}
 by_preset:
   paper: {universes: {theta_dot_radps: 0.970956, x_dot_mps: 0.758933}, output_gains: {pendulum_N: 17.1167, cart_N: 10.7062},
           derivative_filter: {theta_s: 0.101012, x_s: 0.714188}}

@@ -88,6 +88,11 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   lag.finish();
   const double horizon_s = block.get_double("horizon_s", Range::positive());
   const Eigen::VectorXd q1 = per_output(block, "q1", q);
+  // Weights on the rate states dx_m/dt of the augmented model: without them the cost reaches only the outputs
+  // and du/dt, and no setting can damp the return swing (docs/tuning.md).
+  const Eigen::MatrixXd q_dx_row = block.get_matrix("q_dx", Eigen::MatrixXd::Zero(1, control::kStateSize));
+  if (q_dx_row.size() != control::kStateSize || q_dx_row.minCoeff() < 0.0 || !q_dx_row.allFinite())
+    block.fail("q_dx", "4 non-negative weights on [x_dot, x_ddot, theta_dot, theta_ddot]");
   const double R1 = block.get_double("R1", Range::positive());
 
   ConfigBlock w = block.child("weighting");
@@ -160,6 +165,7 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
     return c;
   }();
   options_.mpc.Q = C.transpose() * q1.asDiagonal() * C;  // Q1 = C^T q1 C (eq. 25, Table 3)
+  options_.mpc.Q.topLeftCorner(control::kStateSize, control::kStateSize).diagonal() += q_dx_row.reshaped();
   options_.mpc.R = Eigen::VectorXd::Constant(1, R1);
   options_.mpc.alpha = alpha;
   options_.mpc.beta = beta;

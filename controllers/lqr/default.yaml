@@ -8,3 +8,10 @@ ideal_full_state: false                 # true: feed back the true plant state (
 estimator:
   process_noise: 1.0                    # Q2: intensity of the force disturbance entering like u [N^2 s]
   measurement_noise: 1.0e-4             # R2: intensity per measured output; a number or a list
+tunables:   # what `ipbench tune` may change (docs/tuning.md): the values above are its first candidate
+  - {key: Q.diag.0, range: [1.0e-2, 1.0e+6], scale: log}     # x; R stays 1: only Q / R shapes the gain
+  - {key: Q.diag.1, range: [1.0e-4, 1.0e+4], scale: log}     # x_dot (default 0: the search starts at the floor)
+  - {key: Q.diag.2, range: [1.0e-1, 1.0e+7], scale: log}     # theta
+  - {key: Q.diag.3, range: [1.0e-4, 1.0e+4], scale: log}     # theta_dot
+  - {key: estimator.process_noise, range: [1.0e-3, 1.0e+5], scale: log}
+  - {key: estimator.measurement_noise, range: [1.0e-9, 1.0e-1], scale: log}

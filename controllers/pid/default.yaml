@@ -19,6 +19,14 @@ cart_loop:
 anti_windup:                     # acts on the integral when control.u_max_N is finite
   method: back_calculation       # back_calculation, clamping (conditional integration) or none
   tracking_time_s: 0.0           # back-calculation time constant; 0 = sqrt(kd / ki) (Astrom & Hagglund)
+tunables:   # what `ipbench tune` may change (docs/tuning.md): the values above are its first candidate
+  - {key: theta_loop.kp, range: [0.1, 3000.0], scale: log}
+  - {key: theta_loop.ki, range: [1.0e-2, 1.0e+4], scale: log}
+  - {key: theta_loop.kd, range: [1.0e-2, 1000.0], scale: log}
+  - {key: theta_loop.derivative_filter_s, range: [2.0e-3, 1.0], scale: log}
+  - {key: cart_loop.kp, range: [1.0e-4, 3.0], scale: log}
+  - {key: cart_loop.kd, range: [1.0e-4, 3.0], scale: log}
+  - {key: cart_loop.derivative_filter_s, range: [2.0e-3, 10.0], scale: log}
 by_preset:
   paper: {theta_loop: {kp: 10.7217, ki: 789.067, kd: 63.4979, derivative_filter_s: 0.183525},
           cart_loop: {kp: 0.0148197, kd: 0.0609852, derivative_filter_s: 2.06886}}

@@ -16,3 +16,11 @@ boundary_layer:              # phi = max(noise_sigmas * sigma_s, sample_factor *
 estimator:                   # Kalman filter as lqr's (same defaults)
   process_noise: 1.0
   measurement_noise: 1.0e-4
+tunables:   # what `ipbench tune` may change (docs/tuning.md): the values above are its first candidate
+  - {key: surface.Q.diag.0, range: [1.0e-2, 1.0e+6], scale: log}   # x; surface.R stays 1
+  - {key: surface.Q.diag.2, range: [1.0e-1, 1.0e+7], scale: log}   # theta
+  - {key: reaching.rate_per_s, range: [0.1, 500.0], scale: log}    # default 0 (computed): the search starts at the floor
+  - {key: reaching.switching_margin, range: [0.0, 3.0]}
+  - {key: boundary_layer.noise_sigmas, range: [0.3, 30.0], scale: log}
+  - {key: estimator.process_noise, range: [1.0e-3, 1.0e+5], scale: log}
+  - {key: estimator.measurement_noise, range: [1.0e-9, 1.0e-1], scale: log}

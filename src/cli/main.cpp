@@ -1,4 +1,4 @@
-// ipbench command line: run, list, linearize, design, table4, merge, render. Exit codes: 0 ok, 1 a run failed, 2 bad input,
+// ipbench command line: run, list, linearize, design, tune, table4, merge, render. Exit codes: 0 ok, 1 a run failed, 2 bad input,
 // 3 an output could not be written (kExitCodes).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -10,6 +10,7 @@
 #include "plant/cartpole_plant.hpp"
 #include "render/render.hpp"
 #include "report/table4.hpp"
+#include "tune/tune.hpp"
 #include "app/commands.hpp"
 #include "app/output_folder.hpp"
 #include "app/writers.hpp"
@@ -75,6 +76,24 @@ int main(int argc, char** argv) {
   add_overrides(design_cmd, run.overrides, preset);
   add_isolation(design_cmd, isolation);
 
+  ipbench::tune::TuneOptions tune;
+  int tune_budget = 0;
+  long long tune_seed = -1;
+  auto* tune_cmd = app.add_subcommand(
+      "tune", "tune every controller of a scenario by one optimizer, budget and cost; report on held-out seeds");
+  tune_cmd->add_option("scenario", tune.scenario_path, "scenario YAML file (its tuning: block sets the objective)")->required();
+  tune_cmd->add_option("--controller", tune.overrides.controllers, "tune only this controller (repeatable)");
+  tune_cmd->add_option("--budget", tune_budget, "simulated episodes per controller (overrides tuning.budget_episodes)")
+      ->check(CLI::PositiveNumber);
+  tune_cmd->add_option("--seed", tune_seed, "optimizer seed (overrides tuning.seed)")->check(CLI::NonNegativeNumber);
+  tune_cmd->add_option("--jobs", tune.jobs, "optimizer runs in parallel (default: one per core; results do not depend on it)")
+      ->check(CLI::NonNegativeNumber);
+  tune_cmd->add_option("--out", tune.out_dir, "output folder (default results/tuned/<scenario name>)");
+  tune_cmd->add_flag("--front", tune.spec.front, "also find each controller's front of cost against control effort (NSGA-II)");
+  tune_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+  add_overrides(tune_cmd, tune.overrides, preset);
+  add_isolation(tune_cmd, isolation);
+
   ipbench::report::Table4Options table;
   std::string table_preset = "all", shard;
   auto* table_cmd = app.add_subcommand("table4", "regenerate the paper's Table 4 and figures on one plant");
@@ -129,6 +148,7 @@ int main(int argc, char** argv) {
     run.overrides.preset = preset;
     lin_overrides.preset = preset;
     render.overrides.preset = preset;
+    tune.overrides.preset = preset;
   }
   run.plugins = plugins;
   const auto iso = isolation == "none" ? ipbench::engine::Isolation::none : ipbench::engine::Isolation::process;
@@ -141,6 +161,14 @@ int main(int argc, char** argv) {
       if (!render_size.empty()) render.video.size = render_size;
       if (!render_layout.empty()) render.video.layout = render_layout;
       return ipbench::render::command_render(render, std::cerr);
+    }
+    if (*tune_cmd) {
+      tune.plugins = plugins;
+      tune.isolation = iso;
+      if (tune_budget > 0) tune.spec.budget_episodes = tune_budget;
+      if (tune_seed >= 0) tune.spec.seed = static_cast<std::uint64_t>(tune_seed);
+      tune.progress = &std::cerr;
+      return ipbench::tune::command_tune(tune, std::cerr);
     }
     if (*list_cmd) return ipbench::app::command_list(plugins, std::cout);
     if (*lin_cmd) return ipbench::app::command_linearize(model, lin_overrides, json, std::cout);

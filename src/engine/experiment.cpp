@@ -28,11 +28,20 @@ void deep_merge(YAML::Node base, const YAML::Node& over) {
 
 }  // namespace
 
+YAML::Node merged_block(const YAML::Node& defaults, const YAML::Node& user) {
+  YAML::Node out = YAML::Clone(defaults);
+  if (!out.IsMap()) out = YAML::Node(YAML::NodeType::Map);
+  if (user.IsDefined() && user.IsMap()) deep_merge(out, user);
+  return out;
+}
+
 YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset) {
   YAML::Node defaults = YAML::Clone(load_yaml_string(factory.default_yaml, factory.default_source));
   if (!defaults.IsDefined() || defaults.IsNull()) return YAML::Node(YAML::NodeType::Map);
   if (!defaults.IsMap()) throw ConfigError(factory.default_source + ":1: expected a mapping of default keys");
   const YAML::Node& cdef = defaults;
+  // What `ipbench tune` may change (src/tune/tunables.hpp): not a key of the block itself.
+  if (cdef["tunables"]) defaults.remove("tunables");
   if (cdef["by_preset"]) {
     const YAML::Node by_preset = YAML::Clone(cdef["by_preset"]);
     defaults.remove("by_preset");

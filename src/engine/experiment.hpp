@@ -28,6 +28,9 @@ struct ConfiguredController {
 /// A controller's default YAML with its `by_preset: {PRESET: {...}}` section merged in for this preset.
 YAML::Node controller_defaults(const ControllerFactory& factory, const std::string& preset);
 
+/// The user's block over the defaults, mappings merged key by key (what a ConfigBlock reads, as one node).
+YAML::Node merged_block(const YAML::Node& defaults, const YAML::Node& user);
+
 /// The design model as the controller sees it: outputs are the measured ones, or the full state when the
 /// controller reads the true state; D = 0. Pair it with the report's state_space for closed-loop analysis.
 control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report);

@@ -13,17 +13,10 @@
 #include "control/frequency.hpp"
 #include "control/lti.hpp"
 #include "engine/experiment.hpp"
+#include "report/plot.hpp"
 
 namespace ipbench::report {
 namespace {
-
-const char* kColors[] = {"b", "r", "G", "m", "c", "k", "q", "e", "h", "n", "p", "u"};
-const char* color(size_t i) { return kColors[i % (sizeof kColors / sizeof kColors[0])]; }
-
-struct Series {
-  std::vector<double> x, y;
-  std::string label;
-};
 
 // Column c of a trace, every `every` rows.
 Series column(const sim::RunResult& r, size_t c, const std::string& label, size_t every = 5) {
@@ -35,64 +28,6 @@ Series column(const sim::RunResult& r, size_t c, const std::string& label, size_
     s.y.push_back(r.data[k * cols + c]);
   }
   return s;
-}
-
-// MathGL treats '\' and some characters in labels as TeX; keep names plain.
-std::string plain(const std::string& s) {
-  std::string out;
-  for (char ch : s) out += (ch == '_') ? ' ' : ch;
-  return out;
-}
-
-void panel(mglGraph& gr, const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
-           const std::string& ylabel, bool legend, bool logx = false, const char* style_suffix = "",
-           double title_size = -1.6) {
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (const auto& s : series)
-    for (size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.y[i])) continue;
-      x0 = std::min(x0, s.x[i]);
-      x1 = std::max(x1, s.x[i]);
-      y0 = std::min(y0, s.y[i]);
-      y1 = std::max(y1, s.y[i]);
-    }
-  if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = -1, y1 = 1;
-  const bool scatter = std::string(style_suffix).find(' ') != std::string::npos;
-  if (scatter) {  // pole maps: room around the markers and a symmetric imaginary axis
-    const double ymax = std::max({std::abs(y0), std::abs(y1), 1.0});
-    y0 = -ymax;
-    y1 = ymax;
-    const double xpad = 0.1 * std::max(x1 - x0, 1.0);
-    x0 -= xpad;
-    x1 += xpad;
-  }
-  if (y1 - y0 < 1e-12) y0 -= 1e-3, y1 += 1e-3;
-  const double pad = 0.05 * (y1 - y0);
-  gr.SetRanges(x0, x1, y0 - pad, y1 + pad);
-  gr.SetFunc(logx ? "lg(x)" : "", "");
-  // The quantity and unit go in the title: MathGL's rotated y label collides with exponent tick labels.
-  // Printed in axes-relative coordinates ('a'), just above the box: MathGL's Title() puts the
-  // text where large fonts are cut off by the picture's edge. Negative sizes are relative to the default.
-  gr.Puts(mglPoint(0.5, 1.08), (title + ": " + ylabel).c_str(), ":aC", title_size);
-  gr.Axis();
-  gr.Grid("xy", "h:");
-  gr.Label('x', xlabel.c_str(), 0);
-  gr.ClearLegend();
-  for (size_t i = 0; i < series.size(); ++i) {
-    if (series[i].x.empty()) {  // a run whose worker failed: no trace, only its name in the legend
-      if (legend) gr.AddLegend((plain(series[i].label) + " (no trace)").c_str(), (std::string(color(i)) + style_suffix).c_str());
-      continue;
-    }
-    mglData x(static_cast<long>(series[i].x.size())), y(static_cast<long>(series[i].y.size()));
-    for (size_t k = 0; k < series[i].x.size(); ++k) {
-      x.a[k] = series[i].x[k];
-      y.a[k] = series[i].y[k];
-    }
-    const std::string style = std::string(color(i)) + style_suffix;
-    gr.Plot(x, y, style.c_str());
-    if (legend) gr.AddLegend(plain(series[i].label).c_str(), style.c_str());
-  }
-  if (legend) gr.Legend(1, 1, "#", "size 3");
 }
 
 // The picture from MathGL's memory, encoded and written by our code: MathGL's own WritePNG aborts the process

@@ -224,6 +224,7 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
 
   for (const auto& p : top.get_string_list("plugins", {})) s.plugins.push_back(resolve_path(p, s.file));
   s.render = top.raw("render");  // video settings: validated by `ipbench render`, ignored by the other commands
+  s.tuning = top.raw("tuning");  // the objective of `ipbench tune` (src/tune), ignored by the other commands
 
   // controllers: a mapping instance-name -> block (optional `type`, default the instance name).
   YAML::Node cnode = top.raw("controllers");

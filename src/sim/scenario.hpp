@@ -96,6 +96,7 @@ struct Scenario {
   std::vector<ControllerEntry> controllers;
   std::vector<std::string> plugins;  ///< shared libraries, paths resolved against the scenario's folder
   YAML::Node render;         ///< the optional `render:` block, read only by `ipbench render` (src/render)
+  YAML::Node tuning;         ///< the optional `tuning:` block, read only by `ipbench tune` (src/tune)
   std::shared_ptr<ConfigSource> source;
   YAML::Node resolved;       ///< the scenario with all defaults (controllers' blocks are added by the runner)
 };

@@ -44,13 +44,6 @@ inline double scalar(const TestController& cc, const std::string& name) {
   return 0.0;
 }
 
-/// The committed tuning result results/tuning/<controller>_<preset>.json.
-inline nlohmann::json tuning_result(const std::string& controller, const std::string& preset) {
-  std::ifstream in(std::string(IPBENCH_SOURCE_DIR) + "/results/tuning/" + controller + "_" + preset + ".json");
-  EXPECT_TRUE(in.good()) << "missing results/tuning/" << controller << "_" << preset << ".json";
-  return nlohmann::json::parse(in);
-}
-
 /// The acceptance check on scenarios/impulse_1N.yaml.
 inline void expect_impulse_acceptance(const std::string& type, const std::string& preset) {
   const sim::RunResult r = run_scenario("impulse_1N.yaml", type, preset);

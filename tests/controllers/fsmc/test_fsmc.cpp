@@ -121,35 +121,6 @@ TEST(FsmcController, FuzzySchedulerReducesChattering) {
   }
 }
 
-TEST(FsmcController, DefaultsAreTheTuningResult) {
-  for (const std::string preset : {"paper", "ctms"}) {
-    const nlohmann::json t = ipbench::test::tuning_result("fsmc", preset);
-    auto cc = configure("fsmc", preset);
-    const Eigen::MatrixXd poles = ipbench::test::gain(cc, "sliding_poles_re_im");
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 2; ++j) {
-        const double v = t["default_yaml"]["sliding_poles"][i][j];
-        EXPECT_NEAR(poles(i, j), v, 1e-5 * (1 + std::abs(v))) << preset;
-      }
-    auto close = [](double a, double b) { return std::abs(a - b) <= 1e-5 * std::abs(b); };
-    EXPECT_TRUE(close(ipbench::test::scalar(cc, "reaching_rate_per_s"), t["default_yaml"]["reaching_rate_per_s"]));
-    const auto& sw = t["default_yaml"]["switching"];
-    EXPECT_TRUE(close(ipbench::test::scalar(cc, "boundary_layer_Ns"), sw["boundary_layer_Ns"]));
-    EXPECT_TRUE(close(ipbench::test::scalar(cc, "gain_min_N"), sw["gain_min_N"]));
-    EXPECT_TRUE(close(ipbench::test::scalar(cc, "gain_max_N"), sw["gain_max_N"]));
-    EXPECT_TRUE(close(ipbench::test::scalar(cc, "adaptation_rate_Nps"), sw["adaptation_rate_Nps"]));
-    // The reported surface is the tuner's.
-    const Eigen::MatrixXd c = ipbench::test::gain(cc, "sliding_surface_c");
-    for (int i = 0; i < 4; ++i) {
-      const double v = t["result"]["surface_c"][i];
-      EXPECT_NEAR(c(0, i), v, 1e-4 * std::abs(v)) << preset << " c" << i;
-    }
-    const Eigen::MatrixXd p = ipbench::test::gain(cc, "linear_part_closed_loop_poles_re_im");
-    EXPECT_LT(p.col(0).maxCoeff(), -0.1);
-    EXPECT_FALSE(cc.controller->design_report().state_space);  // nonlinear: no LTI form
-  }
-}
-
 TEST(FsmcController, BadBlocksAndRuleBasesAreConfigErrors) {
   const std::vector<std::string> bad = {
       "{sliding_poles: [[1, 0], [-2, 0], [-3, 0]]}",       // unstable sliding motion

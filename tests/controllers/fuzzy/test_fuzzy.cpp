@@ -134,22 +134,6 @@ TEST(FuzzyController, ComputesTheScaledRuleBaseOnFilteredDerivatives) {
   EXPECT_NEAR(K(0, 3), 10 / 2.0, 1e-6);
 }
 
-TEST(FuzzyController, DefaultsAreTheLinearEquivalentOfTheTunedPdCascade) {
-  for (const std::string preset : {"paper", "ctms"}) {
-    const nlohmann::json t = ipbench::test::tuning_result("fuzzy", preset);
-    auto cc = configure("fuzzy", preset);
-    const Eigen::MatrixXd K = ipbench::test::gain(cc, "small_signal_state_feedback_K");
-    const auto& Kt = t["result"]["equivalent_state_feedback_K"];
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(K(0, i), Kt[i].get<double>(), 1e-5 * std::abs(Kt[i].get<double>())) << preset << i;
-    EXPECT_NEAR(ipbench::test::scalar(cc, "theta_derivative_filter_s"), t["result"]["tf_s"].get<double>(), 1e-5);
-    EXPECT_NEAR(ipbench::test::scalar(cc, "x_derivative_filter_s"), t["result"]["tf_x_s"].get<double>(), 1e-5);
-    // The small-signal loop is the tuned one: stable.
-    const Eigen::MatrixXd poles = ipbench::test::gain(cc, "small_signal_closed_loop_poles_re_im");
-    EXPECT_LT(poles.col(0).maxCoeff(), -0.1) << preset;
-    EXPECT_FALSE(cc.controller->design_report().state_space);  // nonlinear: no LTI form
-  }
-}
-
 TEST(FuzzyController, KeepsThetaWithinTheStableRangeThroughImpulse1N) {
   for (const std::string preset : {"paper", "ctms"}) ipbench::test::expect_impulse_acceptance("fuzzy", preset);
 }

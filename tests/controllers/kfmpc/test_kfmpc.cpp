@@ -269,7 +269,7 @@ TEST(KfmpcController, DefaultsAreEchoedAndBadBlocksRejected) {
 }
 
 TEST(KfmpcController, OutputsWithoutXWarnThatTheCartIsNotRegulated) {
-  const Loaded l = load("impulse_1N.yaml", "paper", {"controllers.kfmpc.outputs=[theta]"});
+  const Loaded l = load("impulse_1N.yaml", "paper", {"controllers.kfmpc.outputs=[theta]", "controllers.kfmpc.q1=1000"});
   const DesignReport r = l.cc.controller->design_report();
   bool lost = false, ignored = false;
   for (const auto& w : r.warnings) {

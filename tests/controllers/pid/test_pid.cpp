@@ -11,7 +11,6 @@
 #include "app/commands.hpp"
 #include "control/lti.hpp"
 #include "controllers/pid/pid.hpp"
-#include "tools/tuning/sampled_lq.hpp"
 
 using namespace ipbench;
 using ipbench::test::configure;
@@ -196,46 +195,6 @@ TEST(PidController, ClampingStopsIntegratingIntoTheLimit) {
 
 TEST(PidController, KeepsThetaWithinTheStableRangeThroughImpulse1N) {
   for (const std::string preset : {"paper", "ctms"}) ipbench::test::expect_impulse_acceptance("pid", preset);
-}
-
-TEST(PidController, DefaultsAreTheTuningResultAndItsLocalOptimum) {
-  for (const std::string preset : {"paper", "ctms"}) {
-    const nlohmann::json t = ipbench::test::tuning_result("pid", preset);
-    auto cc = configure("pid", preset);
-    const controllers::PidGains& g = pid(cc).gains();
-    const nlohmann::json& y = t["default_yaml"];
-    auto close = [](double a, double b) { return std::abs(a - b) <= 1e-5 * std::abs(b); };
-    EXPECT_TRUE(close(g.kp, y["theta_loop"]["kp"])) << preset << " kp " << g.kp;
-    EXPECT_TRUE(close(g.ki, y["theta_loop"]["ki"])) << preset;
-    EXPECT_TRUE(close(g.kd, y["theta_loop"]["kd"])) << preset;
-    EXPECT_TRUE(close(g.tf_s, y["theta_loop"]["derivative_filter_s"])) << preset;
-    EXPECT_TRUE(close(g.kp_x, y["cart_loop"]["kp"])) << preset;
-    EXPECT_TRUE(close(g.kd_x, y["cart_loop"]["kd"])) << preset;
-    EXPECT_TRUE(close(g.tf_x_s, y["cart_loop"]["derivative_filter_s"])) << preset;
-    // Independent of the optimizer: the defaults are a local minimum of the documented cost (no +-3 % move of
-    // one parameter lowers it by more than the rounding of the defaults could), and they meet the margins.
-    const tuning::LqProblem p = tuning::problem_from_scenario(
-        std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", preset, t["bias_N"].get<double>());
-    EXPECT_DOUBLE_EQ(p.noise_std(1), t["noise_std"][1].get<double>());
-    auto J = [&](const controllers::PidGains& q) {
-      const control::StateSpace k = controllers::pid_state_space(q);
-      const control::DiscreteSystem d = control::zoh_discretize(k.A, k.B, kT);
-      return tuning::evaluate_lq(p, {d.Ad, d.Bd, k.C, k.D});
-    };
-    const tuning::LqCost c0 = J(g);
-    EXPECT_TRUE(c0.stable);
-    EXPECT_EQ(c0.margin_violation, 0.0);
-    EXPECT_NEAR(c0.total, t["final_cost"]["total"].get<double>(), 1e-4 * c0.total);
-    for (double controllers::PidGains::*f : {&controllers::PidGains::kp, &controllers::PidGains::ki,
-                                             &controllers::PidGains::kd, &controllers::PidGains::tf_s,
-                                             &controllers::PidGains::kp_x, &controllers::PidGains::kd_x,
-                                             &controllers::PidGains::tf_x_s})
-      for (double factor : {0.97, 1.03}) {
-        controllers::PidGains q = g;
-        q.*f *= factor;
-        EXPECT_GE(J(q).total, c0.total * (1 - 1e-6)) << preset;
-      }
-  }
 }
 
 TEST(PidController, BadGainBlocksAreConfigErrors) {

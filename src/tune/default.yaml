@@ -1,0 +1,21 @@
+# Defaults of `ipbench tune` (the one place they live; docs/tuning.md explains them). A scenario may override any
+# key in a `tuning:` block, --set tuning.KEY=VALUE overrides the file, and --budget, --seed override both. Every
+# tuning.json and resolved_scenario.yaml written by `ipbench tune` echoes the values it used.
+budget_episodes: 960     # simulated episodes per controller, failed ones and those of failed designs included
+seed: 1                  # seed of the optimizer (initial samples, CMA-ES / NSGA-II draws); restart r uses seed + r
+restarts: 2              # independent optimizer runs per controller, each with budget_episodes / restarts
+population: 12           # candidates per generation (CMA-ES lambda, NSGA-II population: a multiple of 4)
+step_size: 0.3           # CMA-ES initial step as a fraction of each tunable's (log) range
+episodes:                # the fixed episodes every candidate of every controller is scored on
+  seeds: [1001, 1002]    # noise and stochastic-force seeds (the scenario's `seed` per episode)
+test_seeds: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008]  # held-out seeds of every reported number
+cost:                    # J = sum over episodes of int (w_theta theta^2 + w_x (x - r)^2 + w_u u^2) dt, / episodes
+  theta_weight: 10000.0  # w_theta [1/(rad^2 s)]: (theta / 0.01 rad)^2
+  x_weight: 100.0        # w_x [1/(m^2 s)]: ((x - r) / 0.1 m)^2
+  u_weight: 1.0          # w_u [1/(N^2 s)]: (u / 1 N)^2
+  failure_penalty: 100.0 # a failed episode adds this x (1 + the fraction of duration_s it did not reach)
+front:                   # `ipbench tune --front`: the cost against the control effort, by NSGA-II
+  enabled: false         # also on without --front
+  effort: energy         # energy: int u^2 dt [N^2 s]; max_u: max abs(u) [N]
+  levels: [0.4, 1.0, 3.0]  # effort levels of the front table (N^2 s for energy, N for max_u)
+  max_points: 40         # front points evaluated on the test seeds (evenly spread in effort)

@@ -1,0 +1,486 @@
+#include "tune/tune.hpp"
+
+#include <fmt/format.h>
+
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/utils/multi_objective.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "app/catalog.hpp"
+#include "app/output_folder.hpp"
+#include "app/writers.hpp"
+#include "control/lti.hpp"
+#include "engine/controller_runs.hpp"
+#include "tune/tune_report.hpp"
+#include "tune_default_yaml.hpp"
+
+namespace ipbench::tune {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const char* default_tuning_yaml() { return tune_default_yaml; }
+
+int TuningSpec::candidates_per_restart() const {
+  const int per_restart = budget_episodes / (restarts * static_cast<int>(seeds.size()));
+  return population * (per_restart / population);
+}
+
+int TuningSpec::episodes_used() const {
+  return candidates_per_restart() * restarts * static_cast<int>(seeds.size());
+}
+
+namespace {
+
+std::vector<std::uint64_t> seed_list(ConfigBlock& b, const std::string& key) {
+  std::vector<std::uint64_t> out;
+  for (const auto& text : b.get_string_list(key, {})) {
+    try {
+      std::size_t used = 0;
+      const long long v = std::stoll(text, &used);
+      if (used != text.size() || v < 0) throw std::invalid_argument(text);
+      out.push_back(static_cast<std::uint64_t>(v));
+    } catch (const std::exception&) {
+      b.fail(key, "a list of non-negative integer seeds");
+    }
+  }
+  if (out.empty()) b.fail(key, "at least one seed");
+  return out;
+}
+
+std::vector<double> number_list(ConfigBlock& b, const std::string& key) {
+  std::vector<double> out;
+  for (const auto& text : b.get_string_list(key, {})) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(text, &used);
+      if (used != text.size() || !(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(text);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      b.fail(key, "a list of positive numbers");
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TuningSpec tuning_spec(const sim::Scenario& s, const SpecOverrides& o) {
+  static const char* kDefaultsFile = "src/tune/default.yaml";
+  auto defaults_source = std::make_shared<ConfigSource>();
+  defaults_source->file = kDefaultsFile;
+  const YAML::Node defaults = load_yaml_string(tune_default_yaml, kDefaultsFile);
+  const YAML::Node& user = s.tuning;
+  if (user.IsDefined() && !user.IsNull() && !user.IsMap())
+    throw ConfigError(s.file + ":" + std::to_string(user.Mark().line + 1) +
+                      ": tuning: expected a mapping of tuning settings (docs/tuning.md)");
+  ConfigBlock b(s.tuning, s.source, "tuning", defaults, defaults_source);
+  TuningSpec t;
+  t.budget_episodes = b.get_int("budget_episodes", Range::closed(1, 100000000));
+  if (o.budget_episodes) t.budget_episodes = *o.budget_episodes;
+  t.seed = static_cast<std::uint64_t>(b.get_int("seed", Range::non_negative()));
+  if (o.seed) t.seed = *o.seed;
+  t.restarts = b.get_int("restarts", Range::closed(1, 1000));
+  t.population = b.get_int("population", Range::closed(8, 10000));
+  if (t.population % 4) b.fail("population", "a multiple of 4 (NSGA-II pairs its parents)");
+  t.step_size = b.get_double("step_size", Range{0.0, 1.0, true});
+  ConfigBlock ep = b.child("episodes");
+  t.seeds = seed_list(ep, "seeds");
+  ep.finish();
+  t.test_seeds = seed_list(b, "test_seeds");
+  for (auto v : t.test_seeds)
+    if (std::find(t.seeds.begin(), t.seeds.end(), v) != t.seeds.end())
+      b.fail("test_seeds", fmt::format("seeds disjoint from episodes.seeds (both hold {})", v));
+  ConfigBlock c = b.child("cost");
+  t.cost.theta_weight = c.get_double("theta_weight", Range::non_negative().finite());
+  t.cost.x_weight = c.get_double("x_weight", Range::non_negative().finite());
+  t.cost.u_weight = c.get_double("u_weight", Range::non_negative().finite());
+  t.cost.failure_penalty = c.get_double("failure_penalty", Range::positive().finite());
+  c.finish();
+  ConfigBlock f = b.child("front");
+  t.front.enabled = f.get_bool("enabled", false) || o.front;
+  t.front.effort_is_energy = f.get_string("effort", std::vector<std::string>{"energy", "max_u"}) == "energy";
+  t.front.levels = number_list(f, "levels");
+  t.front.max_points = f.get_int("max_points", Range::closed(2, 1000));
+  f.finish();
+  b.finish();
+  const int minimum = 2 * t.population * t.restarts * static_cast<int>(t.seeds.size());
+  if (t.budget_episodes < minimum)
+    throw ConfigError(fmt::format(
+        "{}: tuning.budget_episodes: expected at least 2 generations = 2 x population {} x restarts {} x seeds {} = {} "
+        "episodes, got {}",
+        s.file, t.population, t.restarts, t.seeds.size(), minimum, t.budget_episodes));
+  t.resolved = b.resolved();
+  t.resolved["budget_episodes"] = t.budget_episodes;
+  t.resolved["seed"] = t.seed;
+  t.resolved["front"]["enabled"] = t.front.enabled;
+  return t;
+}
+
+EpisodeScore score_episode(const sim::RunResult& r, const sim::Scenario& s, const CostWeights& w) {
+  EpisodeScore e;
+  const auto col = [&](const char* name) -> int {
+    const auto it = std::find(r.columns.begin(), r.columns.end(), name);
+    return it == r.columns.end() ? -1 : static_cast<int>(it - r.columns.begin());
+  };
+  const int cx = col("x"), cth = col("theta"), cu = col("u"), cr = col("x_ref");
+  const std::size_t n = r.columns.size();
+  const double dt = s.trace_period_s;
+  if (cx >= 0 && cth >= 0 && cu >= 0) {
+    for (std::size_t k = 0; k < r.rows; ++k) {
+      const double* row = r.data.data() + k * n;
+      const double ex = row[cx] - (cr >= 0 ? row[cr] : 0.0);
+      e.state_cost += (w.theta_weight * row[cth] * row[cth] + w.x_weight * ex * ex) * dt;
+      e.energy_N2s += row[cu] * row[cu] * dt;
+      e.max_abs_u_N = std::max(e.max_abs_u_N, std::abs(row[cu]));
+    }
+  }
+  e.input_cost = w.u_weight * e.energy_N2s;
+  e.failed = r.failure != sim::FailureReason::none;
+  if (e.failed) {
+    const double reached = std::clamp(r.failure_time_s / s.duration_s, 0.0, 1.0);
+    e.penalty = w.failure_penalty * (1.0 + (1.0 - reached));
+  }
+  // A diverging run can leave non-finite sums: the penalty stands for it.
+  if (!std::isfinite(e.state_cost) || !std::isfinite(e.energy_N2s)) {
+    e.state_cost = e.energy_N2s = e.input_cost = 0.0;
+    e.failed = true;
+    e.penalty = 2.0 * w.failure_penalty;
+  }
+  return e;
+}
+
+sim::Scenario with_seed(const sim::Scenario& scenario, std::uint64_t seed) {
+  sim::Scenario s = scenario;
+  s.seed = seed;
+  s.disturbances.prepare(seed, s.duration_s);
+  return s;
+}
+
+namespace {
+
+// What one controller is tuned from: its tunables, its block over the defaults (the base every candidate edits)
+// and the default values of the tunables.
+struct TuneTarget {
+  sim::ControllerEntry entry;
+  std::vector<Tunable> tunables;
+  YAML::Node base_block;
+  std::vector<double> default_values;
+};
+
+// One candidate's scores over the tuning episodes (means per episode).
+struct CandidateScore {
+  double cost = 0.0;        ///< the scalar objective: state + input + penalty
+  double front_cost = 0.0;  ///< front objective 1: state + penalty
+  double effort = 0.0;      ///< front objective 2: energy or max |u|, + penalty
+  int failed_episodes = 0;
+  std::string note;         ///< the first failure, or why the design failed
+};
+
+// Scores candidates and keeps the log of every one (the optimizers see only the unit box).
+class Evaluator {
+ public:
+  Evaluator(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec)
+      : ex_(ex), target_(target), spec_(spec) {
+    for (auto seed : spec.seeds) episodes_.push_back(with_seed(ex.scenario(), seed));
+  }
+
+  CandidateScore score(const YAML::Node& block, bool rethrow_config_error) const {
+    CandidateScore c;
+    const double K = static_cast<double>(episodes_.size());
+    engine::ConfiguredController cc;
+    try {
+      cc = ex_.configure({target_.entry.name, target_.entry.type, block});
+    } catch (const ConfigError& e) {
+      if (rethrow_config_error) throw;
+      // A design that fails costs its episodes like a failed run: budgets stay equal.
+      c.failed_episodes = static_cast<int>(episodes_.size());
+      c.cost = c.front_cost = c.effort = 2.0 * spec_.cost.failure_penalty;
+      c.note = e.what();
+      return c;
+    }
+    for (const sim::Scenario& s : episodes_) {
+      const sim::RunResult r = engine::Experiment::run(*cc.controller, s, ex_.model());
+      const EpisodeScore e = score_episode(r, s, spec_.cost);
+      c.cost += (e.state_cost + e.input_cost + e.penalty) / K;
+      c.front_cost += (e.state_cost + e.penalty) / K;
+      c.effort += ((spec_.front.effort_is_energy ? e.energy_N2s : e.max_abs_u_N) + e.penalty) / K;
+      if (e.failed) {
+        if (c.failed_episodes == 0)
+          c.note = fmt::format("seed {}: {} at t = {:.3f} s", s.seed, sim::failure_reason_name(r.failure), r.failure_time_s);
+        ++c.failed_episodes;
+      }
+    }
+    return c;
+  }
+
+  // Physical values of a unit-box point (integers rounded), and its score, logged.
+  CandidateScore evaluate_unit(const pagmo::vector_double& u) {
+    std::vector<double> values(u.size());
+    for (std::size_t i = 0; i < u.size(); ++i) values[i] = from_unit(target_.tunables[i], u[i]);
+    const CandidateScore c = score(with_values(target_.base_block, target_.tunables, values), false);
+    log(values, c);
+    return c;
+  }
+
+  CandidateScore evaluate_default() {
+    const CandidateScore c = score(target_.entry.block, true);
+    log(target_.default_values, c);
+    return c;
+  }
+
+  const json& candidates() const { return log_; }
+
+ private:
+  void log(const std::vector<double>& values, const CandidateScore& c) {
+    json j = {{"values", values}, {"cost", c.cost}, {"front_cost", c.front_cost}, {"effort", c.effort},
+              {"failed_episodes", c.failed_episodes}};
+    if (!c.note.empty()) j["note"] = c.note;
+    log_.push_back(std::move(j));
+  }
+
+  const engine::Experiment& ex_;
+  const TuneTarget& target_;
+  const TuningSpec& spec_;
+  std::vector<sim::Scenario> episodes_;
+  json log_ = json::array();
+};
+
+// pagmo's user-defined problems: the unit box of the tunables, scored by the shared evaluator.
+struct ScalarProblem {
+  std::shared_ptr<Evaluator> evaluator;
+  std::size_t dimension = 1;
+  pagmo::vector_double fitness(const pagmo::vector_double& u) const { return {evaluator->evaluate_unit(u).cost}; }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {pagmo::vector_double(dimension, 0.0), pagmo::vector_double(dimension, 1.0)};
+  }
+};
+
+struct FrontProblem {
+  std::shared_ptr<Evaluator> evaluator;
+  std::size_t dimension = 1;
+  pagmo::vector_double fitness(const pagmo::vector_double& u) const {
+    const CandidateScore c = evaluator->evaluate_unit(u);
+    return {c.front_cost, c.effort};
+  }
+  pagmo::vector_double::size_type get_nobj() const { return 2; }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {pagmo::vector_double(dimension, 0.0), pagmo::vector_double(dimension, 1.0)};
+  }
+};
+
+// The seed of restart r: the same for every controller, so all start from the same draws of the unit box.
+unsigned restart_seed(const TuningSpec& spec, int restart) {
+  return static_cast<unsigned>((spec.seed + static_cast<std::uint64_t>(restart)) & 0xffffffffu);
+}
+
+// One optimizer run (a restart) for one controller; returns the log of every candidate, in evaluation order.
+json optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, int restart, bool front) {
+  auto evaluator = std::make_shared<Evaluator>(ex, target, spec);
+  const std::size_t n = target.tunables.size();
+  const unsigned seed = restart_seed(spec, restart);
+  const auto lambda = static_cast<pagmo::population::size_type>(spec.population);
+  const int generations = spec.candidates_per_restart() / spec.population - 1;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto random_point = [&] {
+    pagmo::vector_double u(n);
+    for (auto& v : u) v = unit(rng);
+    return u;
+  };
+  auto fill = [&](pagmo::population& pop, bool multi) {
+    // Restart 0 starts from the controller's defaults (scored exactly as configured, not through the box), so
+    // "tuned" is never worse than "default" on the tuning episodes.
+    if (restart == 0) {
+      const CandidateScore c = evaluator->evaluate_default();
+      pagmo::vector_double u(n);
+      for (std::size_t i = 0; i < n; ++i) u[i] = to_unit(target.tunables[i], target.default_values[i]);
+      pop.push_back(u, multi ? pagmo::vector_double{c.front_cost, c.effort} : pagmo::vector_double{c.cost});
+    }
+    while (pop.size() < lambda) pop.push_back(random_point());
+  };
+  if (!front) {
+    pagmo::population pop{pagmo::problem{ScalarProblem{evaluator, n}}, 0u, seed};
+    fill(pop, false);
+    // Memory on: one evolve() call per generation keeps the adapted step and covariance; the tolerances are off
+    // so every run spends its whole budget.
+    pagmo::algorithm algo{pagmo::cmaes(1u, -1, -1, -1, -1, spec.step_size, 0.0, 0.0, true, true, seed)};
+    for (int g = 0; g < generations; ++g) pop = algo.evolve(pop);
+  } else {
+    pagmo::population pop{pagmo::problem{FrontProblem{evaluator, n}}, 0u, seed};
+    fill(pop, true);
+    pagmo::algorithm algo{pagmo::nsga2(1u, 0.95, 10.0, 1.0 / static_cast<double>(std::max<std::size_t>(n, 1)), 20.0, seed)};
+    for (int g = 0; g < generations; ++g) pop = algo.evolve(pop);
+  }
+  return evaluator->candidates();
+}
+
+// Test-seed metrics of one block, per seed.
+json test_block(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, const YAML::Node& block) {
+  json out = json::array();
+  engine::ConfiguredController cc;
+  try {
+    cc = ex.configure({target.entry.name, target.entry.type, block});
+  } catch (const ConfigError& e) {
+    for (auto seed : spec.test_seeds) out.push_back({{"seed", seed}, {"failed", true}, {"reason", std::string("design failed: ") + e.what()}});
+    return out;
+  }
+  for (auto seed : spec.test_seeds) {
+    const sim::Scenario s = with_seed(ex.scenario(), seed);
+    const sim::RunResult r = engine::Experiment::run(*cc.controller, s, ex.model());
+    const EpisodeScore e = score_episode(r, s, spec.cost);
+    const sim::Metrics& m = r.metrics;
+    json j = {{"seed", seed},
+              {"failed", r.failure != sim::FailureReason::none},
+              {"reason", sim::failure_reason_name(r.failure)},
+              {"cost", e.state_cost + e.input_cost + e.penalty},
+              {"max_abs_theta_rad", m.max_abs_theta_rad},
+              {"settled", m.settled},
+              {"settling_time_s", m.settled ? json(m.settling_time_s) : json(nullptr)},
+              {"control_energy_N2s", m.control_energy_N2s},
+              {"max_abs_u_N", m.max_abs_u_N},
+              {"max_abs_x_m", m.max_abs_x_m}};
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+std::string worker_failure_json(std::size_t, const engine::WorkerFailure& f) {
+  return json{{"worker_failure", sim::failure_reason_name(f.reason)}, {"detail", f.detail}}.dump();
+}
+
+}  // namespace
+
+int command_tune(const TuneOptions& o, std::ostream& log) {
+  const engine::Experiment ex = app::load_experiment(o.scenario_path, o.overrides, o.plugins, engine::ConfigureWhen::later);
+  const sim::Scenario& s = ex.scenario();
+  const TuningSpec spec = tuning_spec(s, o.spec);
+  const std::string out_dir = o.out_dir.empty() ? (fs::path("results") / "tuned" / s.name).string() : o.out_dir;
+
+  // Every controller's tunables are checked against its block before anything runs: bad input is exit 2.
+  std::vector<TuneTarget> targets;
+  for (const sim::ControllerEntry& e : s.controllers) {
+    auto it = std::find_if(ex.catalog().begin(), ex.catalog().end(), [&](const ControllerFactory& f) { return f.name == e.type; });
+    if (it == ex.catalog().end())
+      throw ConfigError(s.file + ": controllers." + e.name + ": unknown controller type '" + e.type + "'");
+    TuneTarget t;
+    t.entry = e;
+    t.tunables = controller_tunables(*it);
+    if (t.tunables.empty())
+      throw ConfigError(it->default_source + ": tunables: controller '" + e.type +
+                        "' declares no tunables, so it cannot be tuned (docs/tuning.md)");
+    t.base_block = engine::merged_block(engine::controller_defaults(*it, ex.context().preset), e.block);
+    for (const Tunable& tu : t.tunables) t.default_values.push_back(read_value(t.base_block, tu, it->default_source));
+    with_values(t.base_block, t.tunables, t.default_values);  // every `also` key must exist too
+    targets.push_back(std::move(t));
+  }
+
+  app::OutputFolder out(out_dir, "tuning.json");
+  const engine::IsolationOptions iso = engine::isolation_for(s, o.isolation);
+  const std::vector<bool> modes = spec.front.enabled ? std::vector<bool>{false, true} : std::vector<bool>{false};
+  struct Item {
+    std::size_t target;
+    int restart;
+    bool front;
+  };
+  std::vector<Item> items;
+  for (bool front : modes)
+    for (std::size_t c = 0; c < targets.size(); ++c)
+      for (int r = 0; r < spec.restarts; ++r) items.push_back({c, r, front});
+  engine::IsolationOptions opt_iso = iso;
+  opt_iso.label = [&](std::size_t i) {
+    return fmt::format("tune/{}/{}{}", targets[items[i].target].entry.name, items[i].front ? "front/" : "", items[i].restart);
+  };
+  log << fmt::format("tuning {} controller(s) of {} ({}): {} episodes each ({} seeds x {} candidates x {} restarts){}\n",
+                     targets.size(), s.name, s.preset, spec.episodes_used(), spec.seeds.size(),
+                     spec.candidates_per_restart(), spec.restarts, spec.front.enabled ? ", and as much again for the front" : "");
+  const std::vector<std::string> runs = engine::map_contained<std::string>(
+      items.size(),
+      [&](std::size_t i) {
+        const Item& it = items[i];
+        return optimize(ex, targets[it.target], spec, it.restart, it.front).dump();
+      },
+      engine::text_codec(worker_failure_json), {.jobs = o.jobs, .unit = "optimizer runs", .progress = o.progress}, opt_iso);
+
+  // Per controller: the candidates of every restart in order, the best of the scalar runs and the front archive.
+  std::vector<ControllerTuning> results(targets.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Item& it = items[i];
+    ControllerTuning& r = results[it.target];
+    r.name = targets[it.target].entry.name;
+    r.type = targets[it.target].entry.type;
+    r.tunables = targets[it.target].tunables;
+    r.default_values = targets[it.target].default_values;
+    const json j = json::parse(runs[i]);
+    if (j.is_object() && j.contains("worker_failure")) {
+      r.failures.push_back(fmt::format("{} restart {}: {}: {}", it.front ? "front" : "tuning", it.restart,
+                                       j["worker_failure"].get<std::string>(), j["detail"].get<std::string>()));
+      continue;
+    }
+    (it.front ? r.front_candidates : r.candidates).push_back(j);
+  }
+  for (ControllerTuning& r : results) summarize(r, spec);
+
+  // Test seeds: the default, the tuned block and each front point of every controller.
+  struct TestItem {
+    std::size_t target;
+    std::vector<double> values;  ///< empty: the default block
+  };
+  std::vector<TestItem> tests;
+  std::vector<std::vector<std::size_t>> test_index(targets.size());
+  for (std::size_t c = 0; c < targets.size(); ++c) {
+    test_index[c].push_back(tests.size());
+    tests.push_back({c, {}});
+    if (results[c].best) {
+      test_index[c].push_back(tests.size());
+      tests.push_back({c, results[c].best->values});
+    }
+    for (const FrontPoint& p : results[c].front) {
+      test_index[c].push_back(tests.size());
+      tests.push_back({c, p.values});
+    }
+  }
+  engine::IsolationOptions test_iso = iso;
+  test_iso.label = [&](std::size_t i) { return fmt::format("test/{}/{}", targets[tests[i].target].entry.name, i); };
+  const std::vector<std::string> test_runs = engine::map_contained<std::string>(
+      tests.size(),
+      [&](std::size_t i) {
+        const TestItem& t = tests[i];
+        const TuneTarget& target = targets[t.target];
+        const YAML::Node block = t.values.empty() ? target.entry.block : with_values(target.base_block, target.tunables, t.values);
+        return test_block(ex, target, spec, block).dump();
+      },
+      engine::text_codec(worker_failure_json), {.jobs = o.jobs, .unit = "test evaluations", .progress = o.progress}, test_iso);
+  for (std::size_t c = 0; c < targets.size(); ++c) {
+    ControllerTuning& r = results[c];
+    std::size_t k = 0;
+    r.default_test = test_summary(json::parse(test_runs[test_index[c][k++]]));
+    if (r.best) r.best->test = test_summary(json::parse(test_runs[test_index[c][k++]]));
+    for (FrontPoint& p : r.front) p.test = test_summary(json::parse(test_runs[test_index[c][k++]]));
+  }
+
+  for (std::size_t c = 0; c < targets.size(); ++c)
+    if (results[c].best)
+      results[c].tuned_block = with_values(targets[c].base_block, targets[c].tunables, results[c].best->values);
+  const TuneReportInputs in{s, spec, ex.resolved_with({}), results, app::provenance_json(), &out};
+  write_tune_report(in);
+  out.commit();
+  bool any_failed = false;
+  for (const ControllerTuning& r : results) {
+    log << tuned_summary_line(r) << "\n";
+    any_failed = any_failed || !r.failures.empty() || !r.best;
+  }
+  log << "wrote " << out_dir << "/tuning.json\n";
+  return any_failed ? 1 : 0;
+}
+
+}  // namespace ipbench::tune

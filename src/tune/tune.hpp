@@ -1,0 +1,93 @@
+#pragma once
+// `ipbench tune`: every controller tuned by the same optimizer (pagmo's CMA-ES; NSGA-II for fronts), with the same
+// budget of simulated episodes, on the same cost and the same tuning episodes, and reported on held-out test seeds.
+// docs/tuning.md explains the objective, the budget accounting and what is deterministic.
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "engine/experiment.hpp"
+#include "engine/process_pool.hpp"
+#include "sim/simulation.hpp"
+#include "tune/tunables.hpp"
+
+namespace ipbench::tune {
+
+/// The integral cost every candidate of every controller is scored by (`tuning.cost`).
+struct CostWeights {
+  double theta_weight = 0.0;     ///< [1/(rad^2 s)]
+  double x_weight = 0.0;         ///< [1/(m^2 s)], on x - r(t)
+  double u_weight = 0.0;         ///< [1/(N^2 s)]
+  double failure_penalty = 0.0;  ///< a failed episode adds this x (1 + fraction of the duration not reached)
+};
+
+/// `tuning.front`: the trade-off between the state cost and the control effort.
+struct FrontOptions {
+  bool enabled = false;
+  bool effort_is_energy = true;  ///< true: int u^2 dt [N^2 s]; false: max abs(u) [N]
+  std::vector<double> levels;    ///< effort levels of the front table
+  int max_points = 0;            ///< front points evaluated on the test seeds
+};
+
+/// A scenario's resolved `tuning:` block (defaults in src/tune/default.yaml).
+struct TuningSpec {
+  int budget_episodes = 0;
+  std::uint64_t seed = 0;
+  int restarts = 0;
+  int population = 0;
+  double step_size = 0.0;
+  std::vector<std::uint64_t> seeds;       ///< tuning episodes
+  std::vector<std::uint64_t> test_seeds;  ///< held out: every reported number
+  CostWeights cost;
+  FrontOptions front;
+  YAML::Node resolved;
+  /// Candidates one optimizer run (one restart) evaluates: population x generations (budget rounded down).
+  int candidates_per_restart() const;
+  /// Episodes every controller uses: candidates_per_restart x restarts x seeds (<= budget_episodes).
+  int episodes_used() const;
+};
+
+/// Command-line overrides of the tuning block.
+struct SpecOverrides {
+  std::optional<int> budget_episodes;
+  std::optional<std::uint64_t> seed;
+  bool front = false;
+};
+
+/// The embedded src/tune/default.yaml.
+const char* default_tuning_yaml();
+/// Reads the scenario's `tuning:` block over the defaults; ConfigError "FILE:LINE: tuning.KEY: expected ...".
+TuningSpec tuning_spec(const sim::Scenario& scenario, const SpecOverrides& overrides);
+
+/// One episode's share of the objective.
+struct EpisodeScore {
+  double state_cost = 0.0;   ///< int (w_theta theta^2 + w_x (x - r)^2) dt
+  double input_cost = 0.0;   ///< int w_u u^2 dt
+  double penalty = 0.0;      ///< failure penalty (0 when the episode did not fail)
+  double energy_N2s = 0.0;   ///< int u^2 dt
+  double max_abs_u_N = 0.0;
+  bool failed = false;
+};
+/// Scores a finished run against the weights (trace rows are spaced scenario.trace_period_s apart; u is held).
+EpisodeScore score_episode(const sim::RunResult& run, const sim::Scenario& scenario, const CostWeights& w);
+
+/// A scenario for episode seed `seed`: the noise and the stochastic forces redrawn, all else the same.
+sim::Scenario with_seed(const sim::Scenario& scenario, std::uint64_t seed);
+
+struct TuneOptions {
+  std::string scenario_path;
+  sim::ScenarioOverrides overrides;
+  std::vector<std::string> plugins;
+  SpecOverrides spec;
+  std::string out_dir;  ///< default results/tuned/<scenario name>
+  int jobs = 0;
+  engine::Isolation isolation = engine::Isolation::process;
+  std::ostream* progress = nullptr;
+};
+
+/// `ipbench tune`: returns the exit code (0; 1 when a controller's tuning failed in its worker).
+int command_tune(const TuneOptions& options, std::ostream& log);
+
+}  // namespace ipbench::tune
