@@ -40,6 +40,7 @@ int command_run(const RunOptions& o, std::ostream& log) {
                             {"disturbance", s.disturbances.describe()},
                             {"reference", s.reference.describe()},
                             {"design_model", s.design_model},
+                            {"tuned_from", s.tuned_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.tuned_from)},
                             {"controllers", nlohmann::json::object()}};
   std::vector<std::pair<std::string, std::string>> files;
   // Wall time changes on every run, so it goes to timing.csv (gitignored) and metrics.json stays reproducible.

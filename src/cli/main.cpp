@@ -29,6 +29,12 @@ void add_isolation(CLI::App* cmd, std::string& isolation) {
       ->check(CLI::IsMember({"process", "none"}));
 }
 
+void add_tuned(CLI::App* cmd, std::string& dir) {
+  cmd->add_option("--tuned", dir,
+                  "controller blocks written by `ipbench tune` (DIR/<controller>.yaml; for table4 DIR/<preset>/ when "
+                  "present) replace the scenario's");
+}
+
 void add_overrides(CLI::App* cmd, ipbench::sim::ScenarioOverrides& o, std::string& preset) {
   cmd->add_option("--preset", preset, "plant preset, overrides the scenario's")->check(CLI::IsMember({"paper", "ctms"}));
   cmd->add_option("--set", o.set, "override a scenario key, e.g. --set plant.pole_mass_kg=0.25 (repeatable)");
@@ -47,7 +53,7 @@ int main(int argc, char** argv) {
   ipbench::app::RunOptions run;
   std::string preset, isolation = "process";
   bool json = false;
-  std::string model, design_controller;
+  std::string model, design_controller, tuned_dir;
 
   auto* run_cmd = app.add_subcommand("run", "run a scenario with its controllers");
   run_cmd->add_option("scenario", run.scenario_path, "scenario YAML file")->required();
@@ -57,6 +63,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(run_cmd, run.overrides, preset);
+  add_tuned(run_cmd, tuned_dir);
   add_isolation(run_cmd, isolation);
 
   auto* list_cmd = app.add_subcommand("list", "print the registered controller names");
@@ -74,6 +81,7 @@ int main(int argc, char** argv) {
   design_cmd->add_flag("--json", json, "print JSON");
   design_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(design_cmd, run.overrides, preset);
+  add_tuned(design_cmd, tuned_dir);
   add_isolation(design_cmd, isolation);
 
   ipbench::tune::TuneOptions tune;
@@ -112,6 +120,7 @@ int main(int argc, char** argv) {
                       "keep the items an interrupted run of the same table finished (its journal beside each preset "
                       "folder) and run only the others; the result is the same as an uninterrupted run");
   add_isolation(table_cmd, isolation);
+  add_tuned(table_cmd, table.tuned_dir);
 
   std::vector<std::string> merge_dirs;
   auto* merge_cmd = app.add_subcommand("merge", "combine --shard outputs into the tables of a single run");
@@ -136,6 +145,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--gif", render.gif, "also write an animated GIF preview FILE.gif");
   render_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_overrides(render_cmd, render.overrides, preset);
+  add_tuned(render_cmd, tuned_dir);
   add_isolation(render_cmd, isolation);
 
   try {
@@ -151,6 +161,15 @@ int main(int argc, char** argv) {
     tune.overrides.preset = preset;
   }
   run.plugins = plugins;
+  if (!tuned_dir.empty()) {
+    try {
+      const auto tuned = std::make_shared<const ipbench::sim::TunedBlocks>(ipbench::sim::load_tuned_blocks(tuned_dir));
+      run.overrides.tuned = render.overrides.tuned = tuned;
+    } catch (const ipbench::ConfigError& e) {
+      std::cerr << "ipbench: error: " << e.what() << "\n";
+      return 2;
+    }
+  }
   const auto iso = isolation == "none" ? ipbench::engine::Isolation::none : ipbench::engine::Isolation::process;
   run.isolation = render.isolation = table.isolation = iso;
   try {

@@ -223,8 +223,9 @@ json run_key(const Table4Plan& plan, const Table4Options& o) {
 }  // namespace
 
 int command_table4(const Table4Options& o, std::ostream& log) {
-  const Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), o.presets, o.sets,
-                                    o.controllers);
+  Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), o.presets, o.sets,
+                              o.controllers);
+  plan.tuned_dir = o.tuned_dir;
   const Table4Runner runner(plan);
   std::vector<const Item*> todo;
   for (size_t i = 0; i < plan.items.size(); ++i)
@@ -309,7 +310,8 @@ int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, 
       for (const auto& [k, v] : j.at("timing_ns").items()) timing[k] = v.get<double>();
     }
   }
-  const Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), presets, o.sets);
+  Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), presets, o.sets);
+  plan.tuned_dir = o.tuned_dir;
   if (plan.controllers != controllers)
     throw ConfigError("merge: the shards ran controllers " + json(controllers).dump() + " but this ipbench has " +
                       json(plan.controllers).dump() + " (pass the same --plugin options)");

@@ -25,6 +25,7 @@ struct Table4Options {
   std::vector<std::string> controllers;  ///< --controller: only these columns (default: every registered one)
   engine::Isolation isolation = engine::Isolation::process;  ///< where controller code runs
   bool resume = false;                   ///< --resume: keep the finished items of an interrupted run
+  std::string tuned_dir;                 ///< --tuned DIR: controller blocks written by `ipbench tune` (per preset)
 };
 
 /// Runs the table (or one shard of its work list). Returns the exit code.

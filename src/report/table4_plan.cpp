@@ -1,5 +1,7 @@
 #include "report/table4_plan.hpp"
 
+#include <filesystem>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -136,6 +138,11 @@ json failed_item_json(const Item& it, const engine::WorkerFailure& f) {
   return j;
 }
 
+std::string tuned_dir_for(const std::string& dir, const std::string& preset) {
+  const std::filesystem::path sub = std::filesystem::path(dir) / preset;
+  return std::filesystem::exists(sub / "tuning.json") ? sub.string() : dir;
+}
+
 Table4Runner::Table4Runner(const Table4Plan& plan) : spec_(plan.spec) {
   for (const auto& a : plan.sets)
     if (a.rfind("controllers.", 0) != 0) sets_.push_back(a);
@@ -147,6 +154,8 @@ Table4Runner::Table4Runner(const Table4Plan& plan) : spec_(plan.spec) {
     o.set = plan.sets;
     o.controllers = plan.controllers;
     o.require_controllers = false;
+    if (!plan.tuned_dir.empty())
+      o.tuned = std::make_shared<const sim::TunedBlocks>(sim::load_tuned_blocks(tuned_dir_for(plan.tuned_dir, preset)));
     sim::Scenario base = sim::load_scenario(spec_.base_scenario, o);
     for (const auto& e : base.controllers) entries_[preset][e.name] = e;
     base.controllers.clear();  // items configure their own controllers

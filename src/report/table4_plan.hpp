@@ -35,7 +35,11 @@ struct Table4Plan {
   std::vector<std::string> presets;
   std::vector<Item> items;
   std::vector<std::string> sets;  ///< --set assignments on the base scenario (controllers.NAME.KEY ones set blocks)
+  std::string tuned_dir;          ///< --tuned DIR: blocks from DIR/<preset>/ (or DIR when it was tuned for that preset)
 };
+
+/// The `ipbench tune` folder of one preset under --tuned DIR: DIR/<preset> when it holds tuning.json, else DIR.
+std::string tuned_dir_for(const std::string& dir, const std::string& preset);
 
 /// The paper's column order, then the other controllers of the catalog in listing order.
 std::vector<std::string> column_order(const engine::Catalog& catalog);

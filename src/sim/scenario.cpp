@@ -1,5 +1,6 @@
 #include "sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -170,7 +171,49 @@ std::shared_ptr<const ConfigSource> scenario_defaults_source() {
 
 const char* scenario_defaults_text() { return scenario_defaults_yaml; }
 
+TunedBlocks load_tuned_blocks(const std::string& dir) {
+  TunedBlocks t;
+  t.dir = dir;
+  const fs::path resolved = fs::path(dir) / "resolved_scenario.yaml";
+  if (!fs::is_directory(dir) || !fs::exists(fs::path(dir) / "tuning.json") || !fs::exists(resolved))
+    throw ConfigError("--tuned " + dir + ": expected a folder written by `ipbench tune` (tuning.json, "
+                      "resolved_scenario.yaml and one <controller>.yaml per tuned controller)");
+  const YAML::Node r = load_yaml_file(resolved.string());
+  t.preset = r["plant"] && r["plant"]["preset"] ? r["plant"]["preset"].as<std::string>() : "none";
+  t.scenario = r["name"] ? r["name"].as<std::string>() : "";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".yaml" && e.path().filename() != "resolved_scenario.yaml")
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    const YAML::Node block = load_yaml_file(f.string());
+    if (!block.IsMap()) throw ConfigError(f.string() + ":1: expected a controller block (a mapping) written by ipbench tune");
+    t.blocks.emplace_back(f.stem().string(), block);
+  }
+  return t;
+}
+
+namespace {
+
+// --tuned: the tuned block replaces the file's block of each controller the scenario runs (listed in the file or
+// chosen with --controller); --set still applies on top.
+void apply_tuned(YAML::Node& root, const TunedBlocks& tuned, const std::vector<std::string>& chosen) {
+  if (!root.IsMap()) return;
+  for (const auto& [name, block] : tuned.blocks) {
+    const YAML::Node& croot = root;
+    const bool listed = croot["controllers"] && croot["controllers"].IsMap() && croot["controllers"][name];
+    const bool wanted = std::find(chosen.begin(), chosen.end(), name) != chosen.end();
+    if (!listed && !wanted) continue;
+    if (!croot["controllers"] || !croot["controllers"].IsMap()) root["controllers"] = YAML::Node(YAML::NodeType::Map);
+    root["controllers"][name] = YAML::Clone(block);
+  }
+}
+
+}  // namespace
+
 Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, const ScenarioOverrides& overrides) {
+  if (overrides.tuned) apply_tuned(root, *overrides.tuned, overrides.controllers);
   for (const auto& a : overrides.set) apply_override(root, a, *source);
   Scenario s;
   s.source = source;
@@ -264,6 +307,14 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
     throw ConfigError(s.file + ": controllers: expected at least one controller (in the file or with --controller)");
   top.finish();
   s.resolved = top.resolved();
+  s.resolved["plant"]["preset"] = s.preset;  // --preset replaces the file's value after it was read
+  if (overrides.tuned) {
+    if (overrides.tuned->preset != s.preset)
+      throw ConfigError("--tuned " + overrides.tuned->dir + ": its controllers were tuned for plant preset '" +
+                        overrides.tuned->preset + "', this scenario runs preset '" + s.preset + "' (tune again with --preset " +
+                        s.preset + ")");
+    s.tuned_from = overrides.tuned->dir;
+  }
   return s;
 }
 

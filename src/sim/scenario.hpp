@@ -97,9 +97,20 @@ struct Scenario {
   std::vector<std::string> plugins;  ///< shared libraries, paths resolved against the scenario's folder
   YAML::Node render;         ///< the optional `render:` block, read only by `ipbench render` (src/render)
   YAML::Node tuning;         ///< the optional `tuning:` block, read only by `ipbench tune` (src/tune)
+  std::string tuned_from;    ///< --tuned DIR the controller blocks came from ("" for none)
   std::shared_ptr<ConfigSource> source;
   YAML::Node resolved;       ///< the scenario with all defaults (controllers' blocks are added by the runner)
 };
+
+/// Controller blocks written by `ipbench tune` (DIR/<name>.yaml) and the preset they were tuned for.
+struct TunedBlocks {
+  std::string dir;
+  std::string preset;   ///< plant.preset of DIR/resolved_scenario.yaml
+  std::string scenario; ///< the scenario name they were tuned on
+  std::vector<std::pair<std::string, YAML::Node>> blocks;  ///< by controller name, sorted
+};
+/// Reads the tuned blocks of DIR; ConfigError naming DIR when it is not an `ipbench tune` output folder.
+TunedBlocks load_tuned_blocks(const std::string& dir);
 
 /// Command-line adjustments applied on top of the file.
 struct ScenarioOverrides {
@@ -107,6 +118,8 @@ struct ScenarioOverrides {
   std::optional<std::string> preset;     ///< --preset
   std::vector<std::string> controllers;  ///< --controller: run only these (added with defaults if absent)
   bool require_controllers = true;       ///< false for commands that only need the plant
+  /// --tuned DIR: these blocks replace the file's blocks of the controllers the scenario runs (before --set).
+  std::shared_ptr<const TunedBlocks> tuned;
 };
 
 /// The embedded src/sim/scenario_defaults.yaml, the defaults of every scenario key (parsed afresh on each call).

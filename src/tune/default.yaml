@@ -1,11 +1,11 @@
 # Defaults of `ipbench tune` (the one place they live; docs/tuning.md explains them). A scenario may override any
 # key in a `tuning:` block, --set tuning.KEY=VALUE overrides the file, and --budget, --seed override both. Every
 # tuning.json and resolved_scenario.yaml written by `ipbench tune` echoes the values it used.
-budget_episodes: 960     # simulated episodes per controller, failed ones and those of failed designs included
+budget_episodes: 480     # simulated episodes per controller, failed ones and those of failed designs included
 seed: 1                  # seed of the optimizer (initial samples, CMA-ES / NSGA-II draws); restart r uses seed + r
-restarts: 2              # independent optimizer runs per controller, each with budget_episodes / restarts
+restarts: 1              # independent optimizer runs per controller, each with budget_episodes / restarts
 population: 12           # candidates per generation (CMA-ES lambda, NSGA-II population: a multiple of 4)
-step_size: 0.3           # CMA-ES initial step as a fraction of each tunable's (log) range
+step_size: 0.1           # CMA-ES initial step as a fraction of each tunable's (log) range
 episodes:                # the fixed episodes every candidate of every controller is scored on
   seeds: [1001, 1002]    # noise and stochastic-force seeds (the scenario's `seed` per episode)
 test_seeds: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008]  # held-out seeds of every reported number

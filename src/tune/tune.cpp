@@ -19,7 +19,6 @@
 #include "app/catalog.hpp"
 #include "app/output_folder.hpp"
 #include "app/writers.hpp"
-#include "control/lti.hpp"
 #include "engine/controller_runs.hpp"
 #include "tune/tune_report.hpp"
 #include "tune_default_yaml.hpp"
@@ -134,7 +133,8 @@ EpisodeScore score_episode(const sim::RunResult& r, const sim::Scenario& s, cons
   };
   const int cx = col("x"), cth = col("theta"), cu = col("u"), cr = col("x_ref");
   const std::size_t n = r.columns.size();
-  const double dt = s.trace_period_s;
+  // The run's trace has one row per physics step.
+  const double dt = s.plant.timestep_s ? *s.plant.timestep_s : (r.rows > 1 ? r.data[n] - r.data[0] : 0.0);
   if (cx >= 0 && cth >= 0 && cu >= 0) {
     for (std::size_t k = 0; k < r.rows; ++k) {
       const double* row = r.data.data() + k * n;

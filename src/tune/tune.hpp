@@ -70,7 +70,7 @@ struct EpisodeScore {
   double max_abs_u_N = 0.0;
   bool failed = false;
 };
-/// Scores a finished run against the weights (trace rows are spaced scenario.trace_period_s apart; u is held).
+/// Scores a finished run against the weights (its trace has one row per physics step; u is held over each).
 EpisodeScore score_episode(const sim::RunResult& run, const sim::Scenario& scenario, const CostWeights& w);
 
 /// A scenario for episode seed `seed`: the noise and the stochastic forces redrawn, all else the same.

@@ -98,11 +98,16 @@ void summarize(ControllerTuning& r, const TuningSpec& spec) {
       for (int k = 0; k < K; ++k) r.history.push_back(best);
     }
   }
-  // The front: the non-dominated candidates of the front runs that failed no tuning episode.
+  // The front: the non-dominated candidates that failed no tuning episode, pooled from every run of this command
+  // (the NSGA-II runs and the CMA-ES runs: the same episodes for every controller).
   std::vector<pagmo::vector_double> points;
   std::vector<const json*> source;
-  for (const json& log : r.front_candidates)
-    for (const json& c : log) {
+  if (!spec.front.enabled) return;
+  std::vector<const json*> logs;
+  for (const json& log : r.front_candidates) logs.push_back(&log);
+  for (const json& log : r.candidates) logs.push_back(&log);
+  for (const json* log : logs)
+    for (const json& c : *log) {
       if (c["failed_episodes"].get<int>() > 0) continue;
       points.push_back({c["front_cost"].get<double>(), c["effort"].get<double>()});
       source.push_back(&c);
@@ -255,8 +260,9 @@ const FrontPoint* at_level(const ControllerTuning& r, double level) {
 }
 
 std::string front_md(const TuneReportInputs& in) {
-  std::string md = fmt::format("# Fronts: {} (preset {})\n\n{}\n\nThe front runs use NSGA-II on (state cost, {}) with the "
-                               "same budget; each level shows the front point of lowest state cost whose effort on the "
+  std::string md = fmt::format("# Fronts: {} (preset {})\n\n{}\n\nThe front runs NSGA-II on (state cost, {}) with the "
+                               "same budget again; the front pools every candidate of both runs (2 x the episodes above "
+                               "per controller, the same for all). Each level shows the front point of lowest state cost whose effort on the "
                                "tuning seeds is within the level, and its test-seed metrics.\n\n",
                                in.scenario.name, in.scenario.preset, how_made(in), effort_name(in.spec));
   md += "| controller | default: effort | peak [rad] | settling [s] |";

@@ -55,3 +55,15 @@ target_compile_definitions(test_isolation PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:isolation_fault_plugin>"
   $<$<BOOL:${IPBENCH_SANITIZE}>:IPBENCH_SANITIZED>)
 gtest_discover_tests(test_isolation PROPERTIES TIMEOUT 300)
+
+# `ipbench tune` end to end (small budgets), including the faulty plugin beside lqr.
+add_executable(test_tune_cli test_tune.cpp)
+target_link_libraries(test_tune_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ipbench_test_common)
+add_dependencies(test_tune_cli ipbench isolation_fault_plugin)
+target_compile_definitions(test_tune_cli PRIVATE
+  IPBENCH_BIN="$<TARGET_FILE:ipbench>"
+  IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  IPBENCH_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  FAULTY_PLUGIN="$<TARGET_FILE:isolation_fault_plugin>"
+  $<$<BOOL:${IPBENCH_SANITIZE}>:IPBENCH_SANITIZED>)
+gtest_discover_tests(test_tune_cli PROPERTIES TIMEOUT 600)

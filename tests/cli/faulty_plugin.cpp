@@ -20,6 +20,8 @@ const char* kDefaults = R"(
 fault: none        # none, segfault, abort, hang_compute, hang_configure, crash_configure, hang_destructor, alloc,
                    # throw, nan, spam
 after_s: 0.5       # the fault starts at this simulated time [s]
+tunables:          # so that `ipbench tune` can be tried on it (tests/cli/test_tune.cpp)
+  - {key: after_s, range: [0.1, 5.0], scale: log}
 )";
 
 class Faulty final : public ipbench::Controller {

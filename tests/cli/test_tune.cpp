@@ -1,0 +1,141 @@
+// `ipbench tune` end to end: a small budget improves on the defaults on the tuning seeds, the outputs are
+// byte-identical for any --jobs and isolation mode, `run --tuned` reproduces the reported test-seed numbers, the front
+// is non-dominated, a crashing plugin costs only its own tuning, and bad input is exit 2 with nothing written.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "run_binary.hpp"
+
+namespace fs = std::filesystem;
+using ipbench::test::read_json;
+using ipbench::test::run_ipbench;
+using ipbench::test::slurp;
+using ipbench::test::tmp_dir;
+
+namespace {
+
+const std::string kScenario = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml";
+// The smallest budget: 2 generations of 12 candidates on the 2 default tuning seeds.
+std::string tune_args(const std::string& out, const std::string& extra) {
+  const std::string budget = extra.find("--budget") == std::string::npos ? " --budget 48" : "";
+  return "tune " + kScenario + " --preset ctms" + budget + " --out " + out + " " + extra;
+}
+
+// Every file under dir, relative path -> bytes.
+std::map<std::string, std::string> tree(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = slurp(e.path());
+  return files;
+}
+
+}  // namespace
+
+TEST(TuneCli, ImprovesOnTheDefaultsAndRunTunedReproducesTheTestSeeds) {
+  const fs::path out = tmp_dir("tune_lqr_pid");
+  const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --controller pid --jobs 2"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"tuning.json", "tuned.md", "tuned.csv", "convergence.png", "lqr.yaml", "pid.yaml",
+                        "resolved_scenario.yaml"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const nlohmann::json j = read_json(out / "tuning.json");
+  EXPECT_EQ(j["episodes_used_per_controller"], 48);
+  for (const char* c : {"lqr", "pid"}) {
+    const nlohmann::json& t = j["controllers"][c];
+    const auto history = t["best_cost_after_episode"].get<std::vector<double>>();
+    ASSERT_EQ(history.size(), 48u) << c;  // every episode counted, the same number for both
+    EXPECT_EQ(history.front(), t["default"]["tuning_cost"].get<double>()) << c;  // the defaults come first
+    for (std::size_t i = 1; i < history.size(); ++i) EXPECT_LE(history[i], history[i - 1]) << c;
+    EXPECT_LE(t["tuned"]["tuning_cost"].get<double>(), t["default"]["tuning_cost"].get<double>()) << c;
+    EXPECT_EQ(t["tuned"]["tuning_cost"].get<double>(), history.back()) << c;
+    EXPECT_EQ(t["tuned"]["test"]["episodes"], 8) << c;
+  }
+  // The reported test-seed numbers are what `run --tuned` gives on that seed.
+  const nlohmann::json& lqr_test = j["controllers"]["lqr"]["tuned"]["test"]["per_seed"][0];
+  const fs::path run_out = tmp_dir("tune_run_tuned");
+  const auto run = run_ipbench("run " + kScenario + " --preset ctms --controller lqr --tuned " + out.string() +
+                               " --set seed=" + std::to_string(lqr_test["seed"].get<int>()) + " --out " + run_out.string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json m = read_json(run_out / "metrics.json");
+  EXPECT_EQ(m["tuned_from"], out.string());
+  EXPECT_EQ(m["controllers"]["lqr"]["max_abs_theta_rad"].get<double>(), lqr_test["max_abs_theta_rad"].get<double>());
+  EXPECT_EQ(m["controllers"]["lqr"]["control_energy_N2s"].get<double>(), lqr_test["control_energy_N2s"].get<double>());
+  // A block tuned for ctms is refused on the paper preset: one line, exit 2.
+  const auto wrong = run_ipbench("run " + kScenario + " --preset paper --controller lqr --tuned " + out.string() +
+                                 " --out " + tmp_dir("tune_wrong_preset").string());
+  EXPECT_EQ(wrong.code, 2) << wrong.out;
+  EXPECT_NE(wrong.out.find("tuned for plant preset 'ctms', this scenario runs preset 'paper'"), std::string::npos) << wrong.out;
+  EXPECT_EQ(std::count(wrong.out.begin(), wrong.out.end(), '\n'), 1) << wrong.out;
+}
+
+#ifndef IPBENCH_SANITIZED  // the same runs three times over: long under the sanitizers, and nothing they would add
+TEST(TuneCli, ByteIdenticalForAnyJobsAndIsolation) {
+  const fs::path a = tmp_dir("tune_det_a"), b = tmp_dir("tune_det_b"), c = tmp_dir("tune_det_c");
+  // Two restarts and the front, on fsmc (its conjugate pole pair exercises `also`), with few test evaluations.
+  const std::string what = "--controller fsmc --front --set tuning.restarts=2 --budget 96 --set tuning.test_seeds=[7,8] "
+                           "--set tuning.front.max_points=4";
+  ASSERT_EQ(run_ipbench(tune_args(a.string(), what + " --jobs 1")).code, 0);
+  ASSERT_EQ(run_ipbench(tune_args(b.string(), what + " --jobs 2")).code, 0);
+  ASSERT_EQ(run_ipbench(tune_args(c.string(), what + " --jobs 2 --isolation none")).code, 0);
+  const auto ta = tree(a), tb = tree(b), tc = tree(c);
+  EXPECT_GE(ta.size(), 9u);
+  EXPECT_TRUE(ta == tb) << "--jobs 1 and --jobs 2 differ";
+  EXPECT_TRUE(ta == tc) << "process and thread isolation differ";
+}
+#endif
+
+TEST(TuneCli, FrontPointsAreNonDominatedAndTheFigureIsWritten) {
+  const fs::path out = tmp_dir("tune_front");
+  const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --front"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(out / "front.png"));
+  EXPECT_TRUE(fs::exists(out / "front.md"));
+  const nlohmann::json f = read_json(out / "tuning.json")["controllers"]["lqr"]["front"];
+  ASSERT_GE(f.size(), 2u);
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      if (i == k) continue;
+      const double ci = f[i]["front_cost"], ei = f[i]["effort"], ck = f[k]["front_cost"], ek = f[k]["effort"];
+      EXPECT_FALSE(ck <= ci && ek <= ei && (ck < ci || ek < ei)) << "point " << k << " dominates point " << i;
+    }
+  // Sorted by effort, so cost falls along the front.
+  for (std::size_t i = 1; i < f.size(); ++i) EXPECT_LE(f[i]["front_cost"].get<double>(), f[i - 1]["front_cost"].get<double>());
+  const std::string csv = slurp(out / "front" / "lqr.csv");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), f.size() + 1);
+}
+
+TEST(TuneCli, ACrashingPluginCostsOnlyItsOwnTuning) {
+  const fs::path alone = tmp_dir("tune_alone"), beside = tmp_dir("tune_beside");
+  ASSERT_EQ(run_ipbench(tune_args(alone.string(), "--controller lqr")).code, 0);
+  const auto r = run_ipbench("--plugin " + std::string(FAULTY_PLUGIN) + " " +
+                             tune_args(beside.string(), "--controller lqr --controller faulty --set "
+                                                        "controllers.faulty.fault=segfault"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  const nlohmann::json j = read_json(beside / "tuning.json");
+  const auto failures = j["controllers"]["faulty"]["failures"];
+  ASSERT_EQ(failures.size(), 1u) << j["controllers"]["faulty"].dump();
+  EXPECT_NE(failures[0].get<std::string>().find("controller_crashed"), std::string::npos) << failures;
+  EXPECT_FALSE(j["controllers"]["faulty"].contains("tuned"));
+  EXPECT_FALSE(fs::exists(beside / "faulty.yaml"));
+  EXPECT_EQ(slurp(beside / "lqr.yaml"), slurp(alone / "lqr.yaml"));
+  EXPECT_EQ(j["controllers"]["lqr"], read_json(alone / "tuning.json")["controllers"]["lqr"]);
+}
+
+TEST(TuneCli, BadInputIsExit2AndWritesNothing) {
+  const fs::path out = tmp_dir("tune_bad");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--controller lqr --set tuning.population=10", "tuning.population: expected a multiple of 4"},
+      {"--controller lqr --set tuning.test_seeds=[1001]", "tuning.test_seeds: expected seeds disjoint"},
+      {"--controller lqr --budget 10", "tuning.budget_episodes: expected at least 2 generations"},
+      {"--controller nosuch", "unknown controller type 'nosuch'"},
+  };
+  for (const auto& [args, want] : cases) {
+    const auto r = run_ipbench(tune_args(out.string(), args));
+    EXPECT_EQ(r.code, 2) << args << ": " << r.out;
+    EXPECT_NE(r.out.find(want), std::string::npos) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
