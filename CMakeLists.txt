@@ -187,6 +187,8 @@ install(TARGETS ipbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The program's own files (the default Table 4 spec and its scenarios, the paper's values): an installed ipbench
 # finds them in <prefix>/share/ipbench from any working folder (src/app/data_files.hpp).
 install(DIRECTORY scenarios data DESTINATION ${CMAKE_INSTALL_DATADIR}/ipbench)
+# The foreign models the shipped scenarios name (../models/third_party/... from scenarios/).
+install(DIRECTORY models/third_party DESTINATION ${CMAKE_INSTALL_DATADIR}/ipbench/models)
 # The public SDK. For plugins: the C ABI and its header-only C++ wrapper (IPBENCH_PLUGIN_HEADERS, target
 # ipbench::plugin_sdk). Kept for C++ code that links ipbench's libraries (ipbench::api, ipbench::control): the
 # in-tree controller interface, config blocks and the design tools (linear models, LTI helpers, Riccati/LQR/Kalman),
