@@ -65,6 +65,16 @@ std::string joint_list(const mjModel* m) {
   return s.empty() ? std::string("none") : s;
 }
 
+std::string actuator_list(const mjModel* m) {
+  std::string s;
+  for (int a = 0; a < m->nu; ++a) {
+    if (!s.empty()) s += ", ";
+    const char* name = mj_id2name(m, mjOBJ_ACTUATOR, a);
+    s += (name && *name) ? std::string(name) : "#" + std::to_string(a) + " (unnamed)";
+  }
+  return s.empty() ? std::string("none") : s;
+}
+
 const char* joint_type_name(int type) {
   switch (type) {
     case mjJNT_FREE: return "free";
@@ -143,7 +153,11 @@ CartPoleModel::CartPoleModel(CartPoleModel&& o) noexcept
       hinge_dof_(o.hinge_dof_),
       hinge_sign_(o.hinge_sign_),
       rail_min_m_(o.rail_min_m_),
-      rail_max_m_(o.rail_max_m_) {}
+      rail_max_m_(o.rail_max_m_),
+      upright_hinge_qpos_rad_(o.upright_hinge_qpos_rad_),
+      actuator_id_(o.actuator_id_),
+      actuator_ctrl_per_N_(o.actuator_ctrl_per_N_),
+      actuator_u_max_N_(o.actuator_u_max_N_) {}
 
 CartPoleModel& CartPoleModel::operator=(CartPoleModel&& o) noexcept {
   if (this != &o) {
@@ -157,6 +171,10 @@ CartPoleModel& CartPoleModel::operator=(CartPoleModel&& o) noexcept {
     hinge_sign_ = o.hinge_sign_;
     rail_min_m_ = o.rail_min_m_;
     rail_max_m_ = o.rail_max_m_;
+    upright_hinge_qpos_rad_ = o.upright_hinge_qpos_rad_;
+    actuator_id_ = o.actuator_id_;
+    actuator_ctrl_per_N_ = o.actuator_ctrl_per_N_;
+    actuator_u_max_N_ = o.actuator_u_max_N_;
   }
   return *this;
 }
@@ -293,25 +311,99 @@ CartPoleModel CartPoleModel::load(const PlantOptions& options) {
     model.rail_max_m_ = std::numeric_limits<double>::infinity();
   }
 
-  // At qpos = 0 the pole must stand upright (its CoM straight above the hinge line), or "linearize about
-  // upright" and theta = hinge_sign * qpos would not mean what they say.
-  mj_resetData(m, d.get());
-  mju_zero(d->qpos, m->nq);
-  mj_forward(m, d.get());
+  // The upright equilibrium: the hinge angle q0 that puts the pole's centre of mass straight above the hinge, so
+  // that "linearize about upright" and theta = hinge_sign * (qpos - q0) mean what they say. Public models draw
+  // their poles a hair off vertical (Gymnasium's inverted_pendulum.xml: 1 mm over 0.6 m), rotate the body or give
+  // the hinge a ref, so the angle comes from MuJoCo's own kinematics, not from the MJCF's numbers.
   const double gnorm = mju_norm3(m->opt.gravity);
   if (gnorm > 0.0) {
-    Vec3 axis = vec3(d->xaxis + 3 * hinge), r;
-    for (int i = 0; i < 3; ++i) r[i] = d->xipos[3 * pole_body + i] - d->xanchor[3 * hinge + i];
-    const double along = dot(r, axis);
-    for (int i = 0; i < 3; ++i) r[i] -= along * axis[i];
     const Vec3 up{-m->opt.gravity[0] / gnorm, -m->opt.gravity[1] / gnorm, -m->opt.gravity[2] / gnorm};
-    const double rn = norm(r);
-    if (!(rn > 0.0) || dot(r, up) < (1.0 - 1e-9) * rn)
-      throw error("at qpos = 0 the pole's centre of mass is not straight above the hinge (hinge to CoM " +
-                  fmt_vec(r) + " in world, up is " + fmt_vec(up) + ")");
+    const std::string hinge_name = "hinge joint '" + options.hinge_joint + "'";
+    // Angle [rad] about the hinge axis from the hinge-to-CoM arm to "up", at hinge qpos q (everything else 0).
+    auto tilt_at = [&](double q) {
+      mj_resetData(m, d.get());
+      mju_zero(d->qpos, m->nq);
+      d->qpos[model.hinge_qpos_] = q;
+      mj_kinematics(m, d.get());
+      mj_comPos(m, d.get());  // subtree_com: the whole pole, welded children included
+      const Vec3 axis = vec3(d->xaxis + 3 * hinge);
+      Vec3 r;
+      for (int i = 0; i < 3; ++i) r[i] = d->subtree_com[3 * pole_body + i] - d->xanchor[3 * hinge + i];
+      const double along = dot(r, axis);
+      for (int i = 0; i < 3; ++i) r[i] -= along * axis[i];
+      const double up_along = dot(up, axis);
+      if (std::abs(up_along) > 1.0 - 1e-9)
+        throw error("the axis of " + hinge_name + " is vertical: the pole swings in a horizontal plane and has no "
+                    "upright equilibrium");
+      if (std::abs(up_along) > 1e-6)
+        throw error("the axis of " + hinge_name + " " + fmt_vec(axis) + " is not horizontal (perpendicular to gravity, "
+                    "up is " + fmt_vec(up) + "): the pole's centre of mass can never be straight above the hinge");
+      const double rn = norm(r);
+      // Below 1e-9 of the size of the coordinates the arm's direction is round-off.
+      if (!(rn > 1e-9 * std::max(1.0, norm(vec3(d->subtree_com + 3 * pole_body)))))
+        throw error("the centre of mass of the pole (the subtree of the body of " + hinge_name +
+                    ") lies on the hinge axis: gravity exerts no torque, so there is no upright equilibrium to balance");
+      const Vec3 c{r[1] * up[2] - r[2] * up[1], r[2] * up[0] - r[0] * up[2], r[0] * up[1] - r[1] * up[0]};
+      return std::atan2(dot(axis, c), dot(r, up));  // rotating r by this about the axis points it up
+    };
+    // A hinge rotates its body by qpos about the (world) joint axis, so q0 = tilt(0); one more evaluation at q0
+    // takes out the round-off of the first. Below 1e-12 rad the tilt is round-off of an upright pole: q0 stays
+    // exactly 0, so a model that stands upright at qpos = 0 (the built-in one) behaves exactly as before.
+    double q0 = 0.0;
+    const double tilt0 = tilt_at(0.0);
+    if (std::abs(tilt0) > 1e-12) {
+      q0 = tilt0;
+      q0 += tilt_at(q0);
+    }
+    if (m->jnt_limited[hinge] && (q0 < m->jnt_range[2 * hinge] || q0 > m->jnt_range[2 * hinge + 1])) {
+      std::ostringstream s;
+      s << "the pole stands upright at " << hinge_name << " qpos = " << q0 << " rad, outside its range ["
+        << m->jnt_range[2 * hinge] << ", " << m->jnt_range[2 * hinge + 1] << "] rad: no upright equilibrium";
+      throw error(s.str());
+    }
+    model.upright_hinge_qpos_rad_ = q0;
+  }
+  mj_resetData(m, d.get());
+  mju_zero(d->qpos, m->nq);
+  d->qpos[model.hinge_qpos_] = model.upright_hinge_qpos_rad_;
+  mj_forward(m, d.get());
+
+  // The actuator u goes through, if asked: a force motor on the slide joint, so that u [N] maps to one ctrl.
+  if (options.actuator) {
+    const std::string& name = *options.actuator;
+    const int a = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
+    if (a < 0)
+      throw error("plant.actuator: no actuator named '" + name + "' (actuators in the model: " + actuator_list(m) + ")");
+    const std::string act = "plant.actuator: actuator '" + name + "'";
+    if (m->actuator_trntype[a] != mjTRN_JOINT || m->actuator_trnid[2 * a] != slide)
+      throw error(act + " does not transmit to the slide joint '" + options.slide_joint + "'");
+    const double gear = m->actuator_gear[6 * a];
+    if (!(gear != 0.0) || !std::isfinite(gear)) throw error(act + " has gear[0] = 0: it moves nothing");
+    if (m->actuator_dyntype[a] != mjDYN_NONE || m->actuator_gaintype[a] != mjGAIN_FIXED ||
+        m->actuator_biastype[a] != mjBIAS_NONE || !(m->actuator_gainprm[10 * a] != 0.0))
+      throw error(act + " is not a force motor (dynamics none, fixed gain != 0, no bias), so u [N] has no one ctrl");
+    // Force on the slide dof = gear * gain * ctrl.
+    const double newton_per_ctrl = gear * m->actuator_gainprm[10 * a];
+    double u_max = std::numeric_limits<double>::infinity();
+    if (m->actuator_ctrllimited[a]) {
+      const double lo = m->actuator_ctrlrange[2 * a], hi = m->actuator_ctrlrange[2 * a + 1];
+      u_max = std::min(u_max, std::min(-lo, hi) * std::abs(newton_per_ctrl));
+    }
+    if (m->actuator_forcelimited[a]) {
+      const double lo = m->actuator_forcerange[2 * a], hi = m->actuator_forcerange[2 * a + 1];
+      u_max = std::min(u_max, std::min(-lo, hi) * std::abs(gear));
+    }
+    if (!(u_max > 0.0)) {
+      std::ostringstream s;
+      s << act << ": its ctrlrange/forcerange leaves no force of both signs (|u| <= " << u_max << " N)";
+      throw error(s.str());
+    }
+    model.actuator_id_ = a;
+    model.actuator_ctrl_per_N_ = 1.0 / newton_per_ctrl;
+    model.actuator_u_max_N_ = u_max;
   }
 
-  // Sign: a positive cart force must make theta_ddot > 0 (the convention of the whole project).
+  // Sign, at the equilibrium: a positive cart force must make theta_ddot > 0 (the convention of the whole project).
   mjtNum e[2] = {0, 0}, dv[2] = {0, 0};
   e[model.slide_dof_] = 1.0;
   mj_solveM(m, d.get(), dv, e, 1);
@@ -353,14 +445,18 @@ control::StateSpace CartPoleModel::linearize() const {
   if (!d) throw PlantError(path_ + ": mujoco: could not allocate mjData for linearization");
   const int nv = m->nv, nq = m->nq;  // 2 and 2: one slide and one hinge joint (checked at load)
 
-  // Discrete tangent transition of one RK4 step by centred differences of mj_step about qpos = qvel = 0.
+  // Discrete tangent transition of one RK4 step by centred differences of mj_step about the upright equilibrium.
   // This is what mjd_transitionFD(m, d, eps, 1, A, ...) is meant to return, but MuJoCo 2.2.2's version gets
   // the velocity columns wrong under RK4 (an O(h^2) error in Ad, so O(h) in A: 1.6e-4 /s in d(theta_ddot)/
   // d(theta_dot) at h = 1e-3, where the true value is 0), so the differences are taken here.
-  auto run_step = [&](int column, double delta, Eigen::Ref<Eigen::VectorXd> out) {
+  auto at_equilibrium = [&] {
     mj_resetData(m.get(), d.get());
     mju_zero(d->qpos, nq);
     mju_zero(d->qvel, nv);
+    d->qpos[hinge_qpos_] = upright_hinge_qpos_rad_;
+  };
+  auto run_step = [&](int column, double delta, Eigen::Ref<Eigen::VectorXd> out) {
+    at_equilibrium();
     if (column < nv)
       d->qpos[m->jnt_qposadr[m->dof_jntid[column]]] += delta;
     else
@@ -370,6 +466,7 @@ control::StateSpace CartPoleModel::linearize() const {
       out(i) = d->qpos[m->jnt_qposadr[m->dof_jntid[i]]];
       out(nv + i) = d->qvel[i];
     }
+    out(hinge_dof_) -= upright_hinge_qpos_rad_;  // deviation from the equilibrium, as the differences need
     if (d->warning[mjWARN_BADQACC].number || d->warning[mjWARN_BADQPOS].number || d->warning[mjWARN_BADQVEL].number)
       throw PlantError(path_ + ": mujoco reported a bad number while linearizing");
   };
@@ -382,17 +479,24 @@ control::StateSpace CartPoleModel::linearize() const {
   }
   const Eigen::MatrixXd Ac = control::continuous_from_discrete(Ad, kLinearizeStep);
 
-  // B: central difference of qacc in the generalized force on the slide dof.
-  mj_resetData(m.get(), d.get());
-  mju_zero(d->qpos, m->nq);
-  mju_zero(d->qvel, nv);
+  // B: central difference of qacc in u, through the same path as the closed loop (the actuator's ctrl, or a
+  // generalized force on the slide dof), so B is per newton of u either way. The step stays inside the
+  // actuator's range, where MuJoCo does not clamp ctrl.
+  at_equilibrium();
+  const double du = std::min(kForceEps, 0.5 * actuator_u_max_N_);
+  auto set_u = [&](double u) {
+    if (actuator_id_ >= 0)
+      d->ctrl[actuator_id_] = u * actuator_ctrl_per_N_;
+    else
+      d->qfrc_applied[slide_dof_] = u;
+  };
   Eigen::VectorXd Bmj = Eigen::VectorXd::Zero(2 * nv);
-  d->qfrc_applied[slide_dof_] = kForceEps;
+  set_u(du);
   mj_forward(m.get(), d.get());
   for (int i = 0; i < nv; ++i) Bmj(nv + i) = d->qacc[i];
-  d->qfrc_applied[slide_dof_] = -kForceEps;
+  set_u(-du);
   mj_forward(m.get(), d.get());
-  for (int i = 0; i < nv; ++i) Bmj(nv + i) = (Bmj(nv + i) - d->qacc[i]) / (2 * kForceEps);
+  for (int i = 0; i < nv; ++i) Bmj(nv + i) = (Bmj(nv + i) - d->qacc[i]) / (2 * du);
 
   // MuJoCo's tangent state [dq; dv] -> ours [x, x_dot, theta, theta_dot], theta = hinge_sign * q_hinge.
   Eigen::MatrixXd T = Eigen::MatrixXd::Zero(4, 2 * nv);
@@ -433,12 +537,22 @@ void CartPoleData::reset(const std::array<double, 4>& state) {
   mju_zero(data_->qvel, m->nv);
   data_->qpos[model_->slide_qpos()] = state[0];
   data_->qvel[model_->slide_dof()] = state[1];
-  data_->qpos[model_->hinge_qpos()] = model_->hinge_sign() * state[2];
+  data_->qpos[model_->hinge_qpos()] = model_->upright_hinge_qpos_rad() + model_->hinge_sign() * state[2];
   data_->qvel[model_->hinge_dof()] = model_->hinge_sign() * state[3];
   mj_forward(m, data_);
 }
 
 void CartPoleData::set_cart_force(double force_N) { data_->qfrc_applied[model_->slide_dof()] = force_N; }
+
+void CartPoleData::set_forces(double u_N, double disturbance_N) {
+  const int a = model_->actuator_id();
+  if (a < 0) {
+    data_->qfrc_applied[model_->slide_dof()] = u_N + disturbance_N;
+    return;
+  }
+  data_->ctrl[a] = u_N * model_->actuator_ctrl_per_N();
+  data_->qfrc_applied[model_->slide_dof()] = disturbance_N;
+}
 
 void CartPoleData::apply_cart_impulse(double impulse_Ns) {
   const mjModel* m = model_->mj();
@@ -465,8 +579,8 @@ bool CartPoleData::step() {
 
 std::array<double, 4> CartPoleData::state() const {
   const int s = model_->hinge_sign();
-  return {data_->qpos[model_->slide_qpos()], data_->qvel[model_->slide_dof()], s * data_->qpos[model_->hinge_qpos()],
-          s * data_->qvel[model_->hinge_dof()]};
+  return {data_->qpos[model_->slide_qpos()], data_->qvel[model_->slide_dof()],
+          s * (data_->qpos[model_->hinge_qpos()] - model_->upright_hinge_qpos_rad()), s * data_->qvel[model_->hinge_dof()]};
 }
 
 double CartPoleData::time_s() const { return data_->time; }

@@ -4,6 +4,7 @@
 #include <mujoco/mujoco.h>
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -31,7 +32,9 @@ struct PlantOptions {
   std::string model_path;                 ///< MJCF file; empty means the built-in models/cartpole.xml
   std::string slide_joint = "cart_slide"; ///< name of the cart's slide joint
   std::string hinge_joint = "pole_hinge"; ///< name of the pole's hinge joint
-  int hinge_sign = 1;                     ///< theta = hinge_sign * qpos[hinge]; +1 or -1
+  int hinge_sign = 1;                     ///< theta = hinge_sign * (qpos[hinge] - upright qpos); +1 or -1
+  /// MJCF actuator that u goes through (ctrl = u / (gear gain)); unset: u is written to qfrc_applied of the slide dof.
+  std::optional<std::string> actuator;
   /// Parameter overrides written straight into the loaded mjModel (body_mass, body_inertia, body_ipos,
   /// dof_damping, opt.gravity). Unset fields keep the MJCF's values.
   std::optional<double> cart_mass_kg, pole_mass_kg, pole_inertia_kgm2, pole_com_length_m,
@@ -43,7 +46,8 @@ struct PlantOptions {
 /// Immutable cart-pole model: owns the mjModel with overrides applied. Move-only.
 class CartPoleModel {
  public:
-  /// Loads the MJCF, finds the joints, applies overrides. Throws PlantError: "FILE: what was wrong".
+  /// Loads the MJCF, finds the joints (and the actuator, if asked), applies overrides, finds the upright
+  /// equilibrium. Throws PlantError: "FILE: what was wrong".
   static CartPoleModel load(const PlantOptions& options);
   ~CartPoleModel();
   CartPoleModel(CartPoleModel&&) noexcept;
@@ -59,6 +63,15 @@ class CartPoleModel {
   int hinge_dof() const { return hinge_dof_; }
   int hinge_sign() const { return hinge_sign_; }
   double timestep_s() const { return model_->opt.timestep; }
+  /// Hinge qpos [rad] that puts the pole's centre of mass straight above the hinge (theta = 0 there); exactly 0 when
+  /// it already stands there at qpos = 0.
+  double upright_hinge_qpos_rad() const { return upright_hinge_qpos_rad_; }
+  /// Actuator that u goes through (mjModel id), or -1: u goes to qfrc_applied of the slide dof.
+  int actuator_id() const { return actuator_id_; }
+  /// ctrl per newton of u [1/N] for the actuator (1 / (gear gain)); 0 without one.
+  double actuator_ctrl_per_N() const { return actuator_ctrl_per_N_; }
+  /// Largest |u| [N] the actuator can deliver (its ctrlrange and forcerange times gear); inf without limits or actuator.
+  double actuator_u_max_N() const { return actuator_u_max_N_; }
   /// Travel limits of the slide joint [m]; (-inf, inf) if the joint is not limited.
   double rail_min_m() const { return rail_min_m_; }
   double rail_max_m() const { return rail_max_m_; }
@@ -68,10 +81,12 @@ class CartPoleModel {
   /// b = slide dof damping, g = |gravity|. Exact for the built-in model; for other MJCFs an approximation.
   control::CartPoleParameters parameters() const;
 
-  /// Numeric linearization about the upright equilibrium (all qpos, qvel zero): the one-step transition of a
+  /// Numeric linearization about the upright equilibrium (x = 0, hinge qpos = upright_hinge_qpos_rad(), qvel zero):
+  /// the one-step transition of a
   /// scratch copy (RK4, small step) by centred differences of mj_step (what mjd_transitionFD computes; its
   /// MuJoCo 2.2.2 version is wrong under RK4), converted to continuous time by the matrix logarithm; B from
-  /// the response of qacc to a generalized force on the slide dof. State order
+  /// the response of qacc to u (the actuator's ctrl when there is one, else a generalized force on the slide dof),
+  /// per newton of u. State order
   /// x, x_dot, theta, theta_dot with the hinge sign applied; C = I4, D = 0.
   control::StateSpace linearize() const;
 
@@ -81,6 +96,9 @@ class CartPoleModel {
   std::string path_;
   int slide_qpos_ = -1, slide_dof_ = -1, hinge_qpos_ = -1, hinge_dof_ = -1, hinge_sign_ = 1;
   double rail_min_m_ = 0, rail_max_m_ = 0;
+  double upright_hinge_qpos_rad_ = 0;
+  int actuator_id_ = -1;
+  double actuator_ctrl_per_N_ = 0, actuator_u_max_N_ = std::numeric_limits<double>::infinity();
 };
 
 /// Per-run workspace: owns one mjData for a CartPoleModel (which must outlive it). Move-only.
@@ -93,10 +111,15 @@ class CartPoleData {
   CartPoleData& operator=(const CartPoleData&) = delete;
 
   /// Resets time to 0 and sets the state (x, x_dot, theta, theta_dot in our convention), then mj_forward.
+  /// ctrl is cleared, and the hinge is set to upright_hinge_qpos_rad() + hinge_sign theta.
   void reset(const std::array<double, 4>& state);
   /// Sets the total horizontal force on the cart [N] (control + disturbance), held until changed.
   /// Written to qfrc_applied of the slide dof, which MuJoCo never clears.
   void set_cart_force(double force_N);
+  /// Sets the control u [N] and the disturbance [N], held until changed. u goes through the model's actuator when
+  /// it has one (ctrl = u / (gear gain); MuJoCo clamps ctrl to ctrlrange), else it is added to the disturbance;
+  /// the disturbance always goes to qfrc_applied of the slide dof.
+  void set_forces(double u_N, double disturbance_N);
   /// Applies an ideal impulse on the cart [N s] now: qvel += M^{-1} e_slide * impulse (mj_solveM), then mj_forward.
   void apply_cart_impulse(double impulse_Ns);
   /// One physics step (mj_step). Returns false if MuJoCo reported a warning that invalidates the state

@@ -121,7 +121,7 @@ void TileRenderer::render(const TileState& s, cv::Mat& bgr) {
   r.make_current(w, h);
   const double sign = model_.hinge_sign();
   r.d->qpos[model_.slide_qpos()] = s.x_m;
-  r.d->qpos[model_.hinge_qpos()] = sign * s.theta_rad;
+  r.d->qpos[model_.hinge_qpos()] = model_.upright_hinge_qpos_rad() + sign * s.theta_rad;
   r.d->qvel[model_.slide_dof()] = s.x_dot_mps;
   r.d->qvel[model_.hinge_dof()] = sign * s.theta_dot_radps;
   mj_forward(r.m, r.d);

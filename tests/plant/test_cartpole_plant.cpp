@@ -718,12 +718,8 @@ TEST(LoadErrors, InertiaOverrideMustKeepTheTriangleInequality) {
   expect_plant_error([&] { CartPoleModel::load(o); }, {"other_cartpole.xml", "triangle inequality"});
 }
 
-TEST(LoadErrors, PoleMustStandUprightAtZero) {
-  const TempXml f("hanging", cartpole_xml(R"(<inertial pos="0 0 -0.3" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
-  PlantOptions o;
-  o.model_path = f.path();
-  expect_plant_error([&] { CartPoleModel::load(o); }, {f.path(), "not straight above the hinge"});
-}
+// A pole that does not stand upright at qpos = 0 is measured from its upright equilibrium instead of being refused:
+// tests/plant/test_foreign_models.cpp.
 
 TEST(LoadErrors, LengthOverrideNeedsAnArm) {
   const TempXml f("on_axis", cartpole_xml(R"(<inertial pos="0 0 0" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
