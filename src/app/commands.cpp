@@ -40,6 +40,7 @@ int command_run(const RunOptions& o, std::ostream& log) {
                             {"disturbance", s.disturbances.describe()},
                             {"reference", s.reference.describe()},
                             {"design_model", s.design_model},
+                            {"plant", plant_json(s, ex.model())},
                             {"controllers", nlohmann::json::object()}};
   std::vector<std::pair<std::string, std::string>> files;
   // Wall time changes on every run, so it goes to timing.csv (gitignored) and metrics.json stays reproducible.
@@ -88,6 +89,7 @@ int command_linearize(const std::string& model_path, const sim::ScenarioOverride
        {{"cart_mass_kg", p.cart_mass_kg}, {"pole_mass_kg", p.pole_mass_kg}, {"pole_inertia_kgm2", p.pole_inertia_kgm2},
         {"pole_com_length_m", p.pole_com_length_m}, {"cart_damping_Nspm", p.cart_damping_Nspm},
         {"gravity_mps2", p.gravity_mps2}}},
+      {"plant", plant_json(s, model)},
       {"analytic", {{"A", matrix_json(analytic.A)}, {"B", matrix_json(analytic.B)},
                     {"poles", complex_json(control::sorted_eigenvalues(analytic.A))}}},
       {"mujoco", {{"A", matrix_json(numeric.A)}, {"B", matrix_json(numeric.B)},
@@ -124,6 +126,8 @@ int command_design(const RunOptions& o, const std::string& controller, bool json
     out << j.dump(2) << "\n";
   } else {
     out << "controller " << entry.name << " (" << entry.type << ")\n";
+    out << "  plant: upright hinge qpos = " << j["plant"]["upright_hinge_qpos_rad"].dump() << " rad, actuator "
+        << j["plant"]["actuator"].dump() << ", u_max_N = " << j["plant"]["u_max_N"].dump() << "\n";
     for (const auto& [k, v] : j["gains"].items()) out << "  " << k << " = " << v.dump() << "\n";
     out << "  closed-loop poles: " << j["closed_loop_poles"].dump() << "\n";
     for (const auto& w : j["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";

@@ -159,6 +159,13 @@ nlohmann::json controller_metrics_json(const sim::RunResult& r, const std::strin
   return m;
 }
 
+nlohmann::json plant_json(const sim::Scenario& s, const plant::CartPoleModel& model) {
+  const double u_max = sim::effective_u_max_N(s, model);
+  return {{"upright_hinge_qpos_rad", model.upright_hinge_qpos_rad()},
+          {"actuator", s.plant.actuator ? nlohmann::json(*s.plant.actuator) : nlohmann::json(nullptr)},
+          {"u_max_N", std::isfinite(u_max) ? nlohmann::json(u_max) : nlohmann::json(nullptr)}};
+}
+
 nlohmann::json design_json(const engine::Experiment& ex, const engine::ConfiguredController& cc) {
   const DesignReport r = engine::watched_design_report(*cc.controller, ex.scenario());
   const ControllerContext& context = ex.context();
@@ -172,6 +179,7 @@ nlohmann::json design_json(const engine::Experiment& ex, const engine::Configure
   for (const auto& [name, v] : r.scalars) scalars[name] = v;
   j["scalars"] = scalars;
   j["design_model"] = context.design_model;
+  j["plant"] = plant_json(ex.scenario(), ex.model());
   j["open_loop_poles"] = complex_json(control::sorted_eigenvalues(context.plant.A));
   if (r.state_space) {
     const control::StateSpace& k = *r.state_space;

@@ -48,6 +48,10 @@ std::string yaml_text(const YAML::Node& node);
 /// The metrics of one run as metrics.json writes them, plus the controller's type and run statistics.
 nlohmann::json controller_metrics_json(const sim::RunResult& result, const std::string& type);
 
+/// Facts of the loaded plant that a scenario file does not show: the upright hinge qpos [rad], the actuator u goes
+/// through (null: a force on the slide dof) and the effective saturation u_max_N [N] (null: unsaturated).
+nlohmann::json plant_json(const sim::Scenario& scenario, const plant::CartPoleModel& model);
+
 /// The design report of a configured controller of `experiment` as JSON (gains, poles, state_space, warnings).
 nlohmann::json design_json(const engine::Experiment& experiment, const engine::ConfiguredController& configured);
 

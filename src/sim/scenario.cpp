@@ -1,5 +1,6 @@
 #include "sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -54,6 +55,14 @@ void parse_plant(ConfigBlock plant_block, const ScenarioOverrides& overrides, Sc
   param("gravity_mps2", base.gravity_mps2, s.plant.gravity_mps2, Range::non_negative().finite());
   s.plant.slide_joint = plant_block.get_string("slide_joint");
   s.plant.hinge_joint = plant_block.get_string("hinge_joint");
+  // ~ (null, the default): no actuator, u is a generalized force on the slide dof.
+  const YAML::Node actuator = plant_block.raw("actuator");
+  if (actuator.IsDefined() && !actuator.IsNull()) {
+    s.plant.actuator = plant_block.get_string("actuator");
+    if (s.plant.actuator->empty()) plant_block.fail("actuator", "the name of an actuator of the MJCF, or ~ for none");
+  } else {
+    plant_block.resolved()["actuator"] = YAML::Node(YAML::NodeType::Null);
+  }
   s.plant.hinge_sign = plant_block.get_int("hinge_sign", Range::closed(-1, 1));
   if (s.plant.hinge_sign == 0) plant_block.fail("hinge_sign", "+1 or -1");
   s.plant.timestep_s = plant_block.get_double("timestep_s", Range::closed(1e-6, 0.1));
@@ -284,6 +293,10 @@ plant::CartPoleModel load_plant(const Scenario& s) {
   } catch (const plant::PlantError& e) {
     throw ConfigError(s.file + ": plant: " + e.what());
   }
+}
+
+double effective_u_max_N(const Scenario& s, const plant::CartPoleModel& model) {
+  return std::min(s.u_max_N, model.actuator_u_max_N());
 }
 
 }  // namespace ipbench::sim

@@ -12,7 +12,8 @@ plant:
   preset: ~                      # paper (Table 2), ctms or none (keep the MJCF's values); ~: paper for builtin, else none
   slide_joint: cart_slide        # name of the cart's slide joint in the MJCF
   hinge_joint: pole_hinge        # name of the pole's hinge joint in the MJCF
-  hinge_sign: 1                  # theta = hinge_sign * qpos[hinge] (+1 or -1)
+  hinge_sign: 1                  # theta = hinge_sign * (qpos[hinge] - q0), q0 the upright hinge qpos (+1 or -1)
+  actuator: ~                    # MJCF actuator u goes through (ctrl = u / gear; ctrlrange x gear saturates u); ~: none, u is a force on the slide dof
   timestep_s: 0.001              # physics step [s]
   integrator: RK4                # MuJoCo integrator: RK4 or Euler
   design_model: auto             # design model: analytic, mujoco, or auto (analytic for builtin, else mujoco)

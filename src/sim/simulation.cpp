@@ -43,6 +43,7 @@ bool is_controller_fault(FailureReason r) {
 ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenario, Controller& controller)
     : model_(model), scenario_(scenario), controller_(controller), data_(model) {
   dt_s_ = model.timestep_s();
+  u_max_N_ = effective_u_max_N(scenario, model);
   total_steps_ = static_cast<std::size_t>(std::llround(scenario.duration_s / dt_s_));
   steps_per_control_ = static_cast<std::size_t>(std::llround(scenario.control_period_s / dt_s_));
   if (steps_per_control_ < 1) steps_per_control_ = 1;
@@ -141,7 +142,7 @@ bool ClosedLoop::step() {
       fail(FailureReason::controller_nan, "compute() returned u = %g N", u);
       return false;
     }
-    u_hold_N_ = saturate_force_N(u, scenario_.u_max_N);
+    u_hold_N_ = saturate_force_N(u, u_max_N_);
   }
   // Disturbance force at the step's midpoint: robust to rounding at pulse edges, exact for a held pulse.
   const double F = scenario_.disturbances.force_N(t + 0.5 * dt_s_);
@@ -155,7 +156,7 @@ bool ClosedLoop::step() {
   row[6] = F + J / dt_s_;  // an ideal impulse is shown as its mean force over the step
   for (std::size_t i = 0; i < y_.size(); ++i) row[7 + i] = y_[i];
   row[7 + y_.size()] = scenario_.reference.at(t);
-  data_.set_cart_force(u_hold_N_ + F);
+  data_.set_forces(u_hold_N_, F);  // u through plant.actuator when set, F always as a force on the cart
   const bool ok = data_.step();
   ++step_;
   if (!ok) {

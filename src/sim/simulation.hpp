@@ -65,6 +65,7 @@ class ClosedLoop {
   std::size_t total_steps_ = 0, steps_per_control_ = 1, step_ = 0, columns_ = 0;
   double dt_s_ = 0.0;
   double u_hold_N_ = 0.0;
+  double u_max_N_ = 0.0;               // effective saturation: control.u_max_N and the actuator's, the smaller
   std::vector<double> y_;              // measured outputs of the last tick
   std::vector<double> x_ref_preview_;  // r(t + k T), k = 0 .. preview_samples - 1 (empty without preview)
   std::vector<int> output_state_index_;

@@ -83,6 +83,17 @@ TEST(NoAllocation, ClosedLoopStepWithLqrAndKalmanAllocatesNothing) {
   EXPECT_EQ(probe_allocations, 1);
 }
 
+TEST(NoAllocation, ClosedLoopStepThroughAnMjcfActuatorAllocatesNothing) {
+  // dm_control's cart-pole: u through its motor (ctrl), the pulse through qfrc_applied, theta from the upright qpos.
+  sim::ScenarioOverrides o;
+  o.controllers = {"lqr"};
+  const sim::Scenario s = sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/dm_control_cartpole.yaml", o);
+  ASSERT_TRUE(s.plant.actuator.has_value());
+  bool failed = true;
+  EXPECT_EQ(allocations_while_stepping(s, "lqr", {}, &failed), 0);
+  EXPECT_FALSE(failed);
+}
+
 namespace {
 // Hides a pointer from the optimiser, so a malloc/free pair around it cannot be elided.
 void escape(void* p) { asm volatile("" : : "g"(p) : "memory"); }
