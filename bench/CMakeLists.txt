@@ -23,3 +23,8 @@ target_compile_definitions(bench_render PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SO
 add_executable(bench_kfmpc bench_kfmpc.cpp)
 target_link_libraries(bench_kfmpc PRIVATE ipbench_app benchmark::benchmark)
 target_compile_definitions(bench_kfmpc PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# What `ipbench tune` adds per episode (optimizer, candidate blocks, designs) against the episode itself.
+add_executable(bench_tune bench_tune.cpp)
+target_link_libraries(bench_tune PRIVATE ipbench_tuner Pagmo::pagmo benchmark::benchmark)
+target_compile_definitions(bench_tune PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -26,7 +26,7 @@ packages=(
   build-essential cmake pkg-config gfortran git
   libmujoco-dev libqhull-dev libeigen3-dev libslicot-dev liblapack-dev libblas-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  libosmesa6-dev libopencv-dev libgif-dev libfuzzylite-dev libmgl-dev
+  libosmesa6-dev libopencv-dev libgif-dev libfuzzylite-dev libmgl-dev libpagmo-dev
 )
 # The tests and benchmarks need these; the main job does not.
 # clang: the plugin tests build the example plugin with a second compiler (the C ABI must not care).

@@ -224,7 +224,7 @@ std::string run_capture(const std::string& cmd) {
 nlohmann::json debian_versions() {
   nlohmann::json out = nlohmann::json::object();
   const std::string listing = run_capture(
-      "dpkg-query -W -f='${Package} ${Version}\\n' libmujoco2.2.2 libslicot0 libyaml-cpp0.7 liblapack3 2>/dev/null");
+      "dpkg-query -W -f='${Package} ${Version}\\n' libmujoco2.2.2 libslicot0 libyaml-cpp0.7 liblapack3 libpagmo8 2>/dev/null");
   std::istringstream lines(listing);
   std::string name, version;
   while (lines >> name >> version) out[name] = version;

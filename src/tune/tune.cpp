@@ -168,15 +168,6 @@ sim::Scenario with_seed(const sim::Scenario& scenario, std::uint64_t seed) {
 
 namespace {
 
-// What one controller is tuned from: its tunables, its block over the defaults (the base every candidate edits)
-// and the default values of the tunables.
-struct TuneTarget {
-  sim::ControllerEntry entry;
-  std::vector<Tunable> tunables;
-  YAML::Node base_block;
-  std::vector<double> default_values;
-};
-
 // One candidate's scores over the tuning episodes (means per episode).
 struct CandidateScore {
   double cost = 0.0;        ///< the scalar objective: state + input + penalty
@@ -283,8 +274,9 @@ unsigned restart_seed(const TuningSpec& spec, int restart) {
   return static_cast<unsigned>((spec.seed + static_cast<std::uint64_t>(restart)) & 0xffffffffu);
 }
 
-// One optimizer run (a restart) for one controller; returns the log of every candidate, in evaluation order.
-json optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, int restart, bool front) {
+}  // namespace
+
+std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, int restart, bool front) {
   auto evaluator = std::make_shared<Evaluator>(ex, target, spec);
   const std::size_t n = target.tunables.size();
   const unsigned seed = restart_seed(spec, restart);
@@ -321,8 +313,10 @@ json optimize(const engine::Experiment& ex, const TuneTarget& target, const Tuni
     pagmo::algorithm algo{pagmo::nsga2(1u, 0.95, 10.0, 1.0 / static_cast<double>(std::max<std::size_t>(n, 1)), 20.0, seed)};
     for (int g = 0; g < generations; ++g) pop = algo.evolve(pop);
   }
-  return evaluator->candidates();
+  return evaluator->candidates().dump();
 }
+
+namespace {
 
 // Test-seed metrics of one block, per seed.
 json test_block(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, const YAML::Node& block) {
@@ -360,6 +354,23 @@ std::string worker_failure_json(std::size_t, const engine::WorkerFailure& f) {
 
 }  // namespace
 
+TuneTarget make_target(const engine::Experiment& ex, const sim::ControllerEntry& e) {
+  const sim::Scenario& s = ex.scenario();
+  auto it = std::find_if(ex.catalog().begin(), ex.catalog().end(), [&](const ControllerFactory& f) { return f.name == e.type; });
+  if (it == ex.catalog().end())
+    throw ConfigError(s.file + ": controllers." + e.name + ": unknown controller type '" + e.type + "'");
+  TuneTarget t;
+  t.entry = e;
+  t.tunables = controller_tunables(*it);
+  if (t.tunables.empty())
+    throw ConfigError(it->default_source + ": tunables: controller '" + e.type +
+                      "' declares no tunables, so it cannot be tuned (docs/tuning.md)");
+  t.base_block = engine::merged_block(engine::controller_defaults(*it, ex.context().preset), e.block);
+  for (const Tunable& tu : t.tunables) t.default_values.push_back(read_value(t.base_block, tu, it->default_source));
+  with_values(t.base_block, t.tunables, t.default_values);  // every `also` key must exist too
+  return t;
+}
+
 int command_tune(const TuneOptions& o, std::ostream& log) {
   const engine::Experiment ex = app::load_experiment(o.scenario_path, o.overrides, o.plugins, engine::ConfigureWhen::later);
   const sim::Scenario& s = ex.scenario();
@@ -368,21 +379,7 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
 
   // Every controller's tunables are checked against its block before anything runs: bad input is exit 2.
   std::vector<TuneTarget> targets;
-  for (const sim::ControllerEntry& e : s.controllers) {
-    auto it = std::find_if(ex.catalog().begin(), ex.catalog().end(), [&](const ControllerFactory& f) { return f.name == e.type; });
-    if (it == ex.catalog().end())
-      throw ConfigError(s.file + ": controllers." + e.name + ": unknown controller type '" + e.type + "'");
-    TuneTarget t;
-    t.entry = e;
-    t.tunables = controller_tunables(*it);
-    if (t.tunables.empty())
-      throw ConfigError(it->default_source + ": tunables: controller '" + e.type +
-                        "' declares no tunables, so it cannot be tuned (docs/tuning.md)");
-    t.base_block = engine::merged_block(engine::controller_defaults(*it, ex.context().preset), e.block);
-    for (const Tunable& tu : t.tunables) t.default_values.push_back(read_value(t.base_block, tu, it->default_source));
-    with_values(t.base_block, t.tunables, t.default_values);  // every `also` key must exist too
-    targets.push_back(std::move(t));
-  }
+  for (const sim::ControllerEntry& e : s.controllers) targets.push_back(make_target(ex, e));
 
   app::OutputFolder out(out_dir, "tuning.json");
   const engine::IsolationOptions iso = engine::isolation_for(s, o.isolation);
@@ -407,7 +404,7 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
       items.size(),
       [&](std::size_t i) {
         const Item& it = items[i];
-        return optimize(ex, targets[it.target], spec, it.restart, it.front).dump();
+        return optimize(ex, targets[it.target], spec, it.restart, it.front);
       },
       engine::text_codec(worker_failure_json), {.jobs = o.jobs, .unit = "optimizer runs", .progress = o.progress}, opt_iso);
 

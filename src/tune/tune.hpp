@@ -76,6 +76,20 @@ EpisodeScore score_episode(const sim::RunResult& run, const sim::Scenario& scena
 /// A scenario for episode seed `seed`: the noise and the stochastic forces redrawn, all else the same.
 sim::Scenario with_seed(const sim::Scenario& scenario, std::uint64_t seed);
 
+/// What one controller is tuned from: its tunables, its block over the defaults (the base every candidate edits)
+/// and the default values of the tunables.
+struct TuneTarget {
+  sim::ControllerEntry entry;
+  std::vector<Tunable> tunables;
+  YAML::Node base_block;
+  std::vector<double> default_values;
+};
+/// Checks a scenario entry's tunables against its block; ConfigError when it has none or a key does not resolve.
+TuneTarget make_target(const engine::Experiment& ex, const sim::ControllerEntry& entry);
+/// One optimizer run (restart r; CMA-ES, or NSGA-II for the front) of one controller in this process: the log of
+/// every candidate in evaluation order (values, cost, front_cost, effort, failed_episodes, note) as JSON.
+std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, int restart, bool front);
+
 struct TuneOptions {
   std::string scenario_path;
   sim::ScenarioOverrides overrides;
