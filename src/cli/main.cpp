@@ -121,6 +121,9 @@ int main(int argc, char** argv) {
                       "folder) and run only the others; the result is the same as an uninterrupted run");
   add_isolation(table_cmd, isolation);
   add_tuned(table_cmd, table.tuned_dir);
+  table_cmd->add_option("--tuning-tables", table.tuning_tables_dir,
+                        "show the equal-budget tables and fronts of these `ipbench tune` outputs (DIR/<preset>/) under "
+                        "each preset's table; --tuned shows its own");
 
   std::vector<std::string> merge_dirs;
   auto* merge_cmd = app.add_subcommand("merge", "combine --shard outputs into the tables of a single run");

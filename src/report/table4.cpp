@@ -226,6 +226,7 @@ int command_table4(const Table4Options& o, std::ostream& log) {
   Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), o.presets, o.sets,
                               o.controllers);
   plan.tuned_dir = o.tuned_dir;
+  plan.tuning_tables_dir = o.tuning_tables_dir;
   const Table4Runner runner(plan);
   std::vector<const Item*> todo;
   for (size_t i = 0; i < plan.items.size(); ++i)
@@ -312,6 +313,7 @@ int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, 
   }
   Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), presets, o.sets);
   plan.tuned_dir = o.tuned_dir;
+  plan.tuning_tables_dir = o.tuning_tables_dir;
   if (plan.controllers != controllers)
     throw ConfigError("merge: the shards ran controllers " + json(controllers).dump() + " but this ipbench has " +
                       json(plan.controllers).dump() + " (pass the same --plugin options)");

@@ -26,6 +26,7 @@ struct Table4Options {
   engine::Isolation isolation = engine::Isolation::process;  ///< where controller code runs
   bool resume = false;                   ///< --resume: keep the finished items of an interrupted run
   std::string tuned_dir;                 ///< --tuned DIR: controller blocks written by `ipbench tune` (per preset)
+  std::string tuning_tables_dir;         ///< --tuning-tables DIR: show these `ipbench tune` outputs' tables (per preset)
 };
 
 /// Runs the table (or one shard of its work list). Returns the exit code.

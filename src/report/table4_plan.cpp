@@ -89,7 +89,7 @@ std::vector<std::string> column_order(const engine::Catalog& catalog) {
 
 Table4Plan make_plan(Table4Spec spec, engine::Catalog catalog, std::vector<std::string> presets,
                      std::vector<std::string> sets, const std::vector<std::string>& only) {
-  Table4Plan p{std::move(spec), std::move(catalog), {}, std::move(presets), {}, std::move(sets), {}};
+  Table4Plan p{std::move(spec), std::move(catalog), {}, std::move(presets), {}, std::move(sets), {}, {}};
   p.controllers = column_order(p.catalog);
   for (const auto& c : only)
     if (std::find(p.controllers.begin(), p.controllers.end(), c) == p.controllers.end())

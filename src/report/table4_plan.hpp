@@ -36,6 +36,7 @@ struct Table4Plan {
   std::vector<Item> items;
   std::vector<std::string> sets;  ///< --set assignments on the base scenario (controllers.NAME.KEY ones set blocks)
   std::string tuned_dir;          ///< --tuned DIR: blocks from DIR/<preset>/ (or DIR when it was tuned for that preset)
+  std::string tuning_tables_dir;  ///< --tuning-tables DIR: `ipbench tune` outputs whose tables table4.md shows
 };
 
 /// The `ipbench tune` folder of one preset under --tuned DIR: DIR/<preset> when it holds tuning.json, else DIR.

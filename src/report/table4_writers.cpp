@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "app/writers.hpp"
@@ -105,6 +107,41 @@ void figures(const PresetOutput& o, std::ostream& log) {
   write_figures(in);
 }
 
+// The equal-budget tables of an `ipbench tune` folder for this preset (tuned.md, front.md without their titles) and
+// its figures, copied beside the table; "" when DIR holds no tuning for the preset.
+std::string tuning_section(const std::string& dir, const std::string& preset, bool columns_tuned, const app::OutputFolder& out) {
+  const std::filesystem::path d = tuned_dir_for(dir, preset);
+  if (!std::filesystem::exists(d / "tuned.md")) return "";
+  const YAML::Node r = load_yaml_file((d / "resolved_scenario.yaml").string());
+  if (!r["plant"] || r["plant"]["preset"].as<std::string>("") != preset) return "";
+  auto body = [](const std::string& text) {
+    std::string outp, line;
+    std::istringstream in(text);
+    while (std::getline(in, line))
+      if (line.rfind("# ", 0) != 0) outp += (line.rfind("## ", 0) == 0 ? "#" : "") + line + "\n";
+    return outp;
+  };
+  auto read = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  std::string md = "\n## Every controller tuned by one optimizer, budget and cost (`ipbench tune`, " + d.string() + ")\n\n";
+  md += columns_tuned ? "The columns above use these tuned blocks.\n"
+                      : "The columns above use each controller's defaults; `ipbench table4 --tuned " + dir +
+                            "` gives the same table with the tuned blocks.\n";
+  md += body(read(d / "tuned.md"));
+  for (const char* f : {"convergence.png", "front.png"})
+    if (std::filesystem::exists(d / f)) out.write(std::string("tuning/") + f, read(d / f));
+  md += "\n![best cost against episodes](tuning/convergence.png)\n";
+  if (std::filesystem::exists(d / "front.md")) {
+    md += "\n### Fronts\n" + body(read(d / "front.md"));
+    md += "\n![fronts: peak abs(theta) and settling time against control energy](tuning/front.png)\n";
+  }
+  return md;
+}
+
 }  // namespace
 
 void write_preset(const PresetOutput& o, std::ostream& log) {
@@ -113,7 +150,10 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   const engine::Experiment& ex = o.runner.preset(o.preset);
   const sim::Scenario& base = ex.scenario();
   const std::vector<Row> rows = build_rows(spec, base, o.preset, controllers, o.results);
-  const std::string caption = table_caption(base, o.preset);
+  std::string caption = table_caption(base, o.preset);
+  if (!o.plan.tuned_dir.empty())
+    caption += " Controllers: the blocks tuned by `ipbench tune` in " + tuned_dir_for(o.plan.tuned_dir, o.preset) +
+               " (objective, budget and seeds below), not the defaults.";
   std::string md = markdown(o.preset, caption, controllers, rows, o.paper);
   const auto [csv, jrows] = csv_and_json(controllers, rows, o.paper);
   // Where a controller failed its own runs, the first such item says why, with the worker's or the loop's detail.
@@ -137,7 +177,10 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
                         f["first"]["item"].get<std::string>(), f["first"]["reason"].get<std::string>(),
                         f["first"]["detail"].is_string() ? f["first"]["detail"].get<std::string>() : std::string());
   }
+  const std::string tuning_dir = !o.plan.tuned_dir.empty() ? o.plan.tuned_dir : o.plan.tuning_tables_dir;
+  if (!tuning_dir.empty()) md += tuning_section(tuning_dir, o.preset, !o.plan.tuned_dir.empty(), o.out);
   json provenance = app::provenance_json();
+  if (!o.plan.tuned_dir.empty()) provenance["tuned_from"] = tuned_dir_for(o.plan.tuned_dir, o.preset);
   provenance["spec"] = spec.file;
   provenance["base_scenario"] = spec.base_scenario_shown;
   provenance["seed"] = base.seed;

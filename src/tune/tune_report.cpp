@@ -182,14 +182,14 @@ void write_convergence(const TuneReportInputs& in) {
     }
     series.push_back(std::move(s));
   }
-  report::panel(gr, series, fmt::format("Tuning {} (preset {})", in.scenario.name, in.scenario.preset), "episodes",
-                "best cost J so far (tuning seeds)", true, false, "", -1.4, true);
+  report::panel(gr, series, fmt::format("Tuning, preset {}", in.scenario.preset), "episodes (tuning seeds)",
+                "best J so far", true, false, "", -1.4, true);
   in.out->write("convergence.png", png(gr));
 }
 
 void write_front_figure(const TuneReportInputs& in) {
   mglGraph gr(0, 1400, 650);
-  const char* ylabels[2] = {"peak abs(theta) [rad]", "settling time [s]"};
+  const char* ylabels[2] = {"peak abs(theta) [rad]", "settling [s]"};
   for (int panel = 0; panel < 2; ++panel) {
     std::vector<report::Series> series;
     for (std::size_t c = 0; c < in.results.size(); ++c) {
@@ -213,8 +213,8 @@ void write_front_figure(const TuneReportInputs& in) {
       series.push_back(std::move(marker));
     }
     gr.SubPlot(2, 1, panel);
-    report::panel(gr, series, fmt::format("Fronts, preset {} (x: default)", in.scenario.preset), effort_name(in.spec),
-                  ylabels[panel], panel == 0, true, "", -1.3, true);
+    report::panel(gr, series, fmt::format("Fronts, {}", in.scenario.preset), effort_name(in.spec) + ", x: default",
+                  ylabels[panel], panel == 0, true, "", -1.2, true);
   }
   in.out->write("front.png", png(gr));
 }
