@@ -45,8 +45,10 @@ fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ "$sanitize" -eq 1 ]; then
-  # The sanitized leg runs the tests only: no benchmarks.
-  cmake_extra+=(-DIPBENCH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIPBENCH_BUILD_TESTS=ON -DIPBENCH_BUILD_BENCH=OFF)
+  # The sanitized leg runs the tests only: no benchmarks. -O1 -g1 (line tables, enough for ASan's symbolized
+  # reports) compiles about twice as fast as -O2 -g here, and the build is most of the leg.
+  cmake_extra+=(-DIPBENCH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIPBENCH_BUILD_TESTS=ON -DIPBENCH_BUILD_BENCH=OFF
+                "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
 elif [ "$main_only" -eq 0 ]; then
   cmake_extra+=(-DCMAKE_BUILD_TYPE=Release -DIPBENCH_BUILD_TESTS=ON -DIPBENCH_BUILD_BENCH=ON)
 elif [ ! -f "$build_dir/CMakeCache.txt" ]; then

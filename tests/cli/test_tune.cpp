@@ -86,6 +86,7 @@ TEST(TuneCli, ByteIdenticalForAnyJobsAndIsolation) {
 }
 #endif
 
+#ifndef IPBENCH_SANITIZED  // a second optimizer and twice the episodes: the sanitizers see the same code above
 TEST(TuneCli, FrontPointsAreNonDominatedAndTheFigureIsWritten) {
   const fs::path out = tmp_dir("tune_front");
   const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --front"));
@@ -105,6 +106,7 @@ TEST(TuneCli, FrontPointsAreNonDominatedAndTheFigureIsWritten) {
   const std::string csv = slurp(out / "front" / "lqr.csv");
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), f.size() + 1);
 }
+#endif
 
 TEST(TuneCli, ACrashingPluginCostsOnlyItsOwnTuning) {
   const fs::path alone = tmp_dir("tune_alone"), beside = tmp_dir("tune_beside");
