@@ -3,8 +3,7 @@
 #   u = -(c A + eta c)(x_hat - x_ref e1) - alpha kappa(s / phi, s_dot / (eta phi)) sat(s / phi)
 #   alpha' = adaptation_rate (|s| / phi - 1), alpha in [gain_min_N, gain_max_N], alpha(0) = gain_min_N
 # kappa in [0, 1] from the fuzzy rule base, x_hat from a steady-state Kalman filter on the measured outputs.
-# The values per preset come from scripts/tune_baselines1.sh (build/ipbench_tune --controller fsmc,
-# results/tuning/fsmc_<preset>.json): the sliding poles and eta minimize the expected LQ cost of
+# The values per preset come from the former tools/tuning program (git history before issue 11; README.md): the sliding poles and eta minimize the expected LQ cost of
 # scenarios/impulse_1N.yaml on the sampled linear loop; the switching term follows documented rules (README.md).
 # A custom plant gets the paper values.
 sliding_poles: [[-1.8684, 1.76921], [-1.8684, -1.76921], [-4.2355, 0]]   # [re, im] of the three poles of the motion on s = 0 [1/s]

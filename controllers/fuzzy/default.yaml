@@ -3,7 +3,7 @@
 #     + output_gains.cart_N * u_cart((x - x_ref) / x_m, x_dot_f / x_dot_mps)
 # with u_pendulum, u_cart the two rule blocks of the rule base (inputs clamped to [-1, 1]) and (.)_f the
 # filtered derivative s / (tf s + 1) of the measurement. The values per preset come from
-# scripts/tune_baselines1.sh (build/ipbench_tune --controller fuzzy, results/tuning/fuzzy_<preset>.json):
+# the former tools/tuning program (git history before issue 11; README.md):
 # theta_rad = 0.05 (the paper's stable range) and x_m = 0.5 (half the rail) are chosen; the output gains,
 # velocity universes and filters make the controller's linearization at the origin equal to the PD cascade
 # that minimizes the expected LQ cost of scenarios/impulse_1N.yaml (README.md). A custom plant gets the paper values.

@@ -3,8 +3,7 @@
 #   u = kp e + ki int(e) dt - kd d/dt(theta)_f,  e = theta_ref - theta
 #   theta_ref = cart_loop.kp (x - x_ref) + cart_loop.kd d/dt(x)_f      (cascade: true; 0 otherwise)
 # (.)_f = s / (derivative_filter_s s + 1). Run as the exact zero-order-hold discretization at control.period_s.
-# The gains per preset come from scripts/tune_baselines1.sh (build/ipbench_tune --controller pid), which writes
-# results/tuning/pid_<preset>.json: they minimize the expected LQ cost of scenarios/impulse_1N.yaml on the
+# The gains per preset come from the former tools/tuning program (git history before issue 11; README.md): they minimize the expected LQ cost of scenarios/impulse_1N.yaml on the
 # sampled linear loop with the paper's Table 3 weights (README.md). A custom plant gets the paper values.
 cascade: true                    # outer cart-position loop; false = theta loop only (the cart then drifts)
 theta_loop:
