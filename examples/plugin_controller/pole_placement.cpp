@@ -10,6 +10,12 @@ namespace {
 const char* kDefaults = R"(
 poles: [-2.0, -3.0, -4.0, -5.0]   # desired closed-loop poles [1/s] (real)
 derivative_filter_s: 0.02         # time constant of the first-order derivative filter [s]
+tunables:                         # what `ipbench tune` may change (docs/tuning.md)
+  - {key: poles.0, range: [-60.0, -0.5], scale: log}
+  - {key: poles.1, range: [-60.0, -0.5], scale: log}
+  - {key: poles.2, range: [-60.0, -0.5], scale: log}
+  - {key: poles.3, range: [-60.0, -0.5], scale: log}
+  - {key: derivative_filter_s, range: [0.002, 0.5], scale: log}
 )";
 
 class PolePlacement final : public ipbench::Controller {
