@@ -173,6 +173,8 @@ struct CandidateScore {
   double cost = 0.0;        ///< the scalar objective: state + input + penalty
   double front_cost = 0.0;  ///< front objective 1: state + penalty
   double effort = 0.0;      ///< front objective 2: energy or max |u|, + penalty
+  double peak_rad = 0.0;    ///< mean peak abs(theta) (for the front table's picks, on the tuning seeds)
+  double settling_s = 0.0;  ///< mean settling time; NaN unless every episode settled
   int failed_episodes = 0;
   std::string note;         ///< the first failure, or why the design failed
 };
@@ -205,6 +207,8 @@ class Evaluator {
       c.cost += (e.state_cost + e.input_cost + e.penalty) / K;
       c.front_cost += (e.state_cost + e.penalty) / K;
       c.effort += ((spec_.front.effort_is_energy ? e.energy_N2s : e.max_abs_u_N) + e.penalty) / K;
+      c.peak_rad += r.metrics.max_abs_theta_rad / K;
+      c.settling_s += (r.metrics.settled && !e.failed ? r.metrics.settling_time_s : std::nan("")) / K;
       if (e.failed) {
         if (c.failed_episodes == 0)
           c.note = fmt::format("seed {}: {} at t = {:.3f} s", s.seed, sim::failure_reason_name(r.failure), r.failure_time_s);
@@ -234,7 +238,8 @@ class Evaluator {
  private:
   void log(const std::vector<double>& values, const CandidateScore& c) {
     json j = {{"values", values}, {"cost", c.cost}, {"front_cost", c.front_cost}, {"effort", c.effort},
-              {"failed_episodes", c.failed_episodes}};
+              {"failed_episodes", c.failed_episodes}, {"peak_rad", c.peak_rad},
+              {"settling_s", std::isfinite(c.settling_s) ? json(c.settling_s) : json(nullptr)}};
     if (!c.note.empty()) j["note"] = c.note;
     log_.push_back(std::move(j));
   }
@@ -445,6 +450,12 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
       test_index[c].push_back(tests.size());
       tests.push_back({c, p.values});
     }
+    for (const LevelPicks& l : results[c].levels)
+      for (const auto* pick : {&l.best_peak, &l.best_settling})
+        if (*pick) {
+          test_index[c].push_back(tests.size());
+          tests.push_back({c, (*pick)->values});
+        }
   }
   engine::IsolationOptions test_iso = iso;
   test_iso.label = [&](std::size_t i) { return fmt::format("test/{}/{}", targets[tests[i].target].entry.name, i); };
@@ -463,6 +474,9 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
     r.default_test = test_summary(json::parse(test_runs[test_index[c][k++]]));
     if (r.best) r.best->test = test_summary(json::parse(test_runs[test_index[c][k++]]));
     for (FrontPoint& p : r.front) p.test = test_summary(json::parse(test_runs[test_index[c][k++]]));
+    for (LevelPicks& l : r.levels)
+      for (auto* pick : {&l.best_peak, &l.best_settling})
+        if (*pick) (*pick)->test = test_summary(json::parse(test_runs[test_index[c][k++]]));
   }
 
   for (std::size_t c = 0; c < targets.size(); ++c)

@@ -112,6 +112,25 @@ void summarize(ControllerTuning& r, const TuningSpec& spec) {
       points.push_back({c["front_cost"].get<double>(), c["effort"].get<double>()});
       source.push_back(&c);
     }
+  // The front table: for each level, the smallest peak and the shortest settling reachable within it, chosen on the
+  // tuning seeds among every candidate (front or not), to be reported on the test seeds.
+  for (double level : spec.front.levels) {
+    LevelPicks l;
+    l.level = level;
+    for (const json* log : logs)
+      for (const json& c : *log) {
+        if (c["failed_episodes"].get<int>() > 0 || !(c["effort"].get<double>() <= level)) continue;
+        const double peak = c.value("peak_rad", kNaN);
+        if (std::isfinite(peak) && (!l.best_peak || peak < l.best_peak->tuning_value))
+          l.best_peak = LevelPick{c["values"].get<std::vector<double>>(), c["effort"].get<double>(), peak, {}};
+        if (c.contains("settling_s") && c["settling_s"].is_number()) {
+          const double settling = c["settling_s"].get<double>();
+          if (!l.best_settling || settling < l.best_settling->tuning_value)
+            l.best_settling = LevelPick{c["values"].get<std::vector<double>>(), c["effort"].get<double>(), settling, {}};
+        }
+      }
+    r.levels.push_back(std::move(l));
+  }
   if (points.empty()) return;
   std::vector<std::size_t> front;
   for (auto i : pagmo::non_dominated_front_2d(points)) front.push_back(static_cast<std::size_t>(i));
@@ -250,37 +269,36 @@ std::string tuned_table_csv(const ControllerTuning& r, const std::string& which,
                      t.control_energy_N2s, t.max_abs_u_N, t.failed, t.episodes);
 }
 
-// For each effort level: the front point with the lowest state cost among those whose tuning-episode effort is
-// within the level (chosen on the tuning seeds, reported on the test seeds).
-const FrontPoint* at_level(const ControllerTuning& r, double level) {
-  const FrontPoint* best = nullptr;
-  for (const FrontPoint& p : r.front)
-    if (p.effort <= level && (!best || p.front_cost < best->front_cost)) best = &p;
-  return best;
-}
-
 std::string front_md(const TuneReportInputs& in) {
-  std::string md = fmt::format("# Fronts: {} (preset {})\n\n{}\n\nThe front runs NSGA-II on (state cost, {}) with the "
-                               "same budget again; the front pools every candidate of both runs (2 x the episodes above "
-                               "per controller, the same for all). Each level shows the front point of lowest state cost whose effort on the "
-                               "tuning seeds is within the level, and its test-seed metrics.\n\n",
-                               in.scenario.name, in.scenario.preset, how_made(in), effort_name(in.spec));
+  std::string md = fmt::format(
+      "# Fronts: {} (preset {})\n\n{}\n\nThe front runs NSGA-II on (state cost, {}) with the same budget again, "
+      "so every controller has 2 x the episodes above. For each effort level the table gives the smallest peak "
+      "abs(theta) and the shortest settling time any candidate reached within that effort. Both are chosen on "
+      "the tuning seeds, among every candidate that failed no tuning episode, and reported on the test seeds "
+      "(means; the effort column is the test-seed effort of that candidate). The two may be different "
+      "candidates: the front between them is in front.png and front/<controller>.csv.\n\n",
+      in.scenario.name, in.scenario.preset, how_made(in), effort_name(in.spec));
+  auto eff = [&](const TestSummary& t) { return in.spec.front.effort_is_energy ? t.control_energy_N2s : t.max_abs_u_N; };
   md += "| controller | default: effort | peak [rad] | settling [s] |";
-  for (double l : in.spec.front.levels) md += fmt::format(" <= {}: effort | peak [rad] | settling [s] |", l);
+  for (double l : in.spec.front.levels)
+    md += fmt::format(" <= {}: best peak [rad] | its effort | best settling [s] | its effort |", l);
   md += "\n|---|---|---|---|";
-  for (std::size_t i = 0; i < in.spec.front.levels.size(); ++i) md += "---|---|---|";
+  for (std::size_t i = 0; i < in.spec.front.levels.size(); ++i) md += "---|---|---|---|";
   md += "\n";
+  auto failed = [](const TestSummary& t) { return t.failed ? fmt::format(" ({} of {} failed)", t.failed, t.episodes) : std::string(); };
   for (const ControllerTuning& r : in.results) {
     const TestSummary& d = r.default_test;
-    auto eff = [&](const TestSummary& t) { return in.spec.front.effort_is_energy ? t.control_energy_N2s : t.max_abs_u_N; };
     md += fmt::format("| {} | {} | {} | {} |", r.name, num(eff(d)), num(d.max_abs_theta_rad), num(d.settling_time_s));
-    for (double l : in.spec.front.levels) {
-      const FrontPoint* p = at_level(r, l);
-      if (!p)
-        md += " none | | |";
+    for (const LevelPicks& l : r.levels) {
+      if (l.best_peak)
+        md += fmt::format(" {}{} | {} |", num(l.best_peak->test.max_abs_theta_rad), failed(l.best_peak->test), num(eff(l.best_peak->test)));
       else
-        md += fmt::format(" {} | {} | {}{} |", num(eff(p->test)), num(p->test.max_abs_theta_rad), num(p->test.settling_time_s),
-                          p->test.failed ? fmt::format(" ({} failed)", p->test.failed) : "");
+        md += " none | |";
+      if (l.best_settling)
+        md += fmt::format(" {} ({} of {} settled){} | {} |", num(l.best_settling->test.settling_time_s), l.best_settling->test.settled,
+                          l.best_settling->test.episodes, failed(l.best_settling->test), num(eff(l.best_settling->test)));
+      else
+        md += " none | |";
     }
     md += "\n";
   }
@@ -333,6 +351,16 @@ void write_tune_report(const TuneReportInputs& in) {
         f.push_back({{"values", values_json(r.tunables, p.values)}, {"front_cost", p.front_cost}, {"effort", p.effort},
                      {"test", test_json(p.test)}});
       c["front"] = f;
+      json levels = json::array();
+      for (const LevelPicks& l : r.levels) {
+        auto pick = [&](const std::optional<LevelPick>& p) {
+          return p ? json{{"values", values_json(r.tunables, p->values)}, {"tuning_effort", p->effort},
+                          {"tuning_value", p->tuning_value}, {"test", test_json(p->test)}}
+                   : json(nullptr);
+        };
+        levels.push_back({{"level", l.level}, {"best_peak", pick(l.best_peak)}, {"best_settling", pick(l.best_settling)}});
+      }
+      c["front_levels"] = levels;
     }
     controllers[r.name] = c;
     csv += tuned_table_csv(r, "default", r.default_test, r.default_cost);

@@ -46,6 +46,20 @@ struct FrontPoint {
   TestSummary test;
 };
 
+/// A candidate picked for the front table at one effort level, by a metric on the tuning seeds.
+struct LevelPick {
+  std::vector<double> values;
+  double effort = 0.0;       ///< on the tuning seeds
+  double tuning_value = 0.0; ///< the metric it was picked by (peak [rad] or settling [s]), tuning seeds
+  TestSummary test;
+};
+/// For one effort level: among every candidate of the controller that failed no tuning episode and stayed within
+/// the level, the one of smallest peak and the one of shortest settling (all tuning episodes settled).
+struct LevelPicks {
+  double level = 0.0;
+  std::optional<LevelPick> best_peak, best_settling;
+};
+
 /// Everything known about one controller's tuning.
 struct ControllerTuning {
   std::string name, type;
@@ -58,6 +72,7 @@ struct ControllerTuning {
   double default_cost = 0.0;                     ///< the defaults on the tuning episodes (restart 0, candidate 0)
   std::vector<double> history;                   ///< best cost after every tuning episode (restarts in order)
   std::vector<FrontPoint> front;                 ///< non-dominated front points, by effort
+  std::vector<LevelPicks> levels;                ///< per front level (front runs only)
   TestSummary default_test;
   YAML::Node tuned_block;
 };
