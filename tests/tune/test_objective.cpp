@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
 
 #include "sim/scenario.hpp"
 #include "tune/tune.hpp"
@@ -101,4 +104,46 @@ TEST(EpisodeScore, WithSeedRedrawsOnlyTheSeed) {
   EXPECT_EQ(t.seed, 77u);
   EXPECT_EQ(t.duration_s, s.duration_s);
   EXPECT_EQ(t.controllers.size(), s.controllers.size());
+}
+
+// docs/tuning.md's table of defaults and src/tune/default.yaml stay in step: every leaf is documented with its value.
+TEST(TuningSpec, TheDocumentedDefaultsAreTheEmbeddedOnes) {
+  std::ifstream in(std::string(IPBENCH_SOURCE_DIR) + "/docs/tuning.md");
+  std::map<std::string, std::string> documented;
+  bool inside = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("<!-- tuning-defaults") != std::string::npos) inside = true;
+    if (line.find("<!-- /tuning-defaults") != std::string::npos) inside = false;
+    if (!inside || line.rfind("| `", 0) != 0) continue;
+    const auto k0 = line.find('`') + 1, k1 = line.find('`', k0);
+    const auto c0 = line.find('|', k1) + 1, c1 = line.find('|', c0);
+    std::string cell = line.substr(c0, c1 - c0);
+    cell = cell.substr(cell.find_first_not_of(' '), cell.find_last_not_of(' ') - cell.find_first_not_of(' ') + 1);
+    documented[line.substr(k0, k1 - k0)] = cell;
+  }
+  std::function<void(const YAML::Node&, const std::string&)> check = [&](const YAML::Node& n, const std::string& path) {
+    for (const auto& kv : n) {
+      const std::string key = path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar();
+      if (kv.second.IsMap()) {
+        check(kv.second, key);
+        continue;
+      }
+      ASSERT_TRUE(documented.count(key)) << key << " is not in docs/tuning.md's table";
+      const YAML::Node doc = load_yaml_string(documented[key], "docs/tuning.md");
+      if (kv.second.IsSequence()) {
+        ASSERT_TRUE(doc.IsSequence()) << key;
+        ASSERT_EQ(doc.size(), kv.second.size()) << key;
+        for (std::size_t i = 0; i < doc.size(); ++i) EXPECT_EQ(doc[i].as<double>(), kv.second[i].as<double>()) << key;
+      } else {
+        try {
+          EXPECT_EQ(doc.as<double>(), kv.second.as<double>()) << key;
+        } catch (const YAML::Exception&) {
+          EXPECT_EQ(doc.as<std::string>(), kv.second.as<std::string>()) << key;
+        }
+      }
+      documented.erase(key);
+    }
+  };
+  check(load_yaml_string(default_tuning_yaml(), "default.yaml"), "");
+  for (const auto& [k, v] : documented) ADD_FAILURE() << "docs/tuning.md documents " << k << ", which has no default";
 }
