@@ -129,6 +129,7 @@ add_library(ipbench_engine STATIC
   src/engine/experiment.cpp
   src/engine/work_pool.cpp
   src/engine/process_pool.cpp
+  src/engine/plant_samples.cpp
   src/engine/controller_runs.cpp)
 target_link_libraries(ipbench_engine PUBLIC ipbench_sim Threads::Threads PRIVATE fmt::fmt)
 

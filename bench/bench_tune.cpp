@@ -49,7 +49,10 @@ void BM_TuningPerEpisode(benchmark::State& state, const std::string& controller)
   const engine::Experiment ex = experiment(controller);
   const tune::TuningSpec spec = tune::tuning_spec(ex.scenario(), {});
   const tune::TuneTarget target = tune::make_target(ex, ex.scenario().controllers.at(0));
-  for (auto _ : state) benchmark::DoNotOptimize(tune::optimize(ex, target, spec, 0, false));
+  const tune::EpisodeSet episodes = tune::make_episodes(ex, spec, [](const std::vector<std::string>&) -> sim::Scenario {
+    throw std::logic_error("no Monte Carlo plants in this benchmark");
+  });
+  for (auto _ : state) benchmark::DoNotOptimize(tune::optimize(ex, target, spec, episodes.tuning, 0, false));
   state.counters["episodes"] = spec.episodes_used();
 }
 
@@ -118,7 +121,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  const double seeds = 2.0;  // episodes per candidate (the default tuning seeds)
+  const double seeds = 2.0;  // episodes per candidate (the default tuning seeds, no Monte Carlo plants)
   for (const auto& c : controllers) {
     auto time = [&](const std::string& name) {
       const auto it = reporter.times.find(name);

@@ -11,6 +11,7 @@
 
 #include "api/config.hpp"
 #include "app/writers.hpp"
+#include "engine/plant_samples.hpp"
 #include "control/frequency.hpp"
 #include "control/lti.hpp"
 
@@ -232,15 +233,7 @@ json Table4Runner::linear_json(const std::string& preset, const std::string& nam
 
 // The perturbed plant parameters of Monte Carlo sample k: one stream per sample, independent of sharding.
 std::vector<std::string> Table4Runner::monte_carlo_sets(const std::string& preset, int k) const {
-  std::mt19937_64 rng(spec_.mc_seed * 1000003ULL + static_cast<std::uint64_t>(k));
-  std::uniform_real_distribution<double> u(1.0 - spec_.mc_uncertainty, 1.0 + spec_.mc_uncertainty);
-  const control::CartPoleParameters p = presets_.at(preset).model().parameters();
-  const double factors[5] = {u(rng), u(rng), u(rng), u(rng), u(rng)};
-  return {"plant.cart_mass_kg=" + num(p.cart_mass_kg * factors[0]),
-          "plant.pole_mass_kg=" + num(p.pole_mass_kg * factors[1]),
-          "plant.pole_inertia_kgm2=" + num(p.pole_inertia_kgm2 * factors[2]),
-          "plant.pole_com_length_m=" + num(p.pole_com_length_m * factors[3]),
-          "plant.cart_damping_Nspm=" + num(p.cart_damping_Nspm * factors[4])};
+  return engine::perturbed_plant_sets(presets_.at(preset).model().parameters(), spec_.mc_seed, k, spec_.mc_uncertainty);
 }
 
 json Table4Runner::run(const Item& it, double* step_cost_ns) const {

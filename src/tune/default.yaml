@@ -8,6 +8,9 @@ population: 12           # candidates per generation (CMA-ES lambda, NSGA-II pop
 step_size: 0.1           # CMA-ES initial step as a fraction of each tunable's (log) range
 episodes:                # the fixed episodes every candidate of every controller is scored on
   seeds: [1001, 1002]    # noise and stochastic-force seeds (the scenario's `seed` per episode)
+  plants: 0              # Monte Carlo plants per seed (0: the scenario's plant only); a candidate costs seeds x plants
+  plant_uncertainty: 0.3 # each plant parameter (masses, inertia, CoM distance, cart damping) scaled by U(1 -+ this)
+  plant_seed: 101        # tuning plants: stream (plant_seed, k); test plants (plant_seed + 1, k); Table 4 draws from 2020
 test_seeds: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008]  # held-out seeds of every reported number
 cost:                    # J = sum over episodes of int (w_theta theta^2 + w_x (x - r)^2 + w_u u^2) dt, / episodes
   theta_weight: 10000.0  # w_theta [1/(rad^2 s)]: (theta / 0.01 rad)^2

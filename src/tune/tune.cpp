@@ -20,6 +20,7 @@
 #include "app/output_folder.hpp"
 #include "app/writers.hpp"
 #include "engine/controller_runs.hpp"
+#include "engine/plant_samples.hpp"
 #include "tune/tune_report.hpp"
 #include "tune_default_yaml.hpp"
 
@@ -29,14 +30,14 @@ using nlohmann::json;
 
 const char* default_tuning_yaml() { return tune_default_yaml; }
 
+int TuningSpec::episodes_per_candidate() const { return static_cast<int>(seeds.size()) * std::max(1, plants); }
+
 int TuningSpec::candidates_per_restart() const {
-  const int per_restart = budget_episodes / (restarts * static_cast<int>(seeds.size()));
+  const int per_restart = budget_episodes / (restarts * episodes_per_candidate());
   return population * (per_restart / population);
 }
 
-int TuningSpec::episodes_used() const {
-  return candidates_per_restart() * restarts * static_cast<int>(seeds.size());
-}
+int TuningSpec::episodes_used() const { return candidates_per_restart() * restarts * episodes_per_candidate(); }
 
 namespace {
 
@@ -94,6 +95,9 @@ TuningSpec tuning_spec(const sim::Scenario& s, const SpecOverrides& o) {
   t.step_size = b.get_double("step_size", Range{0.0, 1.0, true});
   ConfigBlock ep = b.child("episodes");
   t.seeds = seed_list(ep, "seeds");
+  t.plants = ep.get_int("plants", Range::closed(0, 10000));
+  t.plant_uncertainty = ep.get_double("plant_uncertainty", Range{0.0, 1.0, true}.finite());
+  t.plant_seed = static_cast<std::uint64_t>(ep.get_int("plant_seed", Range::non_negative()));
   ep.finish();
   t.test_seeds = seed_list(b, "test_seeds");
   for (auto v : t.test_seeds)
@@ -112,12 +116,12 @@ TuningSpec tuning_spec(const sim::Scenario& s, const SpecOverrides& o) {
   t.front.max_points = f.get_int("max_points", Range::closed(2, 1000));
   f.finish();
   b.finish();
-  const int minimum = 2 * t.population * t.restarts * static_cast<int>(t.seeds.size());
+  const int minimum = 2 * t.population * t.restarts * t.episodes_per_candidate();
   if (t.budget_episodes < minimum)
     throw ConfigError(fmt::format(
-        "{}: tuning.budget_episodes: expected at least 2 generations = 2 x population {} x restarts {} x seeds {} = {} "
-        "episodes, got {}",
-        s.file, t.population, t.restarts, t.seeds.size(), minimum, t.budget_episodes));
+        "{}: tuning.budget_episodes: expected at least 2 generations = 2 x population {} x restarts {} x episodes per "
+        "candidate {} = {} episodes, got {}",
+        s.file, t.population, t.restarts, t.episodes_per_candidate(), minimum, t.budget_episodes));
   t.resolved = b.resolved();
   t.resolved["budget_episodes"] = t.budget_episodes;
   t.resolved["seed"] = t.seed;
@@ -166,6 +170,26 @@ sim::Scenario with_seed(const sim::Scenario& scenario, std::uint64_t seed) {
   return s;
 }
 
+EpisodeSet make_episodes(const engine::Experiment& ex, const TuningSpec& spec,
+                         const std::function<sim::Scenario(const std::vector<std::string>&)>& variant) {
+  EpisodeSet set;
+  auto fill = [&](const std::vector<std::uint64_t>& seeds, std::uint64_t plant_seed, std::vector<Episode>& out) {
+    if (spec.plants == 0) {
+      for (auto seed : seeds) out.push_back({with_seed(ex.scenario(), seed), &ex.model(), -1});
+      return;
+    }
+    for (int k = 0; k < spec.plants; ++k) {
+      const sim::Scenario s =
+          variant(engine::perturbed_plant_sets(ex.model().parameters(), plant_seed, k, spec.plant_uncertainty));
+      set.plants.push_back(std::make_unique<plant::CartPoleModel>(sim::load_plant(s)));
+      for (auto seed : seeds) out.push_back({with_seed(s, seed), set.plants.back().get(), k});
+    }
+  };
+  fill(spec.seeds, spec.plant_seed, set.tuning);
+  fill(spec.test_seeds, spec.plant_seed + 1, set.test);
+  return set;
+}
+
 namespace {
 
 // One candidate's scores over the tuning episodes (means per episode).
@@ -182,10 +206,9 @@ struct CandidateScore {
 // Scores candidates and keeps the log of every one (the optimizers see only the unit box).
 class Evaluator {
  public:
-  Evaluator(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec)
-      : ex_(ex), target_(target), spec_(spec) {
-    for (auto seed : spec.seeds) episodes_.push_back(with_seed(ex.scenario(), seed));
-  }
+  Evaluator(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec,
+            const std::vector<Episode>& episodes)
+      : ex_(ex), target_(target), spec_(spec), episodes_(episodes) {}
 
   CandidateScore score(const YAML::Node& block, bool rethrow_config_error) const {
     CandidateScore c;
@@ -201,8 +224,9 @@ class Evaluator {
       c.note = e.what();
       return c;
     }
-    for (const sim::Scenario& s : episodes_) {
-      const sim::RunResult r = engine::Experiment::run(*cc.controller, s, ex_.model());
+    for (const Episode& ep : episodes_) {
+      const sim::Scenario& s = ep.scenario;
+      const sim::RunResult r = engine::Experiment::run(*cc.controller, s, *ep.model);
       const EpisodeScore e = score_episode(r, s, spec_.cost);
       c.cost += (e.state_cost + e.input_cost + e.penalty) / K;
       c.front_cost += (e.state_cost + e.penalty) / K;
@@ -211,7 +235,8 @@ class Evaluator {
       c.settling_s += (r.metrics.settled && !e.failed ? r.metrics.settling_time_s : std::nan("")) / K;
       if (e.failed) {
         if (c.failed_episodes == 0)
-          c.note = fmt::format("seed {}: {} at t = {:.3f} s", s.seed, sim::failure_reason_name(r.failure), r.failure_time_s);
+          c.note = fmt::format("seed {}{}: {} at t = {:.3f} s", s.seed, ep.plant >= 0 ? fmt::format(", plant {}", ep.plant) : "",
+                               sim::failure_reason_name(r.failure), r.failure_time_s);
         ++c.failed_episodes;
       }
     }
@@ -247,7 +272,7 @@ class Evaluator {
   const engine::Experiment& ex_;
   const TuneTarget& target_;
   const TuningSpec& spec_;
-  std::vector<sim::Scenario> episodes_;
+  const std::vector<Episode>& episodes_;
   json log_ = json::array();
 };
 
@@ -281,8 +306,9 @@ unsigned restart_seed(const TuningSpec& spec, int restart) {
 
 }  // namespace
 
-std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, int restart, bool front) {
-  auto evaluator = std::make_shared<Evaluator>(ex, target, spec);
+std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec,
+                     const std::vector<Episode>& episodes, int restart, bool front) {
+  auto evaluator = std::make_shared<Evaluator>(ex, target, spec, episodes);
   const std::size_t n = target.tunables.size();
   const unsigned seed = restart_seed(spec, restart);
   const auto lambda = static_cast<pagmo::population::size_type>(spec.population);
@@ -323,22 +349,25 @@ std::string optimize(const engine::Experiment& ex, const TuneTarget& target, con
 
 namespace {
 
-// Test-seed metrics of one block, per seed.
-json test_block(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, const YAML::Node& block) {
+// Test-episode metrics of one block, per episode.
+json test_block(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec,
+                const std::vector<Episode>& episodes, const YAML::Node& block) {
   json out = json::array();
   engine::ConfiguredController cc;
   try {
     cc = ex.configure({target.entry.name, target.entry.type, block});
   } catch (const ConfigError& e) {
-    for (auto seed : spec.test_seeds) out.push_back({{"seed", seed}, {"failed", true}, {"reason", std::string("design failed: ") + e.what()}});
+    for (const Episode& ep : episodes)
+      out.push_back({{"seed", ep.scenario.seed}, {"plant", ep.plant}, {"failed", true}, {"reason", std::string("design failed: ") + e.what()}});
     return out;
   }
-  for (auto seed : spec.test_seeds) {
-    const sim::Scenario s = with_seed(ex.scenario(), seed);
-    const sim::RunResult r = engine::Experiment::run(*cc.controller, s, ex.model());
+  for (const Episode& ep : episodes) {
+    const sim::Scenario& s = ep.scenario;
+    const sim::RunResult r = engine::Experiment::run(*cc.controller, s, *ep.model);
     const EpisodeScore e = score_episode(r, s, spec.cost);
     const sim::Metrics& m = r.metrics;
-    json j = {{"seed", seed},
+    json j = {{"seed", s.seed},
+              {"plant", ep.plant},
               {"failed", r.failure != sim::FailureReason::none},
               {"reason", sim::failure_reason_name(r.failure)},
               {"cost", e.state_cost + e.input_cost + e.penalty},
@@ -386,6 +415,12 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
   std::vector<TuneTarget> targets;
   for (const sim::ControllerEntry& e : s.controllers) targets.push_back(make_target(ex, e));
 
+  // Monte Carlo plants are loaded here, before any worker starts: a bad perturbed plant is bad input.
+  const EpisodeSet episodes = make_episodes(ex, spec, [&](const std::vector<std::string>& sets) {
+    sim::ScenarioOverrides v = o.overrides;
+    v.set.insert(v.set.end(), sets.begin(), sets.end());
+    return sim::load_scenario(o.scenario_path, v);
+  });
   app::OutputFolder out(out_dir, "tuning.json");
   const engine::IsolationOptions iso = engine::isolation_for(s, o.isolation);
   const std::vector<bool> modes = spec.front.enabled ? std::vector<bool>{false, true} : std::vector<bool>{false};
@@ -402,14 +437,14 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
   opt_iso.label = [&](std::size_t i) {
     return fmt::format("tune/{}/{}{}", targets[items[i].target].entry.name, items[i].front ? "front/" : "", items[i].restart);
   };
-  log << fmt::format("tuning {} controller(s) of {} ({}): {} episodes each ({} seeds x {} candidates x {} restarts){}\n",
-                     targets.size(), s.name, s.preset, spec.episodes_used(), spec.seeds.size(),
+  log << fmt::format("tuning {} controller(s) of {} ({}): {} episodes each ({} per candidate x {} candidates x {} restarts){}\n",
+                     targets.size(), s.name, s.preset, spec.episodes_used(), spec.episodes_per_candidate(),
                      spec.candidates_per_restart(), spec.restarts, spec.front.enabled ? ", and as much again for the front" : "");
   const std::vector<std::string> runs = engine::map_contained<std::string>(
       items.size(),
       [&](std::size_t i) {
         const Item& it = items[i];
-        return optimize(ex, targets[it.target], spec, it.restart, it.front);
+        return optimize(ex, targets[it.target], spec, episodes.tuning, it.restart, it.front);
       },
       engine::text_codec(worker_failure_json), {.jobs = o.jobs, .unit = "optimizer runs", .progress = o.progress}, opt_iso);
 
@@ -465,7 +500,7 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
         const TestItem& t = tests[i];
         const TuneTarget& target = targets[t.target];
         const YAML::Node block = t.values.empty() ? target.entry.block : with_values(target.base_block, target.tunables, t.values);
-        return test_block(ex, target, spec, block).dump();
+        return test_block(ex, target, spec, episodes.test, block).dump();
       },
       engine::text_codec(worker_failure_json), {.jobs = o.jobs, .unit = "test evaluations", .progress = o.progress}, test_iso);
   for (std::size_t c = 0; c < targets.size(); ++c) {

@@ -3,6 +3,8 @@
 // budget of simulated episodes, on the same cost and the same tuning episodes, and reported on held-out test seeds.
 // docs/tuning.md explains the objective, the budget accounting and what is deterministic.
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -40,12 +42,17 @@ struct TuningSpec {
   double step_size = 0.0;
   std::vector<std::uint64_t> seeds;       ///< tuning episodes
   std::vector<std::uint64_t> test_seeds;  ///< held out: every reported number
+  int plants = 0;                 ///< Monte Carlo plants per seed (0: the scenario's plant only)
+  double plant_uncertainty = 0.0; ///< each plant parameter scaled by U(1 - u, 1 + u)
+  std::uint64_t plant_seed = 0;   ///< tuning plants: stream (plant_seed, k); test plants: (plant_seed + 1, k)
   CostWeights cost;
   FrontOptions front;
   YAML::Node resolved;
+  /// Episodes one candidate costs: seeds x max(1, plants).
+  int episodes_per_candidate() const;
   /// Candidates one optimizer run (one restart) evaluates: population x generations (budget rounded down).
   int candidates_per_restart() const;
-  /// Episodes every controller uses: candidates_per_restart x restarts x seeds (<= budget_episodes).
+  /// Episodes every controller uses: candidates_per_restart x restarts x episodes_per_candidate (<= budget).
   int episodes_used() const;
 };
 
@@ -76,6 +83,22 @@ EpisodeScore score_episode(const sim::RunResult& run, const sim::Scenario& scena
 /// A scenario for episode seed `seed`: the noise and the stochastic forces redrawn, all else the same.
 sim::Scenario with_seed(const sim::Scenario& scenario, std::uint64_t seed);
 
+/// One episode: a scenario (its seed set) on a plant; controllers are designed on the experiment's nominal plant.
+struct Episode {
+  sim::Scenario scenario;
+  const plant::CartPoleModel* model = nullptr;
+  int plant = -1;  ///< Monte Carlo plant index (-1: the nominal plant)
+};
+/// The tuning and the test episodes of a spec, and the Monte Carlo plants they run on (owned here).
+struct EpisodeSet {
+  std::vector<std::unique_ptr<plant::CartPoleModel>> plants;
+  std::vector<Episode> tuning, test;
+};
+/// Builds the episodes: seeds x plants. `variant(sets)` loads the scenario with more --set assignments (a Monte
+/// Carlo plant's parameters); ConfigError when a perturbed plant cannot be loaded.
+EpisodeSet make_episodes(const engine::Experiment& ex, const TuningSpec& spec,
+                         const std::function<sim::Scenario(const std::vector<std::string>&)>& variant);
+
 /// What one controller is tuned from: its tunables, its block over the defaults (the base every candidate edits)
 /// and the default values of the tunables.
 struct TuneTarget {
@@ -88,7 +111,8 @@ struct TuneTarget {
 TuneTarget make_target(const engine::Experiment& ex, const sim::ControllerEntry& entry);
 /// One optimizer run (restart r; CMA-ES, or NSGA-II for the front) of one controller in this process: the log of
 /// every candidate in evaluation order (values, cost, front_cost, effort, failed_episodes, note) as JSON.
-std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec, int restart, bool front);
+std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec,
+                     const std::vector<Episode>& episodes, int restart, bool front);
 
 struct TuneOptions {
   std::string scenario_path;

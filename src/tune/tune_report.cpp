@@ -59,7 +59,10 @@ TestSummary test_summary(const json& rows) {
   for (const json& r : rows) {
     ++t.episodes;
     if (r.value("failed", false)) {
-      if (t.failed++ == 0) t.first_failure = fmt::format("seed {}: {}", r["seed"].get<std::uint64_t>(), r.value("reason", std::string()));
+      if (t.failed++ == 0)
+        t.first_failure = fmt::format("seed {}{}: {}", r["seed"].get<std::uint64_t>(),
+                                      r.value("plant", -1) >= 0 ? fmt::format(", plant {}", r.value("plant", -1)) : "",
+                                      r.value("reason", std::string()));
     }
     if (!r.contains("max_abs_theta_rad")) {  // the design failed: no run
       t.cost = t.max_abs_theta_rad = t.control_energy_N2s = t.max_abs_u_N = kNaN;
@@ -84,7 +87,7 @@ TestSummary test_summary(const json& rows) {
 }
 
 void summarize(ControllerTuning& r, const TuningSpec& spec) {
-  const int K = static_cast<int>(spec.seeds.size());
+  const int K = spec.episodes_per_candidate();
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t restart = 0; restart < r.candidates.size(); ++restart) {
     const json& log = r.candidates[restart];
@@ -179,12 +182,16 @@ std::string how_made(const TuneReportInputs& in) {
       "Made by `ipbench tune {}` (preset {}, revision {}). Objective: J = mean over the tuning episodes of "
       "int (w_theta theta^2 + w_x (x - r)^2 + w_u u^2) dt with w_theta = {}, w_x = {}, w_u = {}, plus {} x (1 + the "
       "fraction of the run not reached) per failed episode. Budget: {} episodes per controller ({} used by each: "
-      "{} tuning seeds [{}] x {} candidates x {} restarts; CMA-ES, population {}, optimizer seed {}). "
-      "Reported on the held-out test seeds [{}].",
+      "{} tuning seeds [{}]{} x {} candidates x {} restarts; CMA-ES, population {}, optimizer seed {}). "
+      "Reported on the held-out test seeds [{}]{}.",
       in.scenario.file, in.scenario.preset, in.provenance.value("git_revision", std::string("unknown")), spec.cost.theta_weight,
       spec.cost.x_weight, spec.cost.u_weight, spec.cost.failure_penalty, spec.budget_episodes, spec.episodes_used(),
-      spec.seeds.size(), seeds_text(spec.seeds), spec.candidates_per_restart(), spec.restarts, spec.population, spec.seed,
-      seeds_text(spec.test_seeds));
+      spec.seeds.size(), seeds_text(spec.seeds),
+      spec.plants > 0 ? fmt::format(" x {} Monte Carlo plants (+/-{} %, seed {})", spec.plants, 100 * spec.plant_uncertainty,
+                                    spec.plant_seed)
+                      : "",
+      spec.candidates_per_restart(), spec.restarts, spec.population, spec.seed, seeds_text(spec.test_seeds),
+      spec.plants > 0 ? fmt::format(" on {} other plants (seed {})", spec.plants, spec.plant_seed + 1) : "");
 }
 
 std::string png(mglGraph& gr) { return report::png_from_rgb(gr.GetRGB(), gr.GetWidth(), gr.GetHeight()); }
@@ -383,6 +390,9 @@ void write_tune_report(const TuneReportInputs& in) {
             {"budget_episodes", spec.budget_episodes},
             {"episodes_used_per_controller", spec.episodes_used()},
             {"tuning_seeds", spec.seeds},
+            {"monte_carlo_plants", {{"plants", spec.plants}, {"uncertainty", spec.plant_uncertainty},
+                                    {"tuning_plant_seed", spec.plant_seed}, {"test_plant_seed", spec.plant_seed + 1}}},
+            {"episodes_per_candidate", spec.episodes_per_candidate()},
             {"test_seeds", spec.test_seeds},
             {"optimizer", {{"scalar", "pagmo cmaes (memory, force_bounds; one evolve per generation)"},
                            {"front", "pagmo nsga2"},

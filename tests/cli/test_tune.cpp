@@ -141,3 +141,20 @@ TEST(TuneCli, BadInputIsExit2AndWritesNothing) {
     EXPECT_FALSE(fs::exists(out)) << args;
   }
 }
+
+TEST(TuneCli, MonteCarloPlantsMultiplyTheEpisodesAndTheTestsUseOtherPlants) {
+  const fs::path out = tmp_dir("tune_mc");
+  const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --budget 96 --set tuning.episodes.plants=2 "
+                                                     "--set tuning.test_seeds=[7]"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = read_json(out / "tuning.json");
+  EXPECT_EQ(j["episodes_per_candidate"], 4);  // 2 seeds x 2 plants
+  EXPECT_EQ(j["episodes_used_per_controller"], 96);
+  EXPECT_EQ(j["controllers"]["lqr"]["best_cost_after_episode"].size(), 96u);
+  const nlohmann::json& rows = j["controllers"]["lqr"]["tuned"]["test"]["per_seed"];
+  ASSERT_EQ(rows.size(), 2u);  // 1 test seed x 2 test plants
+  EXPECT_EQ(rows[0]["plant"], 0);
+  EXPECT_EQ(rows[1]["plant"], 1);
+  // The two test plants differ, so the same block gives two different runs.
+  EXPECT_NE(rows[0]["max_abs_theta_rad"].get<double>(), rows[1]["max_abs_theta_rad"].get<double>());
+}
