@@ -236,6 +236,7 @@ int command_render(const RenderOptions& o, std::ostream& log) {
                          {"scenario", s.name},
                          {"scenario_file", s.file},
                          {"preset", s.preset},
+                         {"tuned_from", s.tuned_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.tuned_from)},
                          {"disturbance", s.disturbances.describe()},
                          {"controllers", metrics},
                          {"provenance", app::provenance_json()}};
