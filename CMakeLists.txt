@@ -14,6 +14,10 @@ option(IPBENCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 if(IPBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting glibc's malloc alignment under ASan (__SANITIZE_ADDRESS__) and switches to its own aligned
+  # allocator, while the prebuilt libpagmo (Eigen members in its classes) uses plain malloc: a pagmo object freed
+  # by our code would then be freed the wrong way. glibc's malloc is 16-byte aligned on x86-64, as Eigen needs.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
 
