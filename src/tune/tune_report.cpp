@@ -23,7 +23,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string num(double v, const char* f = "{:.4g}") { return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : "-"; }
 
-json test_json(const TestSummary& t) {
+// per_seed: also the raw row of every test episode (for the default and the tuned block; front points and level
+// picks give their means only, their rows would be most of the file).
+json test_json(const TestSummary& t, bool per_seed = true) {
   return {{"episodes", t.episodes},
           {"failed", t.failed},
           {"settled", t.settled},
@@ -33,7 +35,7 @@ json test_json(const TestSummary& t) {
           {"control_energy_N2s", t.control_energy_N2s},
           {"max_abs_u_N", t.max_abs_u_N},
           {"first_failure", t.first_failure},
-          {"per_seed", t.per_seed}};
+          {"per_seed", per_seed ? t.per_seed : json(nullptr)}};
 }
 
 json values_json(const std::vector<Tunable>& tunables, const std::vector<double>& values) {
@@ -356,13 +358,13 @@ void write_tune_report(const TuneReportInputs& in) {
       json f = json::array();
       for (const FrontPoint& p : r.front)
         f.push_back({{"values", values_json(r.tunables, p.values)}, {"front_cost", p.front_cost}, {"effort", p.effort},
-                     {"test", test_json(p.test)}});
+                     {"test", test_json(p.test, false)}});
       c["front"] = f;
       json levels = json::array();
       for (const LevelPicks& l : r.levels) {
         auto pick = [&](const std::optional<LevelPick>& p) {
           return p ? json{{"values", values_json(r.tunables, p->values)}, {"tuning_effort", p->effort},
-                          {"tuning_value", p->tuning_value}, {"test", test_json(p->test)}}
+                          {"tuning_value", p->tuning_value}, {"test", test_json(p->test, false)}}
                    : json(nullptr);
         };
         levels.push_back({{"level", l.level}, {"best_peak", pick(l.best_peak)}, {"best_settling", pick(l.best_settling)}});
