@@ -5,7 +5,7 @@ duration_s: 6
 seed: 1
 plant:
   model: builtin
-  preset: paper
+  preset: ctms
   cart_mass_kg: 0.5
   pole_mass_kg: 0.20000000000000001
   pole_inertia_kgm2: 0.0060000000000000001
@@ -14,6 +14,7 @@ plant:
   gravity_mps2: 9.8000000000000007
   slide_joint: cart_slide
   hinge_joint: pole_hinge
+  actuator: ~
   hinge_sign: 1
   timestep_s: 0.001
   integrator: RK4

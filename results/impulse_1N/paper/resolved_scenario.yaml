@@ -14,6 +14,7 @@ plant:
   gravity_mps2: 9.8000000000000007
   slide_joint: cart_slide
   hinge_joint: pole_hinge
+  actuator: ~
   hinge_sign: 1
   timestep_s: 0.001
   integrator: RK4

@@ -14,6 +14,7 @@ plant:
   gravity_mps2: 9.8000000000000007
   slide_joint: cart_slide
   hinge_joint: pole_hinge
+  actuator: ~
   hinge_sign: 1
   timestep_s: 0.001
   integrator: RK4
@@ -150,7 +151,11 @@ controllers:
       p: 6
       N: 8
     horizon_s: 2
-    q1: 1000
+    q1:
+      - [1000]
+      - [1000]
+    q_dx:
+      - [0, 0, 0, 0]
     R1: 1
     weighting:
       alpha: 2

@@ -1,0 +1,9 @@
+# Tuned block of controller lqr (lqr) for scenarios/impulse_1N.yaml (preset paper): `ipbench run|table4|render ... --tuned DIR` reads it.
+# Made by `ipbench tune scenarios/impulse_1N.yaml` (preset paper, revision 5b50624c788276d77202d48c27bada5436229362). Objective: J = mean over the tuning episodes of int (w_theta theta^2 + w_x (x - r)^2 + w_u u^2) dt with w_theta = 10000, w_x = 100, w_u = 1, plus 100 x (1 + the fraction of the run not reached) per failed episode. Budget: 480 episodes per controller (480 used by each: 2 tuning seeds [1001, 1002] x 240 candidates x 1 restarts; CMA-ES, population 12, optimizer seed 1). Reported on the held-out test seeds [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008].
+Q: {diag: [142.52098759129439, 0.01422286735133043, 9449.8086419319006, 0.27521858977237523]}
+R: 1.0
+ideal_full_state: false
+estimator:
+  process_noise: 16.176712676292318
+  measurement_noise: 6.9395461379766866e-05
+type: lqr
