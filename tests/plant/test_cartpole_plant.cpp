@@ -1,6 +1,7 @@
 // Tests of the MuJoCo cart-pole plant: the built-in MJCF against the preset table, the numeric
 // linearization against the analytic model, the sign convention, conservation laws, and load errors.
 #include "plant/cartpole_plant.hpp"
+#include "temp_xml.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -49,21 +50,7 @@ PlantOptions other_options() {
   return o;
 }
 
-// A model file written for one test and removed after it.
-class TempXml {
- public:
-  TempXml(const std::string& tag, const std::string& xml)
-      : path_((std::filesystem::temp_directory_path() /
-               ("ipbench_test_plant_" + tag + "_" + std::to_string(::getpid()) + ".xml"))
-                  .string()) {
-    std::ofstream(path_) << xml;
-  }
-  ~TempXml() { std::filesystem::remove(path_); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using ipbench::test::TempXml;
 
 // A minimal cart-pole MJCF; pieces can be replaced to make broken variants.
 std::string cartpole_xml(const std::string& pole_inertial = R"(<inertial pos="0 0 0.3" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)",
@@ -626,7 +613,7 @@ TEST(LoadErrors, MissingFile) {
 }
 
 TEST(LoadErrors, MalformedXml) {
-  const TempXml f("malformed", "<mujoco><worldbody><body name='a'></worldbody></mujoco>");
+  const TempXml f("plant_malformed", "<mujoco><worldbody><body name='a'></worldbody></mujoco>");
   PlantOptions o;
   o.model_path = f.path();
   expect_plant_error([&] { CartPoleModel::load(o); }, {f.path() + ": mujoco: "});
@@ -660,7 +647,7 @@ TEST(LoadErrors, WrongJointTypes) {
 }
 
 TEST(LoadErrors, ExtraDegreesOfFreedom) {
-  const TempXml f("three_dof", cartpole_xml(R"(<inertial pos="0 0 0.3" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)",
+  const TempXml f("plant_three_dof", cartpole_xml(R"(<inertial pos="0 0 0.3" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)",
                                             R"(<body pos="0 0 0.6"><joint name="second" type="hinge" axis="0 1 0"/>
                                                <inertial pos="0 0 0.1" mass="0.05" diaginertia="1e-4 1e-4 1e-6"/></body>)"));
   PlantOptions o;
@@ -702,7 +689,7 @@ TEST(LoadErrors, BadOverrides) {
 
 TEST(LoadErrors, InertiaOverrideNeedsHingeAlongAPrincipalAxis) {
   // Principal frame turned 30 degrees about x: the hinge axis (y) is no longer a principal axis.
-  const TempXml f("tilted", cartpole_xml(R"(<inertial pos="0 0 0.3" mass="0.2" axisangle="1 0 0 0.5236" diaginertia="0.3 0.2 0.1"/>)"));
+  const TempXml f("plant_tilted", cartpole_xml(R"(<inertial pos="0 0 0.3" mass="0.2" axisangle="1 0 0 0.5236" diaginertia="0.3 0.2 0.1"/>)"));
   PlantOptions o;
   o.model_path = f.path();
   const auto model = CartPoleModel::load(o);  // fine without the override
@@ -722,7 +709,7 @@ TEST(LoadErrors, InertiaOverrideMustKeepTheTriangleInequality) {
 // tests/plant/test_foreign_models.cpp.
 
 TEST(LoadErrors, LengthOverrideNeedsAnArm) {
-  const TempXml f("on_axis", cartpole_xml(R"(<inertial pos="0 0 0" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
+  const TempXml f("plant_on_axis", cartpole_xml(R"(<inertial pos="0 0 0" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
   PlantOptions o;
   o.model_path = f.path();
   o.pole_com_length_m = 0.3;
@@ -730,7 +717,7 @@ TEST(LoadErrors, LengthOverrideNeedsAnArm) {
 }
 
 TEST(LoadErrors, PoleMustRideOnTheCart) {
-  const TempXml f("sibling", R"(<mujoco><worldbody>
+  const TempXml f("plant_sibling", R"(<mujoco><worldbody>
       <body name="cart"><joint name="cart_slide" type="slide" axis="1 0 0"/>
         <inertial pos="0 0 0" mass="0.5" diaginertia="1e-3 1e-3 1e-3"/></body>
       <body name="pole"><joint name="pole_hinge" type="hinge" axis="0 -1 0"/>

@@ -14,6 +14,7 @@
 #include "control/linear_model.hpp"
 #include "control/lti.hpp"
 #include "plant/cartpole_plant.hpp"
+#include "temp_xml.hpp"
 
 // GCC 12 at -O2 flags assigning a string to PlantOptions' optional strings as "may be used uninitialized": a known
 // false positive of that compiler.
@@ -31,21 +32,7 @@ std::string third_party(const std::string& rel) {
   return (std::filesystem::path(ipbench::plant::builtin_model_path()).parent_path() / "third_party" / rel).string();
 }
 
-// A model file written for one test and removed after it.
-class TempXml {
- public:
-  TempXml(const std::string& tag, const std::string& xml)
-      : path_((std::filesystem::temp_directory_path() /
-               ("ipbench_test_foreign_" + tag + "_" + std::to_string(::getpid()) + ".xml"))
-                  .string()) {
-    std::ofstream(path_) << xml;
-  }
-  ~TempXml() { std::filesystem::remove(path_); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using ipbench::test::TempXml;
 
 // A cart-pole MJCF with the built-in model's joint names; pieces replaced per test. Angles in radians.
 std::string xml(const std::string& pole_body_attributes, const std::string& hinge_attributes,
@@ -119,10 +106,10 @@ TEST(UprightEquilibrium, OffsetCentreOfMassMatchesTheAnalyticAngle) {
   // drawn vertically (centre of mass sqrt(0.1^2 + 0.3^2) up) is the same body. The hinge axis is -y: turning by
   // q about -y takes (x, z) to (x cos q - z sin q, ...), upright at q0 = atan2(0.1, 0.3).
   const std::string inertia = R"(mass="0.2" diaginertia="0.02 0.02 0.02")";
-  const TempXml tilted("offset", xml("", R"(axis="0 -1 0")", "<inertial pos=\"0.1 0 0.3\" " + inertia + "/>"));
+  const TempXml tilted("foreign_offset", xml("", R"(axis="0 -1 0")", "<inertial pos=\"0.1 0 0.3\" " + inertia + "/>"));
   char length[32];
   std::snprintf(length, sizeof length, "%.17g", std::sqrt(0.1 * 0.1 + 0.3 * 0.3));
-  const TempXml vertical("offset_vertical",
+  const TempXml vertical("foreign_offset_vertical",
                          xml("", R"(axis="0 -1 0")", std::string("<inertial pos=\"0 0 ") + length + "\" " + inertia + "/>"));
   const auto model = CartPoleModel::load(options_for(tilted.path()));
   EXPECT_NEAR(model.upright_hinge_qpos_rad(), std::atan2(0.1, 0.3), 1e-12);
@@ -136,8 +123,8 @@ TEST(UprightEquilibrium, OffsetCentreOfMassMatchesTheAnalyticAngle) {
 TEST(UprightEquilibrium, RotatedBodyAndHingeRefAreTakenFromMujocosKinematics) {
   // The pole body is turned 0.2 rad about +y (top toward +x) and the hinge has ref = 0.05 (qpos = ref is the drawn
   // pose, so qpos = 0 turns it 0.05 further toward +x): upright at hinge qpos 0.2 + 0.05 about the -y axis.
-  const TempXml tilted("rotated", xml(R"(axisangle="0 1 0 0.2")", R"(axis="0 -1 0" ref="0.05")", kVerticalPole));
-  const TempXml vertical("rotated_vertical", xml("", R"(axis="0 -1 0")", kVerticalPole));
+  const TempXml tilted("foreign_rotated", xml(R"(axisangle="0 1 0 0.2")", R"(axis="0 -1 0" ref="0.05")", kVerticalPole));
+  const TempXml vertical("foreign_rotated_vertical", xml("", R"(axis="0 -1 0")", kVerticalPole));
   const auto model = CartPoleModel::load(options_for(tilted.path()));
   EXPECT_NEAR(model.upright_hinge_qpos_rad(), 0.25, 1e-12);
   expect_upright_at_theta_zero(model);
@@ -156,7 +143,7 @@ TEST(UprightEquilibrium, RotatedBodyAndHingeRefAreTakenFromMujocosKinematics) {
 }
 
 TEST(UprightEquilibrium, HangingPoleStandsUpAtPi) {
-  const TempXml f("hanging", xml("", R"(axis="0 -1 0")", R"(<inertial pos="0 0 -0.3" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
+  const TempXml f("foreign_hanging", xml("", R"(axis="0 -1 0")", R"(<inertial pos="0 0 -0.3" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
   const auto model = CartPoleModel::load(options_for(f.path()));
   EXPECT_NEAR(std::abs(model.upright_hinge_qpos_rad()), M_PI, 1e-12);
   expect_upright_at_theta_zero(model);
@@ -191,23 +178,23 @@ TEST(UprightEquilibrium, GymnasiumLoadsWithItsSmallTilt) {
 
 // ---------------------------------------------------------------------------------------------------------------
 TEST(NotACartPole, CentreOfMassOnTheHingeAxis) {
-  const TempXml f("on_axis", xml("", R"(axis="0 -1 0")", R"(<inertial pos="0 0 0" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
+  const TempXml f("foreign_on_axis", xml("", R"(axis="0 -1 0")", R"(<inertial pos="0 0 0" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
   expect_plant_error([&] { CartPoleModel::load(options_for(f.path())); },
                      {f.path() + ": ", "lies on the hinge axis", "no upright equilibrium"});
 }
 
 TEST(NotACartPole, VerticalOrTiltedHingeAxis) {
-  const TempXml vertical("vertical_axis", xml("", R"(axis="0 0 1")",
+  const TempXml vertical("foreign_vertical_axis", xml("", R"(axis="0 0 1")",
                                               R"(<inertial pos="0.3 0 0" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
   expect_plant_error([&] { CartPoleModel::load(options_for(vertical.path())); },
                      {vertical.path() + ": ", "'pole_hinge' is vertical", "no upright equilibrium"});
-  const TempXml tilted("tilted_axis", xml("", R"(axis="0 -1 0.1")", kVerticalPole));
+  const TempXml tilted("foreign_tilted_axis", xml("", R"(axis="0 -1 0.1")", kVerticalPole));
   expect_plant_error([&] { CartPoleModel::load(options_for(tilted.path())); },
                      {tilted.path() + ": ", "is not horizontal"});
 }
 
 TEST(NotACartPole, UprightOutsideTheHingeRange) {
-  const TempXml f("hanging_limited", xml("", R"(axis="0 -1 0" limited="true" range="-1 1")",
+  const TempXml f("foreign_hanging_limited", xml("", R"(axis="0 -1 0" limited="true" range="-1 1")",
                                          R"(<inertial pos="0 0 -0.3" mass="0.2" diaginertia="0.3 0.3 1e-6"/>)"));
   expect_plant_error([&] { CartPoleModel::load(options_for(f.path())); },
                      {f.path() + ": ", "outside its range [-1, 1] rad", "no upright equilibrium"});
@@ -215,7 +202,7 @@ TEST(NotACartPole, UprightOutsideTheHingeRange) {
 
 TEST(NotACartPole, SignIsCheckedAtTheEquilibrium) {
   // Upright at q0 = 0.25 (see above): hinge_sign -1 is wrong there as it is for the vertical pole.
-  const TempXml f("rotated_sign", xml(R"(axisangle="0 1 0 0.2")", R"(axis="0 -1 0" ref="0.05")", kVerticalPole));
+  const TempXml f("foreign_rotated_sign", xml(R"(axisangle="0 1 0 0.2")", R"(axis="0 -1 0" ref="0.05")", kVerticalPole));
   PlantOptions o = options_for(f.path());
   o.hinge_sign = -1;
   expect_plant_error([&] { CartPoleModel::load(o); }, {f.path() + ": ", "flip plant.hinge_sign"});
@@ -235,7 +222,7 @@ const std::string kBadMotors = kMotors +
        <motor name="one_sided" joint="cart_slide" gear="1" ctrllimited="true" ctrlrange="0 1"/>)";
 
 TEST(Actuator, GearScalesUAndTheTrajectoryEqualsTheForcePath) {
-  const TempXml f("motors", xml("", R"(axis="0 -1 0")", kVerticalPole, kMotors));
+  const TempXml f("foreign_motors", xml("", R"(axis="0 -1 0")", kVerticalPole, kMotors));
   PlantOptions o = options_for(f.path());
   const auto force_path = CartPoleModel::load(o);
   o.actuator = "cart_motor";
@@ -268,7 +255,7 @@ TEST(Actuator, GearScalesUAndTheTrajectoryEqualsTheForcePath) {
 }
 
 TEST(Actuator, SaturationComesFromCtrlrangeAndForcerange) {
-  const TempXml f("motors_sat", xml("", R"(axis="0 -1 0")", kVerticalPole, kMotors));
+  const TempXml f("foreign_motors_sat", xml("", R"(axis="0 -1 0")", kVerticalPole, kMotors));
   PlantOptions o = options_for(f.path());
   const auto force_path = CartPoleModel::load(o);
   o.actuator = "cart_motor";
@@ -310,7 +297,7 @@ TEST(Actuator, ShippedModelsReportTheirMotors) {
 }
 
 TEST(Actuator, BadActuatorsAreRefusedNamingTheKey) {
-  const TempXml f("motors_bad", xml("", R"(axis="0 -1 0")", kVerticalPole, kBadMotors));
+  const TempXml f("foreign_motors_bad", xml("", R"(axis="0 -1 0")", kVerticalPole, kBadMotors));
   auto expect_refused = [&](const std::string& name, const std::string& why) {
     PlantOptions o = options_for(f.path());
     o.actuator = name;
