@@ -108,12 +108,20 @@ TEST(TuneCli, FrontPointsAreNonDominatedAndTheFigureIsWritten) {
 }
 #endif
 
+// Under the sanitizers the dying worker first prints its report (symbolized stacks take seconds), so a 1 s step
+// deadline would call the crash a timeout; the same deadline goes to both runs so lqr's outputs stay comparable.
+#ifdef IPBENCH_SANITIZED
+const std::string kDeadline = " --set control.step_deadline_s=8";
+#else
+const std::string kDeadline;
+#endif
+
 TEST(TuneCli, ACrashingPluginCostsOnlyItsOwnTuning) {
   const fs::path alone = tmp_dir("tune_alone"), beside = tmp_dir("tune_beside");
-  ASSERT_EQ(run_ipbench(tune_args(alone.string(), "--controller lqr")).code, 0);
+  ASSERT_EQ(run_ipbench(tune_args(alone.string(), "--controller lqr" + kDeadline)).code, 0);
   const auto r = run_ipbench("--plugin " + std::string(FAULTY_PLUGIN) + " " +
                              tune_args(beside.string(), "--controller lqr --controller faulty --set "
-                                                        "controllers.faulty.fault=segfault"));
+                                                        "controllers.faulty.fault=segfault" + kDeadline));
   EXPECT_EQ(r.code, 1) << r.out;
   const nlohmann::json j = read_json(beside / "tuning.json");
   const auto failures = j["controllers"]["faulty"]["failures"];
