@@ -193,6 +193,34 @@ add_executable(ipbench src/cli/main.cpp)
 target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render ipbench_tuner CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
+# Layer 6b: the Python module (pybind11, Debian python3-pybind11 / pybind11-dev) over the same layers as the
+# program: build/python/ipbench is the package (PYTHONPATH=build/python; docs/python.md). Debian's interpreter,
+# /usr/bin/python3, is the one its NumPy, pytest and friends are installed for.
+option(IPBENCH_BUILD_PYTHON "Build the Python module ipbench (needs pybind11-dev, python3-dev, python3-numpy)" ON)
+if(IPBENCH_BUILD_PYTHON)
+  if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the ipbench module is built for")
+  endif()
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+  set(IPBENCH_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
+  pybind11_add_module(ipbench_python MODULE src/python/module.cpp src/python/py_controller.cpp)
+  target_link_libraries(ipbench_python PRIVATE ipbench_report ipbench_render ipbench_tuner)
+  set_target_properties(ipbench_python PROPERTIES OUTPUT_NAME _ipbench
+    LIBRARY_OUTPUT_DIRECTORY ${IPBENCH_PYTHON_DIR}/ipbench
+    BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+  # The pure-Python half of the package, copied beside the module at every build.
+  file(GLOB IPBENCH_PY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/python/ipbench/*.py)
+  set(IPBENCH_PY_COPIES "")
+  foreach(f ${IPBENCH_PY_SOURCES})
+    get_filename_component(n ${f} NAME)
+    add_custom_command(OUTPUT ${IPBENCH_PYTHON_DIR}/ipbench/${n}
+      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${IPBENCH_PYTHON_DIR}/ipbench/${n} DEPENDS ${f})
+    list(APPEND IPBENCH_PY_COPIES ${IPBENCH_PYTHON_DIR}/ipbench/${n})
+  endforeach()
+  add_custom_target(ipbench_python_files ALL DEPENDS ${IPBENCH_PY_COPIES})
+  add_dependencies(ipbench_python ipbench_python_files)
+endif()
+
 # Install and export the SDK so out-of-tree controllers can find_package(ipbench).
 include(CMakePackageConfigHelpers)
 install(TARGETS ipbench_control ipbench_api EXPORT ipbenchTargets

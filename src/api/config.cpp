@@ -1,11 +1,47 @@
 #include "api/config.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 namespace ipbench {
+
+namespace {
+
+// A key as messages spell it: dotted names, list indices, "<top>"; never spaces.
+bool looks_like_key(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '[' || c == ']' || c == '<' ||
+          c == '>' || c == '-'))
+      return false;
+  return true;
+}
+
+}  // namespace
+
+// Messages are "FILE:LINE: KEY: what", "FILE: KEY: what", "FILE:LINE: what" or "--set KEY: what".
+ConfigError::ConfigError(const std::string& message) : std::runtime_error(message) {
+  const std::size_t head_end = message.find(": ");
+  if (head_end == std::string::npos) return;
+  const std::string head = message.substr(0, head_end);
+  const std::size_t rest_end = message.find(": ", head_end + 2);
+  const std::string next = rest_end == std::string::npos ? std::string() : message.substr(head_end + 2, rest_end - head_end - 2);
+  if (head.rfind("--set ", 0) == 0) {
+    key_ = head.substr(6);
+    return;
+  }
+  file_ = head;
+  const std::size_t colon = head.rfind(':');
+  if (colon != std::string::npos && colon + 1 < head.size() &&
+      head.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+    file_ = head.substr(0, colon);
+    line_ = std::stoi(head.substr(colon + 1));
+  }
+  if (looks_like_key(next)) key_ = next;
+}
 namespace {
 
 std::string join(const std::vector<std::string>& items) {
@@ -360,6 +396,20 @@ std::vector<ConfigBlock> ConfigBlock::child_list(const std::string& key) {
 YAML::Node ConfigBlock::raw(const std::string& key) {
   read_.insert(key);
   return lookup(key, nullptr);
+}
+
+YAML::Node ConfigBlock::value(const std::string& key) {
+  read_.insert(key);
+  const YAML::Node v = lookup(key, nullptr);
+  if (v.IsDefined()) resolved_[key] = YAML::Clone(v);
+  return v;
+}
+
+std::vector<std::string> ConfigBlock::default_keys() const {
+  std::vector<std::string> keys;
+  if (defaults_.IsMap())
+    for (const auto& kv : defaults_) keys.push_back(kv.first.Scalar());
+  return keys;
 }
 
 std::string ConfigBlock::yaml_text() const {

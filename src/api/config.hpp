@@ -17,7 +17,19 @@ namespace ipbench {
 /// Bad input. what() is one line: "FILE:LINE: KEY: expected ..., got ...". Maps to exit code 2.
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// Reads file, line and key back out of the message (one grammar for every message, see location()).
+  explicit ConfigError(const std::string& message);
+  /// The file the message names ("" for a --set option or a message without one).
+  const std::string& file() const { return file_; }
+  /// Its 1-based line (0: none given).
+  int line() const { return line_; }
+  /// The dotted key ("controllers.lqr.Q", "" when the message names none).
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_ = 0;
+  std::string key_;
 };
 
 /// Where the YAML of a block came from: a file (lines are meaningful) and the dotted keys set by --set.
@@ -79,6 +91,11 @@ class ConfigBlock {
   std::vector<ConfigBlock> child_list(const std::string& key);
   /// The raw user node for a key (undefined if absent), marking it read.
   YAML::Node raw(const std::string& key);
+  /// The user's value of a key, else the default's (undefined if neither), marked read and echoed into
+  /// resolved(); for readers that type values themselves (Python controllers). Mappings: use child().
+  YAML::Node value(const std::string& key);
+  /// The keys the defaults declare, in their order.
+  std::vector<std::string> default_keys() const;
 
   /// Throws ConfigError on the first key of the user's mapping that nothing read.
   void finish() const;

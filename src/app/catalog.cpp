@@ -7,8 +7,38 @@
 
 namespace ipbench::app {
 
+namespace {
+std::vector<ControllerFactory>& session_registry() {
+  static std::vector<ControllerFactory> registry;
+  return registry;
+}
+}  // namespace
+
+void register_session_controller(ControllerFactory factory) {
+  if (factory.name.empty() || !factory.create) throw ConfigError("register: a controller needs a name and a factory");
+  for (const auto& b : builtin_controllers())
+    if (b.name == factory.name)
+      throw ConfigError("register: controller name '" + factory.name + "' is a built-in controller's");
+  for (const auto& s : session_registry())
+    if (s.name == factory.name)
+      throw ConfigError("register: controller name '" + factory.name + "' is already registered (by " +
+                        s.default_source + ")");
+  session_registry().push_back(std::move(factory));
+}
+
+bool unregister_session_controller(const std::string& name) {
+  auto& r = session_registry();
+  const auto it = std::find_if(r.begin(), r.end(), [&](const ControllerFactory& f) { return f.name == name; });
+  if (it == r.end()) return false;
+  r.erase(it);
+  return true;
+}
+
+const std::vector<ControllerFactory>& session_controllers() { return session_registry(); }
+
 engine::Catalog controller_catalog(const std::vector<std::string>& plugin_paths) {
   engine::Catalog all = builtin_controllers();
+  all.insert(all.end(), session_registry().begin(), session_registry().end());
   for (const auto& p : plugin_paths) {
     ControllerFactory f = load_plugin(p);
     for (const auto& existing : all)

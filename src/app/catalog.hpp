@@ -9,8 +9,18 @@
 
 namespace ipbench::app {
 
-/// Built-in controllers followed by those of the plugins, checking that names are unique.
+/// Built-in controllers, then those registered in this process (register_session_controller), then the plugins',
+/// checking that names are unique.
 engine::Catalog controller_catalog(const std::vector<std::string>& plugin_paths);
+
+/// Adds a controller type made by code in this process (the Python bindings register Python classes here) to
+/// every catalog built from now on; it runs wherever built-ins run, forked workers included. Throws ConfigError
+/// when a built-in or an earlier registration has the name. Not thread-safe: register before running.
+void register_session_controller(ControllerFactory factory);
+/// Removes a registration (no-op for an unknown name); returns whether there was one.
+bool unregister_session_controller(const std::string& name);
+/// The registrations of this process, in order.
+const std::vector<ControllerFactory>& session_controllers();
 
 /// The controllers a scenario can use: the built-ins, the command line's plugins, then the scenario's `plugins:`;
 /// errors in the scenario's name the scenario file and key.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "app/catalog.hpp"
 #include "app/output_folder.hpp"
@@ -21,54 +22,64 @@ int command_list(const std::vector<std::string>& plugins, std::ostream& out) {
   return 0;
 }
 
-int command_run(const RunOptions& o, std::ostream& log) {
+RunOutput run_scenario(const RunOptions& o, std::ostream& log, bool write) {
   // Every controller is configured (in its worker) before any run: a bad block fails before any run or file.
   const engine::Experiment ex = load_experiment(o.scenario_path, o.overrides, o.plugins, engine::ConfigureWhen::later);
   const sim::Scenario& s = ex.scenario();
-  const std::string out_dir = o.out_dir.empty() ? (fs::path("results") / s.name).string() : o.out_dir;
+  RunOutput result;
   // The output folder is checked, locked and staged before the runs (an unwritable one fails now, not after
   // them) and replaced as a unit: no trace folder of an earlier run survives beside this run's.
-  OutputFolder out(out_dir, "metrics.json");
-  const std::vector<engine::ControllerOutcome> outcomes =
+  std::optional<OutputFolder> out;
+  if (write) {
+    result.out_dir = o.out_dir.empty() ? (fs::path("results") / s.name).string() : o.out_dir;
+    out.emplace(result.out_dir, "metrics.json");
+  }
+  std::vector<engine::ControllerOutcome> outcomes =
       engine::run_controllers(ex, {.jobs = o.jobs}, engine::isolation_for(s, o.isolation));
 
-  nlohmann::json metrics = {{"scenario", s.name},
-                            {"scenario_file", s.file},
-                            {"description", s.description},
-                            {"preset", s.preset},
-                            {"seed", s.seed},
-                            {"disturbance", s.disturbances.describe()},
-                            {"reference", s.reference.describe()},
-                            {"design_model", s.design_model},
-                            {"tuned_from", s.tuned_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.tuned_from)},
-                            {"plant", plant_json(s, ex.model())},
-                            {"controllers", nlohmann::json::object()}};
-  std::vector<std::pair<std::string, std::string>> files;
+  nlohmann::json& metrics = result.metrics;
+  metrics = {{"scenario", s.name},
+             {"scenario_file", s.file},
+             {"description", s.description},
+             {"preset", s.preset},
+             {"seed", s.seed},
+             {"disturbance", s.disturbances.describe()},
+             {"reference", s.reference.describe()},
+             {"design_model", s.design_model},
+             {"tuned_from", s.tuned_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.tuned_from)},
+             {"plant", plant_json(s, ex.model())},
+             {"controllers", nlohmann::json::object()}};
   // Wall time changes on every run, so it goes to timing.csv (gitignored) and metrics.json stays reproducible.
-  std::string timing_csv = "controller,step_cost_ns_median\n";
-  const auto every = static_cast<std::size_t>(std::llround(s.trace_period_s / ex.model().timestep_s()));
-  bool any_failed = false;
+  result.timing_csv = "controller,step_cost_ns_median\n";
+  result.trace_every = static_cast<std::size_t>(std::llround(s.trace_period_s / ex.model().timestep_s()));
+  if (result.trace_every == 0) result.trace_every = 1;
   std::vector<YAML::Node> resolved_blocks;
-  for (const engine::ControllerOutcome& c : outcomes) {
+  for (engine::ControllerOutcome& c : outcomes) {
     const sim::RunResult& r = c.run;
     metrics["controllers"][c.entry.name] = controller_metrics_json(r, c.entry.type);
-    timing_csv += fmt::format("{},{}\n", c.entry.name, r.metrics.step_cost_ns);
-    files.emplace_back((fs::path(c.entry.name) / "trace.csv").string(), trace_csv(r, every));
-    any_failed = any_failed || r.failure != sim::FailureReason::none;
+    result.timing_csv += fmt::format("{},{}\n", c.entry.name, r.metrics.step_cost_ns);
+    result.any_failed = result.any_failed || r.failure != sim::FailureReason::none;
     resolved_blocks.push_back(c.resolved_block);
     log << run_summary_line(c.entry.name, r) << "\n";
+    result.types.push_back(c.entry.type);
+    result.runs.emplace_back(c.entry.name, std::move(c.run));
   }
   metrics["provenance"] = provenance_json();
-  files.emplace_back("metrics.json", metrics.dump(2) + "\n");
-  files.emplace_back("timing.csv", timing_csv);
-  files.emplace_back("resolved_scenario.yaml",
-                     "# Resolved from " + s.file + " by ipbench run: every default filled in.\n" +
-                         yaml_text(ex.resolved_with(resolved_blocks)));
-  for (const auto& [path, content] : files) out.write(path, content);
-  out.commit();
-  log << "wrote " << out_dir << "/metrics.json\n";
-  return any_failed ? 1 : 0;
+  result.resolved_scenario_yaml = "# Resolved from " + s.file + " by ipbench run: every default filled in.\n" +
+                                  yaml_text(ex.resolved_with(resolved_blocks));
+  if (out) {
+    for (const auto& [name, run] : result.runs)
+      out->write((fs::path(name) / "trace.csv").string(), trace_csv(run, result.trace_every));
+    out->write("metrics.json", metrics.dump(2) + "\n");
+    out->write("timing.csv", result.timing_csv);
+    out->write("resolved_scenario.yaml", result.resolved_scenario_yaml);
+    out->commit();
+    log << "wrote " << result.out_dir << "/metrics.json\n";
+  }
+  return result;
 }
+
+int command_run(const RunOptions& o, std::ostream& log) { return run_scenario(o, log, true).any_failed ? 1 : 0; }
 
 int command_linearize(const std::string& model_path, const sim::ScenarioOverrides& overrides, bool json, std::ostream& out) {
   YAML::Node root(YAML::NodeType::Map);
@@ -105,7 +116,7 @@ int command_linearize(const std::string& model_path, const sim::ScenarioOverride
   return 0;
 }
 
-int command_design(const RunOptions& o, const std::string& controller, bool json, std::ostream& out) {
+nlohmann::json design_scenario(const RunOptions& o, const std::string& controller) {
   sim::ScenarioOverrides overrides = o.overrides;
   overrides.controllers = {controller};
   const engine::Experiment ex = load_experiment(o.scenario_path, overrides, o.plugins, engine::ConfigureWhen::later);
@@ -117,16 +128,26 @@ int command_design(const RunOptions& o, const std::string& controller, bool json
         return nlohmann::json{{"worker_failure", sim::failure_reason_name(f.reason)}, {"detail", f.detail}}.dump();
       }),
       {.jobs = 1}, engine::isolation_for(ex.scenario(), o.isolation));
-  const nlohmann::json j = nlohmann::json::parse(reports[0]);
+  nlohmann::json j = nlohmann::json::parse(reports[0]);
+  j["controller"] = entry.name;
+  j["type"] = entry.type;
+  return j;
+}
+
+int command_design(const RunOptions& o, const std::string& controller, bool json, std::ostream& out) {
+  nlohmann::json j = design_scenario(o, controller);
+  const std::string name = j["controller"], type = j["type"];
   if (j.contains("worker_failure")) {  // the controller, not the input, failed: exit code 1, as for a failed run
-    std::cerr << "ipbench: design of " << entry.name << " failed: " << j["worker_failure"].get<std::string>() << ": "
+    std::cerr << "ipbench: design of " << name << " failed: " << j["worker_failure"].get<std::string>() << ": "
               << j["detail"].get<std::string>() << "\n";
     return 1;
   }
+  j.erase("controller");
+  j.erase("type");
   if (json) {
     out << j.dump(2) << "\n";
   } else {
-    out << "controller " << entry.name << " (" << entry.type << ")\n";
+    out << "controller " << name << " (" << type << ")\n";
     out << "  plant: upright hinge qpos = " << j["plant"]["upright_hinge_qpos_rad"].dump() << " rad, actuator "
         << j["plant"]["actuator"].dump() << ", u_max_N = " << j["plant"]["u_max_N"].dump() << "\n";
     for (const auto& [k, v] : j["gains"].items()) out << "  " << k << " = " << v.dump() << "\n";

@@ -34,6 +34,16 @@
 
 namespace ipbench::engine {
 
+namespace {
+ForkHooks& fork_hooks_storage() {
+  static ForkHooks hooks;
+  return hooks;
+}
+ForkHooks fork_hooks() { return fork_hooks_storage(); }
+}  // namespace
+
+void set_fork_hooks(ForkHooks hooks) { fork_hooks_storage() = hooks; }
+
 const char* isolation_name(Isolation i) { return i == Isolation::process ? "process" : "none"; }
 
 namespace {
@@ -378,9 +388,13 @@ class Supervisor {
     std::cerr.flush();
     std::fflush(nullptr);
     const pid_t supervisor = ::getpid();
+    const ForkHooks hooks = fork_hooks();
+    if (hooks.before) hooks.before();
     const pid_t pid = ::fork();
+    if (pid != 0 && hooks.after_in_parent) hooks.after_in_parent();
     if (pid < 0) throw std::runtime_error(std::string("cannot fork a worker: ") + std::strerror(errno));
     if (pid == 0) {
+      if (hooks.after_in_child) hooks.after_in_child();
       // The worker keeps only its own three pipe ends: a sibling's open ends would hide that sibling's death.
       for (const Worker& other : workers_)
         for (int fd : {other.cmd_fd, other.result_fd, other.output_fd})

@@ -24,6 +24,16 @@ enum class Isolation { process, none };
 /// "process" or "none".
 const char* isolation_name(Isolation isolation);
 
+/// Code that must run around each fork() of a worker: an embedded interpreter's fork protocol (the Python
+/// bindings take the GIL before it and re-initialise the interpreter in the child, as os.fork() does). None by
+/// default; the hooks of the last call stay in force for the process.
+struct ForkHooks {
+  void (*before)() = nullptr;
+  void (*after_in_parent)() = nullptr;
+  void (*after_in_child)() = nullptr;
+};
+void set_fork_hooks(ForkHooks hooks);
+
 /// Why an isolated item has no result: its worker died or was stopped while running it.
 struct WorkerFailure {
   sim::FailureReason reason = sim::FailureReason::controller_crashed;  ///< _crashed, _timeout or _out_of_memory

@@ -1,0 +1,335 @@
+"""ipbench from Python: run scenarios, read results as NumPy, and write controllers in Python.
+
+The C++ engine does the work (the same code as the ``ipbench`` program, with the GIL released); this package
+turns its results into dicts and NumPy arrays. See docs/python.md.
+
+    import ipbench
+    r = ipbench.run("scenarios/impulse_1N.yaml", preset="ctms", controllers=["lqr"])
+    r.metrics["lqr"]["max_abs_theta_rad"], r.trace("lqr")["theta"]
+"""
+import json as _json
+import os as _os
+
+import numpy as _np
+
+from .errors import Error, RunError, ScenarioError
+from . import _ipbench
+
+__all__ = [
+    "Controller", "Context", "Step", "Result", "CommandResult", "Error", "RunError", "ScenarioError",
+    "run", "design", "linearize", "controllers", "register", "unregister", "table4", "merge", "render", "tune",
+    "version",
+]
+
+Block = _ipbench.Block
+
+
+def version():
+    """'ipbench VERSION (git REVISION)', as ``ipbench --version`` prints it."""
+    return _ipbench.version()
+
+
+# ---- controllers written in Python -----------------------------------------------------------------------------
+
+class Context:
+    """What configure() is told about the plant and the loop (all SI units).
+
+    A (4x4), B (4x1): the continuous design model, state x [m], x_dot [m/s], theta [rad], theta_dot [rad/s], input
+    the cart force [N]; C (q x 4): y = C x (+ noise); output_names: the q measured outputs, in the order of step.y;
+    noise_std: their sensor noise std; control_period_s: compute() is called every period, u held between calls;
+    u_max_N: the actuator's saturation (inf: none); preset: "paper", "ctms" or "" (a custom model);
+    design_model: "analytic" or "mujoco"; reference_preview_s, x_ref_preview_samples: the cart reference preview.
+    """
+
+    def __init__(self, **fields):
+        self.__dict__.update(fields)
+
+    def __repr__(self):
+        return "Context(" + ", ".join(f"{k}={v!r}" for k, v in self.__dict__.items() if k not in ("A", "B", "C")) + ")"
+
+
+class Step:
+    """One call of compute(): t_s [s]; y, the measured outputs (noisy, context.output_names order; NumPy, read
+    only); x_ref_m, the cart reference [m]; true_state, the plant's x, x_dot, theta, theta_dot (for ideal
+    full-state designs only); x_ref_preview_m, r(t + k T) for k = 0 .. context.x_ref_preview_samples - 1 (or None).
+
+    The same object and arrays are refilled at every step: copy what you keep beyond the call."""
+
+    __slots__ = ("t_s", "y", "x_ref_m", "true_state", "x_ref_preview_m")
+
+    def __repr__(self):
+        return f"Step(t_s={self.t_s!r}, y={self.y!r}, x_ref_m={self.x_ref_m!r})"
+
+
+class Controller:
+    """Base class of controllers written in Python. Register a subclass with ipbench.register(); it then runs in
+    run(), table4(), render() and tune() like a built-in: same plant, same noise samples, same metrics.
+
+    configure(block, context): read parameters from ``block`` (an ipbench.Block: the scenario's YAML block over
+    the defaults given to register(); ``block.to_dict()`` reads them all, ``block.get_float("k", min=0)`` one with
+    a check) and design. Raise ``block.fail(key, "what was expected")`` for bad values (an ScenarioError naming the
+    file, line and key); user keys the defaults do not declare are rejected the same way. Any other exception is a
+    failed design (bad input too).
+    reset(): clear internal state before each run.
+    compute(step) -> u: the cart force [N] for this control period (the runner saturates it). An exception, NaN
+    or a value that is not a number fails this controller's run (controller_exception, controller_nan); the other
+    controllers go on.
+    design_report() (optional) -> {"gains": {name: array}, "scalars": {name: float}, "state_space": {"A", "B",
+    "C", "D"}, "warnings": [str]}: what ``ipbench.design()`` reports.
+    run_statistics() (optional) -> {name: float}: counters written into metrics.json.
+    """
+
+    def configure(self, block, context):
+        pass
+
+    def reset(self):
+        pass
+
+    def compute(self, step):
+        raise NotImplementedError("a Controller subclass must define compute(step)")
+
+
+def register(name, cls, defaults_yaml="", description=""):
+    """Makes the Controller subclass ``cls`` a controller type named ``name`` for this process.
+
+    defaults_yaml: its default block as YAML text, or the path of a YAML file (messages then name its lines);
+    it may declare ``tunables:`` and ``by_preset:`` as a built-in's default.yaml does. A name already registered
+    (or a built-in's) raises ScenarioError; unregister() it first."""
+    if not (isinstance(cls, type) and issubclass(cls, Controller)):
+        raise TypeError(f"register({name!r}, ...): expected a subclass of ipbench.Controller, got {cls!r}")
+    source = f"python:{cls.__module__}.{cls.__qualname__}"
+    text = defaults_yaml or ""
+    if text and "\n" not in text and text.endswith((".yaml", ".yml")) and _os.path.isfile(text):
+        source = text
+        with open(text, encoding="utf-8") as f:
+            text = f.read()
+    _ipbench.register(name, cls, text, source, description or (cls.__doc__ or "").strip().split("\n")[0])
+
+
+def unregister(name):
+    """Removes a controller registered with register(); returns whether there was one."""
+    return _ipbench.unregister(name)
+
+
+def controllers(plugins=None, details=False):
+    """The registered controller names (built-ins, then Python ones, then the plugins'), or with details=True a
+    list of dicts (name, description, source, default_yaml)."""
+    found = _ipbench.controllers(list(plugins or []))
+    return found if details else [c["name"] for c in found]
+
+
+# ---- commands --------------------------------------------------------------------------------------------------
+
+def _sets(set):
+    if set is None:
+        return []
+    if isinstance(set, str):
+        return [set]
+    if isinstance(set, dict):
+        # JSON is YAML: every value keeps its type on the way in.
+        return [f"{k}={v if isinstance(v, str) else _json.dumps(v)}" for k, v in set.items()]
+    return [str(s) for s in set]
+
+
+def _list(value):
+    if value is None:
+        return []
+    if isinstance(value, str):
+        return [value]
+    return [str(v) for v in value]
+
+
+def _common(preset=None, set=None, controllers=None, plugins=None, tuned=None, isolation="process"):
+    c = _ipbench.Common()
+    c.preset = preset
+    c.sets = _sets(set)
+    c.controllers = _list(controllers)
+    c.plugins = _list(plugins)
+    c.tuned = _os.fspath(tuned) if tuned else ""
+    c.isolation = isolation
+    return c
+
+
+class Result:
+    """What run() returns.
+
+    metrics: {controller: its metrics}, the "controllers" section of metrics.json (same keys, same numbers);
+    metrics_json: the whole metrics.json; names: the controllers in the scenario's order; failed: {controller:
+    failure_reason} of the runs that failed; resolved_scenario: resolved_scenario.yaml's text; log: the lines
+    `ipbench run` prints; out: the folder written (None without ``out=``)."""
+
+    def __init__(self, raw):
+        self.metrics_json = _json.loads(raw["metrics_json"])
+        self.metrics = self.metrics_json["controllers"]
+        self.names = [r[0] for r in raw["runs"]]
+        self.types = {r[0]: r[1] for r in raw["runs"]}
+        self._traces = {r[0]: (r[2], r[3]) for r in raw["runs"]}
+        self.trace_every = raw["trace_every"]
+        self.resolved_scenario = raw["resolved_scenario"]
+        self.log = raw["log"]
+        self.out = raw["out_dir"] or None
+        self.failed = {n: m["failure_reason"] for n, m in self.metrics.items() if m.get("failure_reason")}
+
+    def columns(self, name):
+        """The trace's column names, as in trace.csv (t, x, x_dot, theta, theta_dot, u, F, y_..., x_ref)."""
+        return list(self._traces[self._known(name)][0])
+
+    def trace(self, name, every_step=False):
+        """The trace of controller ``name`` as {column: 1-D NumPy array}, the rows of trace.csv (one every
+        trace_period_s) in full precision; every_step=True gives every physics step."""
+        cols, data = self._traces[self._known(name)]
+        rows = data if every_step else data[:: self.trace_every]
+        return {c: _np.ascontiguousarray(rows[:, i]) for i, c in enumerate(cols)}
+
+    def to_pandas(self, name, every_step=False):
+        """The trace as a pandas DataFrame indexed by t (pandas must be installed)."""
+        import pandas as pd  # optional dependency
+
+        return pd.DataFrame(self.trace(name, every_step)).set_index("t")
+
+    def metrics_frame(self):
+        """The metrics as a pandas DataFrame, one row per controller."""
+        import pandas as pd
+
+        return pd.DataFrame.from_dict(self.metrics, orient="index")
+
+    def _known(self, name):
+        if name not in self._traces:
+            raise KeyError(f"no controller {name!r} in this result; it has {self.names}")
+        return name
+
+    def __repr__(self):
+        return f"Result(scenario={self.metrics_json['scenario']!r}, controllers={self.names}, failed={self.failed})"
+
+
+def run(scenario, preset=None, controllers=None, set=None, plugins=None, out=None, jobs=0, isolation="process",
+        tuned=None):
+    """``ipbench run``: every controller of the scenario (or only ``controllers``) on its plant.
+
+    preset: "paper" or "ctms" (overrides the scenario's); set: {"plant.pole_mass_kg": 0.3} or ["KEY=VALUE", ...];
+    plugins: shared libraries to load; tuned: a folder written by tune(); jobs: runs in parallel (0: one per
+    core; results do not depend on it); isolation: "process" (default: a crashing controller fails alone) or
+    "none". Nothing is written unless ``out`` names a folder (then exactly what the CLI writes there).
+    Raises ScenarioError on bad input; a failed run is in ``result.failed``, not an exception."""
+    raw = _ipbench.run(_os.fspath(scenario), _common(preset, set, controllers, plugins, tuned, isolation),
+                       _os.fspath(out) if out else "", int(jobs))
+    return Result(raw)
+
+
+def _to_arrays(obj, key=""):
+    if isinstance(obj, dict):
+        return {k: _to_arrays(v, k) for k, v in obj.items()}
+    if isinstance(obj, list) and obj:
+        numeric = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)
+        if all(isinstance(r, list) and r and all(numeric(x) for x in r) for r in obj):
+            if "poles" in key and all(len(r) == 2 for r in obj):
+                return _np.array([complex(re, im) for re, im in obj])
+            if len({len(r) for r in obj}) == 1:
+                return _np.array(obj, dtype=float)
+        if all(numeric(x) for x in obj):
+            return _np.array(obj, dtype=float)
+        return [_to_arrays(v, key) for v in obj]
+    return obj
+
+
+def design(scenario, controller, preset=None, set=None, plugins=None, tuned=None, isolation="process"):
+    """``ipbench design --json`` as a dict: gains, closed-loop poles (complex arrays), state space, warnings;
+    matrices are NumPy arrays. Raises RunError when the controller's design worker dies."""
+    j = _json.loads(_ipbench.design(_os.fspath(scenario), controller,
+                                    _common(preset, set, None, plugins, tuned, isolation)))
+    if "worker_failure" in j:
+        raise RunError(f"design of {j['controller']} failed: {j['worker_failure']}: {j['detail']}")
+    j.pop("controller", None)
+    j.pop("type", None)
+    return _to_arrays(j)
+
+
+def linearize(model=None, preset=None, set=None):
+    """``ipbench linearize --json`` as a dict: the analytic and MuJoCo (A, B) about upright, their poles, the
+    parameters; matrices are NumPy arrays. model: an MJCF file (default: the built-in cart-pole)."""
+    return _to_arrays(_json.loads(_ipbench.linearize(_os.fspath(model) if model else "", _common(preset, set))))
+
+
+class CommandResult:
+    """What table4(), merge(), render() and tune() return: ``out`` (the folder or file written), ``code`` (the
+    CLI's exit code: 0, or 1 when a run failed; bad input raises instead), ``failed`` (code == 1) and ``log``."""
+
+    def __init__(self, out, code, log):
+        self.out, self.code, self.log = out, code, log
+        self.failed = code == 1
+
+    def __repr__(self):
+        return f"CommandResult(out={self.out!r}, code={self.code})"
+
+
+def _command(out, code_log):
+    code, log = code_log
+    if code not in (0, 1):
+        raise RunError(f"the command failed with exit code {code}: {log.strip().splitlines()[-1] if log.strip() else ''}")
+    return CommandResult(out, code, log)
+
+
+def _table4_options(out, preset, spec, controllers, set, plugins, jobs, shard, resume, figures, tuned,
+                    tuning_tables, isolation):
+    o = _ipbench.Table4Options()
+    o.out_dir = _os.fspath(out)
+    if preset not in (None, "all"):
+        o.presets = [preset]
+    if spec:
+        o.spec_path = _os.fspath(spec)
+    o.controllers = _list(controllers)
+    o.sets = _sets(set)
+    o.plugins = _list(plugins)
+    o.jobs = int(jobs)
+    if shard:
+        k, n = (int(v) for v in str(shard).split("/")) if isinstance(shard, str) else shard
+        if not 1 <= k <= n:
+            raise ScenarioError(f"--shard {k}/{n}: expected K/N with 1 <= K <= N, e.g. --shard 2/4", key="shard")
+        o.shard_index, o.shard_count = k, n
+    o.resume = bool(resume)
+    o.figures = bool(figures)
+    o.tuned_dir = _os.fspath(tuned) if tuned else ""
+    o.tuning_tables_dir = _os.fspath(tuning_tables) if tuning_tables else ""
+    o.isolation = isolation
+    return o
+
+
+def table4(out="results/table4", preset="all", spec=None, controllers=None, set=None, plugins=None, jobs=0,
+           shard=None, resume=False, figures=True, tuned=None, tuning_tables=None, isolation="process"):
+    """``ipbench table4``: the paper's Table 4 (and figures) for both presets or one; writes ``out`` as the CLI
+    does (table4.md, table4.json, ... per preset). Python controllers registered with register() get columns
+    like built-ins when listed in ``controllers`` (default: every registered controller)."""
+    o = _table4_options(out, preset, spec, controllers, set, plugins, jobs, shard, resume, figures, tuned,
+                        tuning_tables, isolation)
+    return _command(o.out_dir, _ipbench.table4(o, False, []))
+
+
+def merge(dirs, out="results/table4", spec=None, set=None, plugins=None, figures=True, isolation="process"):
+    """``ipbench merge``: combines table4(shard=...) outputs into the tables of a single run."""
+    o = _table4_options(out, None, spec, None, set, plugins, 0, None, False, figures, None, None, isolation)
+    return _command(o.out_dir, _ipbench.table4(o, True, [_os.fspath(d) for d in _list(dirs)]))
+
+
+def render(scenario, out=None, gif=None, fps=None, size=None, layout=None, preset=None, controllers=None, set=None,
+           plugins=None, tuned=None, isolation="process"):
+    """``ipbench render``: an MP4 of the scenario's controllers side by side (off-screen) and FILE.json beside
+    it; returns a CommandResult whose ``out`` is the video's path."""
+    c = _common(preset, set, controllers, plugins, tuned, isolation)
+    code_log = _ipbench.render(_os.fspath(scenario), c, _os.fspath(out) if out else "", _os.fspath(gif) if gif else "",
+                               int(fps or 0), size or "", layout or "")
+    path = _os.fspath(out) if out else None
+    for line in code_log[1].splitlines():
+        if line.startswith("wrote ") and line.rstrip().endswith(".mp4"):
+            path = line[len("wrote "):].split(" ")[0]
+    return _command(path, code_log)
+
+
+def tune(scenario, controllers=None, budget=None, seed=None, front=False, out=None, jobs=0, preset=None, set=None,
+         plugins=None, isolation="process"):
+    """``ipbench tune``: every controller (or ``controllers``) tuned by one optimizer, budget and cost; writes
+    ``out`` (default results/tuned/<scenario name>) as the CLI does; its <controller>.yaml files are what
+    run(tuned=out) reads."""
+    c = _common(preset, set, controllers, plugins, None, isolation)
+    code_log = _ipbench.tune(_os.fspath(scenario), c, _os.fspath(out) if out else "", int(budget or 0),
+                             -1 if seed is None else int(seed), bool(front), int(jobs))
+    return _command(_os.fspath(out) if out else None, code_log)
