@@ -171,7 +171,7 @@ class PyController final : public Controller {
 
   void configure(ConfigBlock& block, const ControllerContext& context) override {
     py::gil_scoped_acquire gil;
-    const py::module_ ipb = py::module_::import("ipbench");
+    const py::module_ ipb = py::module_::import("ipbench._types");
     py::dict ctx;
     ctx["A"] = matrix_to_numpy(context.plant.A);
     ctx["B"] = matrix_to_numpy(context.plant.B);

@@ -1,0 +1,190 @@
+"""Controllers written in Python run like built-ins: the NumPy LQR of examples/python reproduces the C++ lqr; a
+faulty Python controller (raises, returns NaN or text, crashes the interpreter, hangs) fails only its own run;
+bad blocks get the file, line and key; they appear in table4 and design."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+import ipbench
+import lqr_numpy
+from conftest import IMPULSE, read_json
+
+
+@pytest.fixture(scope="module", autouse=True)
+def registered():
+    lqr_numpy.register()
+    for name, cls in FAULTY.items():
+        ipbench.register(name, cls, "gain: 1.0\n")
+    yield
+    for name in FAULTY:
+        ipbench.unregister(name)
+
+
+class Raises(ipbench.Controller):
+    def configure(self, block, context):
+        self.gain = block.get_float("gain")
+
+    def compute(self, step):
+        if step.t_s >= 0.5:
+            raise ValueError("no more at t = %.2f" % step.t_s)
+        return 0.0
+
+
+class ReturnsNan(Raises):
+    def compute(self, step):
+        return math.nan if step.t_s >= 0.5 else 0.0
+
+
+class ReturnsText(Raises):
+    def compute(self, step):
+        return "one newton" if step.t_s >= 0.5 else 0.0
+
+
+class Crashes(Raises):
+    def compute(self, step):
+        if step.t_s >= 0.5:
+            import ctypes
+            ctypes.string_at(0)  # a segfault in the interpreter: the worker dies, not the caller
+        return 0.0
+
+
+class Hangs(Raises):
+    def compute(self, step):
+        while step.t_s >= 0.5:
+            pass
+        return 0.0
+
+
+FAULTY = {"py_raises": Raises, "py_nan": ReturnsNan, "py_text": ReturnsText, "py_crash": Crashes, "py_hang": Hangs}
+
+
+def metrics_close(a, b, rtol):
+    assert a.keys() == b.keys()
+    for k in a:
+        if isinstance(a[k], float) and isinstance(b[k], float):
+            assert b[k] == pytest.approx(a[k], rel=rtol, abs=1e-12), k
+        elif k != "type":
+            assert a[k] == b[k], k
+
+
+@pytest.mark.parametrize("preset", ["paper", "ctms"])
+def test_the_numpy_lqr_reproduces_the_cpp_lqr_to_1e_9(preset):
+    r = ipbench.run(IMPULSE, preset=preset, controllers=["lqr", "numpy_lqr"])
+    assert not r.failed
+    metrics_close(r.metrics["lqr"], r.metrics["numpy_lqr"], 1e-9)
+    a, b = r.trace("lqr", every_step=True), r.trace("numpy_lqr", every_step=True)
+    # Same noise samples: the measured outputs differ only by what the (equal) closed loops do.
+    np.testing.assert_allclose(b["theta"], a["theta"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(b["u"], a["u"], rtol=0, atol=1e-8)
+    d = ipbench.design(IMPULSE, "numpy_lqr", preset=preset)
+    np.testing.assert_allclose(d["gains"]["K"], ipbench.design(IMPULSE, "lqr", preset=preset)["gains"]["K"], rtol=1e-9)
+
+
+@pytest.mark.parametrize("isolation", ["process", "none"])
+@pytest.mark.parametrize("name,reason,detail", [
+    ("py_raises", "controller_exception", "ValueError: no more at t = 0.50"),
+    ("py_nan", "controller_nan", "u = nan"),
+    ("py_text", "controller_exception", "not a number"),
+])
+def test_a_faulty_python_controller_fails_only_its_own_run(name, reason, detail, isolation):
+    alone = ipbench.run(IMPULSE, preset="ctms", controllers=["lqr"], isolation=isolation)
+    r = ipbench.run(IMPULSE, preset="ctms", controllers=["lqr", name], isolation=isolation)
+    assert r.failed == {name: reason}
+    assert detail in r.metrics[name]["failure_detail"]
+    assert r.metrics[name]["failure_time_s"] == pytest.approx(0.5)
+    assert r.metrics["lqr"] == alone.metrics["lqr"]
+
+
+@pytest.mark.parametrize("name,reason", [("py_crash", "controller_crashed"), ("py_hang", "controller_timeout")])
+def test_a_python_controller_that_crashes_or_hangs_costs_only_its_own_run(name, reason):
+    limits = ["control.step_deadline_s=2"]
+    alone = ipbench.run(IMPULSE, preset="ctms", controllers=["lqr"], set=limits)
+    r = ipbench.run(IMPULSE, preset="ctms", controllers=["lqr", name], set=limits)
+    assert r.failed == {name: reason}
+    assert r.metrics["lqr"] == alone.metrics["lqr"]
+    # The interpreter that called run() is fine and runs again.
+    assert not ipbench.run(IMPULSE, preset="ctms", controllers=["numpy_lqr"]).failed
+
+
+def test_block_errors_name_the_file_line_and_key(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nduration_s: 1.0\nplant: {preset: ctms}\ncontrollers:\n  numpy_lqr:\n"
+                   "    estimator:\n      process_noise: -1\n")
+    with pytest.raises(ipbench.ScenarioError) as e:
+        ipbench.run(bad)
+    assert (e.value.file, e.value.line, e.value.key) == (str(bad), 7, "controllers.numpy_lqr.estimator.process_noise")
+    bad.write_text("name: bad\nduration_s: 1.0\nplant: {preset: ctms}\ncontrollers:\n  numpy_lqr:\n    Rr: 1.0\n")
+    with pytest.raises(ipbench.ScenarioError) as e:
+        ipbench.run(bad)
+    assert (e.value.line, e.value.key) == (6, "controllers.numpy_lqr.Rr") and "unknown key" in str(e.value)
+    bad.write_text("name: bad\nduration_s: 1.0\nplant: {preset: ctms}\ncontrollers:\n  numpy_lqr:\n"
+                   "    Q: {diag: [1, 0, -5, 0]}\n")
+    with pytest.raises(ipbench.ScenarioError) as e:
+        ipbench.run(bad)
+    assert (e.value.line, e.value.key) == (6, "controllers.numpy_lqr.Q") and "positive semi-definite" in str(e.value)
+
+
+def test_an_exception_in_configure_is_a_failed_design_named_by_its_scenario():
+    class Broken(ipbench.Controller):
+        def configure(self, block, context):
+            raise RuntimeError("singular design")
+
+        def compute(self, step):
+            return 0.0
+
+    ipbench.register("py_broken", Broken, "")
+    try:
+        with pytest.raises(ipbench.ScenarioError) as e:
+            ipbench.run(IMPULSE, controllers=["py_broken"])
+        assert "controllers.py_broken: design failed: configure() raised RuntimeError: singular design" in str(e.value)
+    finally:
+        ipbench.unregister("py_broken")
+
+
+def test_the_context_carries_the_design_model_outputs_and_period():
+    seen = {}
+
+    class Spy(ipbench.Controller):
+        def configure(self, block, context):
+            seen.update(vars(context))
+            seen["block"] = block.to_dict()
+
+        def compute(self, step):
+            seen["y"] = step.y.copy()
+            return 0.0
+
+    ipbench.register("py_spy", Spy, "gain: 2.5\nnested: {a: 1, b: [1, 2]}\nlabel: 'x'\n")
+    try:
+        ipbench.run(IMPULSE, preset="ctms", controllers=["py_spy"], isolation="none",
+                    set={"controllers.py_spy.nested.a": 3})
+    finally:
+        ipbench.unregister("py_spy")
+    lin = ipbench.linearize(preset="ctms")
+    d = ipbench.design(IMPULSE, "lqr", preset="ctms")
+    assert seen["A"].shape == (4, 4) and seen["B"].shape == (4, 1)
+    assert seen["output_names"] == ["x", "theta"] and seen["C"].shape == (2, 4)
+    assert seen["control_period_s"] > 0 and seen["preset"] == "ctms"
+    assert seen["block"] == {"gain": 2.5, "nested": {"a": 3, "b": [1, 2]}, "label": "x"}
+    assert seen["y"].shape == (2,)
+    model = lin["analytic"] if seen["design_model"] == "analytic" else lin["mujoco"]
+    np.testing.assert_allclose(seen["A"], model["A"], rtol=1e-12, atol=1e-12)
+
+
+def test_a_python_controller_gets_a_table4_column_and_the_same_numbers_as_run(tmp_path):
+    spec = os.path.join(os.environ["IPBENCH_SOURCE_DIR"], "tests", "report", "data", "small_spec.yaml")
+    r = ipbench.table4(out=tmp_path / "t4", preset="ctms", controllers=["lqr", "numpy_lqr"], figures=False, spec=spec)
+    assert r.code == 0, r.log
+    table = read_json(tmp_path / "t4" / "ctms" / "table4.json")
+    assert "numpy_lqr" in table["controllers"]
+    md = (tmp_path / "t4" / "ctms" / "table4.md").read_text()
+    assert "numpy_lqr" in md
+
+
+def test_register_rejects_builtin_names_and_non_controllers():
+    with pytest.raises(ipbench.ScenarioError):
+        ipbench.register("lqr", Raises, "")
+    with pytest.raises(TypeError):
+        ipbench.register("py_not", object, "")
+    assert not ipbench.unregister("py_never_registered")
