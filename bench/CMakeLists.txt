@@ -28,3 +28,11 @@ target_compile_definitions(bench_kfmpc PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_tune bench_tune.cpp)
 target_link_libraries(bench_tune PRIVATE ipbench_tuner Pagmo::pagmo benchmark::benchmark)
 target_compile_definitions(bench_tune PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# A Python controller's compute() seen from the C++ loop, against C++ controllers doing the same work.
+if(IPBENCH_BUILD_PYTHON)
+  add_executable(bench_python bench_python.cpp ${PROJECT_SOURCE_DIR}/src/python/py_controller.cpp)
+  target_link_libraries(bench_python PRIVATE ipbench_app pybind11::embed benchmark::benchmark)
+  target_compile_definitions(bench_python PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(bench_python ipbench_python)
+endif()
