@@ -1,4 +1,4 @@
-"""ipbench.run() of impulse_1N (the eight C++ controllers, default isolation) against the ipbench program's
+"""ipbench.run() of impulse_1N with the eight built-in (C++) controllers (default isolation) against the ipbench program's
 `run` of the same scenario, timed alternately in one session; prints the medians and their ratios.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/bench_python_run.py [--repeats N]
@@ -18,6 +18,7 @@ import ipbench
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 SCENARIO = os.path.join(ROOT, "scenarios", "impulse_1N.yaml")
 CLI = os.environ.get("IPBENCH_CLI", os.path.join(ROOT, "build", "ipbench"))
+CONTROLLERS = ["lqr", "pid", "fuzzy", "fsmc", "hinf", "smc", "blqg", "kfmpc"]
 
 
 def main():
@@ -28,12 +29,13 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.repeats + 1):
             t0 = time.perf_counter()
-            subprocess.run([CLI, "run", SCENARIO, "--out", os.path.join(tmp, "cli")], check=True,
+            subprocess.run([CLI, "run", SCENARIO, "--out", os.path.join(tmp, "cli")] +
+                           [a for c in CONTROLLERS for a in ("--controller", c)], check=True,
                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             t1 = time.perf_counter()
-            ipbench.run(SCENARIO)
+            ipbench.run(SCENARIO, controllers=CONTROLLERS)
             t2 = time.perf_counter()
-            ipbench.run(SCENARIO, out=os.path.join(tmp, "py"))
+            ipbench.run(SCENARIO, controllers=CONTROLLERS, out=os.path.join(tmp, "py"))
             t3 = time.perf_counter()
             if i == 0:
                 continue  # warm-up: page cache, first imports

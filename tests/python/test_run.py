@@ -14,12 +14,14 @@ from conftest import IMPULSE, read_json, run_cli
 
 @pytest.mark.parametrize("preset", ["paper", "ctms"])
 def test_metrics_equal_the_clis_metrics_json_exactly(tmp_path, preset):
-    code, _, _ = run_cli("run", IMPULSE, "--preset", preset, "--out", str(tmp_path / "cli"))
+    every = ["lqr", "pid", "fuzzy", "fsmc", "hinf", "smc", "blqg", "kfmpc"]
+    code, _, _ = run_cli("run", IMPULSE, "--preset", preset, "--out", str(tmp_path / "cli"),
+                         *[a for c in every for a in ("--controller", c)])
     assert code == 0
     cli = read_json(tmp_path / "cli" / "metrics.json")
-    r = ipbench.run(IMPULSE, preset=preset)
+    r = ipbench.run(IMPULSE, preset=preset, controllers=every)
     assert r.out is None and not r.failed
-    assert r.names == list(cli["controllers"].keys()) or sorted(r.names) == sorted(cli["controllers"])
+    assert r.names == every and sorted(cli["controllers"]) == sorted(every)
     assert r.metrics == cli["controllers"]
     assert r.metrics_json == cli
 
