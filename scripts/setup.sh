@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs ipbench's Debian packages (idempotent) and builds it with CMake (Release) into build/.
 # Usage: scripts/setup.sh [--sanitize] [--main] [--build-dir DIR]
+#   (default) everything: the program, tests, benchmarks and the Python module (PYTHONPATH=build/python)
 #   --main      only what the main job needs: no test or benchmark packages, only the ipbench program is built
 #   --sanitize  AddressSanitizer + UBSan build in build-asan/ (tests, no benchmarks)
 set -euo pipefail
@@ -31,6 +32,12 @@ packages=(
 # The tests and benchmarks need these; the main job does not.
 # clang: the plugin tests build the example plugin with a second compiler (the C ABI must not care).
 [ "$main_only" -eq 1 ] || packages+=(libgtest-dev libgmock-dev libbenchmark-dev clang)
+# The Python module (build/python/ipbench) and its tests and examples; the sanitized leg and the main job build no
+# Python. Debian's interpreter, /usr/bin/python3, is the one these are installed for.
+if [ "$main_only" -eq 0 ] && [ "$sanitize" -eq 0 ]; then
+  packages+=(python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest
+             python3-pandas python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -48,12 +55,13 @@ if [ "$sanitize" -eq 1 ]; then
   # The sanitized leg runs the tests only: no benchmarks. -O1 -g1 (line tables, enough for ASan's symbolized
   # reports) compiles about twice as fast as -O2 -g here, and the build is most of the leg.
   cmake_extra+=(-DIPBENCH_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIPBENCH_BUILD_TESTS=ON -DIPBENCH_BUILD_BENCH=OFF
+                -DIPBENCH_BUILD_PYTHON=OFF
                 "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
 elif [ "$main_only" -eq 0 ]; then
-  cmake_extra+=(-DCMAKE_BUILD_TYPE=Release -DIPBENCH_BUILD_TESTS=ON -DIPBENCH_BUILD_BENCH=ON)
+  cmake_extra+=(-DCMAKE_BUILD_TYPE=Release -DIPBENCH_BUILD_TESTS=ON -DIPBENCH_BUILD_BENCH=ON -DIPBENCH_BUILD_PYTHON=ON)
 elif [ ! -f "$build_dir/CMakeCache.txt" ]; then
   # A fresh main-job build does not look for GoogleTest or Google Benchmark; an existing build keeps its options.
-  cmake_extra+=(-DCMAKE_BUILD_TYPE=Release -DIPBENCH_BUILD_TESTS=OFF -DIPBENCH_BUILD_BENCH=OFF)
+  cmake_extra+=(-DCMAKE_BUILD_TYPE=Release -DIPBENCH_BUILD_TESTS=OFF -DIPBENCH_BUILD_BENCH=OFF -DIPBENCH_BUILD_PYTHON=OFF)
 fi
 cmake -S . -B "$build_dir" "${cmake_extra[@]}"
 cmake --build "$build_dir" -j "$jobs" "${targets[@]}"

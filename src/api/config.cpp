@@ -35,7 +35,7 @@ ConfigError::ConfigError(const std::string& message) : std::runtime_error(messag
   }
   file_ = head;
   const std::size_t colon = head.rfind(':');
-  if (colon != std::string::npos && colon + 1 < head.size() &&
+  if (colon != std::string::npos && colon + 1 < head.size() && head.size() - colon - 1 <= 9 &&
       head.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
     file_ = head.substr(0, colon);
     line_ = std::stoi(head.substr(colon + 1));

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <tuple>
 
 #include "api/config.hpp"
 
@@ -175,4 +176,31 @@ TEST(ConfigBlock, NullDefaultIsComputedAndUserHasSeesOnlyTheUser) {
   EXPECT_DOUBLE_EQ(b.get_double("e"), 3.0);
   EXPECT_NE(error_of([&] { b.get_double("b"); }).find("x.b: expected a number, got nothing"), std::string::npos);
   EXPECT_NE(error_of([&] { b.get_int("missing", Range{}); }).find("x.missing: expected an integer"), std::string::npos);
+}
+
+TEST(ConfigError, FileLineAndKeyAreReadBackFromEveryMessageForm) {
+  const auto parts = [](const std::string& m) {
+    const ConfigError e(m);
+    return std::make_tuple(e.file(), e.line(), e.key());
+  };
+  EXPECT_EQ(parts("s.yaml:12: controllers.lqr.R: expected a number > 0, got -1"),
+            std::make_tuple(std::string("s.yaml"), 12, std::string("controllers.lqr.R")));
+  EXPECT_EQ(parts("/a/b.yaml: controllers.x: unknown controller type 'x'"),
+            std::make_tuple(std::string("/a/b.yaml"), 0, std::string("controllers.x")));
+  EXPECT_EQ(parts("s.yaml:3: YAML syntax error: end of map not found"), std::make_tuple(std::string("s.yaml"), 3, std::string()));
+  EXPECT_EQ(parts("--set plant.pole_mass_kg: expected a number > 0, got -2"),
+            std::make_tuple(std::string(), 0, std::string("plant.pole_mass_kg")));
+  EXPECT_EQ(parts("nosuch.yaml: cannot open the file for reading"), std::make_tuple(std::string("nosuch.yaml"), 0, std::string()));
+  EXPECT_EQ(parts("no location at all"), std::make_tuple(std::string(), 0, std::string()));
+}
+
+TEST(ConfigBlock, ValueEchoesIntoResolvedAndDefaultKeysKeepTheirOrder) {
+  ConfigBlock b(YAML::Load("g: 2"), src("s.yaml"), "x", YAML::Load("z: 1\ng: 5\na: [1, 2]\n"), src("d.yaml"));
+  EXPECT_EQ(b.default_keys(), (std::vector<std::string>{"z", "g", "a"}));
+  EXPECT_EQ(b.value("g").as<int>(), 2);
+  EXPECT_EQ(b.value("a").size(), 2u);
+  EXPECT_FALSE(b.value("missing").IsDefined());
+  EXPECT_EQ(b.resolved()["g"].as<int>(), 2);
+  EXPECT_EQ(b.resolved()["a"][1].as<int>(), 2);
+  EXPECT_NO_THROW(b.finish());
 }
