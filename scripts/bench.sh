@@ -7,8 +7,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh >/dev/null
+# bench_python embeds Debian's interpreter and imports the ipbench package built into build/python.
+export PYTHONPATH="$PWD/build/python${PYTHONPATH:+:$PYTHONPATH}"
 for b in build/bench_*; do
   [ -x "$b" ] || continue
   echo "== $b"
   if [ "$(basename "$b")" = bench_table4 ]; then "$b" "$@"; else "$b" --benchmark_min_time=1 "$@"; fi
 done
+echo "== bench/bench_python_run.py"
+/usr/bin/python3 bench/bench_python_run.py
