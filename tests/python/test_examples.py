@@ -33,3 +33,16 @@ def test_the_notebook_executes_and_produces_its_figure_and_table():
     assert len(images) == 1 and len(images[0]["data"]["image/png"]) > 10000
     tables = [o for o in outputs if "<table" in o.get("data", {}).get("text/html", "")]
     assert tables and "kfmpc" in tables[-1]["data"]["text/html"] and "max_abs_theta_rad" in tables[-1]["data"]["text/html"]
+
+
+def test_the_controller_example_of_docs_python_md_runs_as_written(monkeypatch, capsys):
+    text = open(os.path.join(SOURCE_DIR, "docs", "python.md"), encoding="utf-8").read()
+    section = text[text.index("## Writing a controller in Python"):]
+    code = section[section.index("```python\n") + len("```python\n"):]
+    code = code[:code.index("```")]
+    monkeypatch.chdir(SOURCE_DIR)
+    namespace = {}
+    exec(compile(code, "docs/python.md", "exec"), namespace)
+    lines = [l for l in capsys.readouterr().out.splitlines() if l.startswith(("paper", "ctms"))]
+    assert [l.split(" ")[0] for l in lines] == ["paper", "ctms"]
+    assert all(" {} " in l for l in lines), lines
