@@ -144,6 +144,7 @@ add_library(ipbench_app STATIC
   src/app/writers.cpp
   src/app/output_folder.cpp
   src/app/data_files.cpp
+  src/app/journal.cpp
   src/app/commands.cpp)
 target_link_libraries(ipbench_app PUBLIC ipbench_engine ipbench_controllers nlohmann_json::nlohmann_json
   spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
@@ -160,6 +161,7 @@ add_library(ipbench_report STATIC
   src/report/table4_writers.cpp
   src/report/table4.cpp
   src/report/plot.cpp
+  src/report/stats.cpp
   src/report/figures.cpp)
 target_link_libraries(ipbench_report PUBLIC ipbench_app ${MGL_LIBRARY} Threads::Threads
   PRIVATE opencv_core opencv_imgcodecs)
@@ -188,9 +190,14 @@ add_library(ipbench_tuner STATIC
 target_link_libraries(ipbench_tuner PUBLIC ipbench_report PRIVATE Pagmo::pagmo ${MGL_LIBRARY})
 ipbench_embed_text(ipbench_tuner tune_default_yaml ${PROJECT_SOURCE_DIR}/src/tune/default.yaml)
 
+# Layer 5e: sweeps (`ipbench sweep`): any scenario keys over grids, ranges and samples, one work item per run.
+add_library(ipbench_sweep STATIC src/sweep/sweep.cpp)
+target_link_libraries(ipbench_sweep PUBLIC ipbench_report PRIVATE ${MGL_LIBRARY})
+ipbench_embed_text(ipbench_sweep sweep_default_yaml ${PROJECT_SOURCE_DIR}/src/sweep/default.yaml)
+
 # Layer 6: the ipbench program (the command line over app, report and render).
 add_executable(ipbench src/cli/main.cpp)
-target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render ipbench_tuner CLI11::CLI11)
+target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Layer 6b: the Python module (pybind11, Debian python3-pybind11 / pybind11-dev) over the same layers as the
@@ -204,7 +211,7 @@ if(IPBENCH_BUILD_PYTHON)
   find_package(pybind11 2.10 CONFIG REQUIRED)
   set(IPBENCH_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
   pybind11_add_module(ipbench_python MODULE src/python/module.cpp src/python/py_controller.cpp)
-  target_link_libraries(ipbench_python PRIVATE ipbench_report ipbench_render ipbench_tuner)
+  target_link_libraries(ipbench_python PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep)
   set_target_properties(ipbench_python PROPERTIES OUTPUT_NAME _ipbench
     LIBRARY_OUTPUT_DIRECTORY ${IPBENCH_PYTHON_DIR}/ipbench
     BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")

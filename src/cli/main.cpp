@@ -1,4 +1,4 @@
-// ipbench command line: run, list, linearize, design, tune, table4, merge, render. Exit codes: 0 ok, 1 a run failed, 2 bad input,
+// ipbench command line: run, list, linearize, design, tune, table4, sweep, merge, render. Exit codes: 0 ok, 1 a run failed, 2 bad input,
 // 3 an output could not be written (kExitCodes).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -10,6 +10,7 @@
 #include "plant/cartpole_plant.hpp"
 #include "render/render.hpp"
 #include "report/table4.hpp"
+#include "sweep/sweep.hpp"
 #include "tune/tune.hpp"
 #include "app/commands.hpp"
 #include "app/output_folder.hpp"
@@ -125,14 +126,29 @@ int main(int argc, char** argv) {
                         "show the equal-budget tables and fronts of these `ipbench tune` outputs (DIR/<preset>/) under "
                         "each preset's table; --tuned shows its own");
 
+  ipbench::sweep::SweepOptions sweep;
+  std::string sweep_shard;
+  auto* sweep_cmd = app.add_subcommand("sweep", "run controllers over grids, ranges or samples of any scenario keys");
+  sweep_cmd->add_option("sweep", sweep.sweep_path, "sweep YAML file (docs/sweep.md)")->required();
+  sweep_cmd->add_option("--out", sweep.out_dir, "output folder (default results/sweeps/<sweep file name>)");
+  sweep_cmd->add_option("--jobs", sweep.jobs, "runs in parallel (default: one per core; results do not depend on it)")
+      ->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_option("--shard", sweep_shard, "run only slice K of N of the runs and write DIR/shard-K-of-N.json (K/N)");
+  sweep_cmd->add_flag("--resume", sweep.resume, "keep the runs an interrupted run of the same sweep finished");
+  sweep_cmd->add_flag("!--no-figures", sweep.figures, "skip the plots");
+  sweep_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+  add_isolation(sweep_cmd, isolation);
+
   std::vector<std::string> merge_dirs;
-  auto* merge_cmd = app.add_subcommand("merge", "combine --shard outputs into the tables of a single run");
+  std::string merge_sweep;
+  auto* merge_cmd = app.add_subcommand("merge", "combine table4 or sweep --shard outputs into the outputs of a single run");
   merge_cmd->add_option("dirs", merge_dirs, "folders holding shard-K-of-N.json files")->required();
-  merge_cmd->add_option("--out", table.out_dir, "output folder (default results/table4)");
+  merge_cmd->add_option("--out", table.out_dir, "output folder (default results/table4, for a sweep results/sweeps/<name>)");
   merge_cmd->add_option("--spec", table.spec_path, "the spec the shards ran (default: scenarios/table4.yaml of the installation or source tree)");
   merge_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
   merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with; repeatable");
   merge_cmd->add_option("--set", table.sets, "the --set options the shards ran with; repeatable");
+  merge_cmd->add_option("--sweep", merge_sweep, "for sweep shards: the sweep file, where it is not at the path they recorded");
   add_isolation(merge_cmd, isolation);
 
   ipbench::render::RenderOptions render;
@@ -195,18 +211,33 @@ int main(int argc, char** argv) {
     if (*list_cmd) return ipbench::app::command_list(plugins, std::cout);
     if (*lin_cmd) return ipbench::app::command_linearize(model, lin_overrides, json, std::cout);
     if (*design_cmd) return ipbench::app::command_design(run, design_controller, json, std::cout);
+    const auto parse_shard = [](const std::string& text, int& index, int& count) {
+      if (text.empty()) return;
+      int k = 0, n = 0;
+      char slash = 0;
+      std::istringstream in(text);
+      if (!(in >> k >> slash >> n) || slash != '/' || n < 1 || k < 1 || k > n || !in.eof())
+        throw ipbench::ConfigError("--shard " + text + ": expected K/N with 1 <= K <= N, e.g. --shard 2/4");
+      index = k;
+      count = n;
+    };
+    if (*sweep_cmd) {
+      sweep.plugins = plugins;
+      sweep.isolation = iso;
+      parse_shard(sweep_shard, sweep.shard_index, sweep.shard_count);
+      return ipbench::sweep::command_sweep(sweep, std::cerr);
+    }
+    if (*merge_cmd && !merge_dirs.empty() && ipbench::sweep::holds_sweep_shards(merge_dirs.front())) {
+      sweep.plugins = plugins;
+      sweep.isolation = iso;
+      sweep.out_dir = merge_cmd->get_option("--out")->count() > 0 ? table.out_dir : std::string();
+      sweep.figures = table.figures;
+      return ipbench::sweep::command_merge_sweep(merge_dirs, merge_sweep, sweep, std::cerr);
+    }
     if (*table_cmd || *merge_cmd) {
       table.plugins = plugins;
       if (table_preset != "all") table.presets = {table_preset};
-      if (!shard.empty()) {
-        int k = 0, n = 0;
-        char slash = 0;
-        std::istringstream in(shard);
-        if (!(in >> k >> slash >> n) || slash != '/' || n < 1 || k < 1 || k > n || !in.eof())
-          throw ipbench::ConfigError("--shard " + shard + ": expected K/N with 1 <= K <= N, e.g. --shard 2/4");
-        table.shard_index = k;
-        table.shard_count = n;
-      }
+      parse_shard(shard, table.shard_index, table.shard_count);
       if (*table_cmd) return ipbench::report::command_table4(table, std::cerr);
       return ipbench::report::command_merge(merge_dirs, table, std::cerr);
     }

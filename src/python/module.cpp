@@ -16,6 +16,7 @@
 #include "python/py_controller.hpp"
 #include "render/render.hpp"
 #include "report/table4.hpp"
+#include "sweep/sweep.hpp"
 #include "tune/tune.hpp"
 
 namespace py = pybind11;
@@ -52,7 +53,7 @@ py::array trace_array(const sim::RunResult& r) {
   const auto cols = static_cast<py::ssize_t>(r.columns.size());
   py::array_t<double> a({static_cast<py::ssize_t>(r.rows), cols});
   if (!r.data.empty()) std::memcpy(a.mutable_data(), r.data.data(), sizeof(double) * r.rows * r.columns.size());
-  return std::move(a);
+  return a;
 }
 
 // A command's exit code and its log, for the Python side to read.
@@ -218,6 +219,28 @@ PYBIND11_MODULE(_ipbench, m) {
     {
       py::gil_scoped_release release;
       code = render::command_render(o, log);
+    }
+    return code_and_log(code, log.str());
+  });
+
+  m.def("sweep", [](const std::string& sweep_file, const std::string& out, int jobs, int shard_index, int shard_count,
+                    bool resume, const std::vector<std::string>& plugins, const std::string& isolation, bool figures,
+                    bool merge, const std::vector<std::string>& merge_dirs) {
+    sweep::SweepOptions o;
+    o.sweep_path = sweep_file;
+    o.out_dir = out;
+    o.jobs = jobs;
+    o.shard_index = shard_index;
+    o.shard_count = shard_count;
+    o.resume = resume;
+    o.plugins = plugins;
+    o.isolation = isolation_of(isolation);
+    o.figures = figures;
+    std::ostringstream log;
+    int code = 0;
+    {
+      py::gil_scoped_release release;
+      code = merge ? sweep::command_merge_sweep(merge_dirs, sweep_file, o, log) : sweep::command_sweep(o, log);
     }
     return code_and_log(code, log.str());
   });

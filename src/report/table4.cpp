@@ -9,9 +9,11 @@
 #include <cstring>
 #include <fstream>
 #include <new>
+#include <optional>
 
 #include "app/catalog.hpp"
 #include "app/data_files.hpp"
+#include "app/journal.hpp"
 #include "app/output_folder.hpp"
 #include "app/writers.hpp"
 #include "engine/controller_runs.hpp"
@@ -48,69 +50,6 @@ engine::Codec<ItemResult> item_codec(const std::vector<const Item*>& todo) {
           [&todo](std::size_t i, const engine::WorkerFailure& f) { return ItemResult{failed_item_json(*todo[i], f)}; }};
 }
 
-// The finished items of one preset, appended as they finish (one JSON line each, flushed), so that `--resume`
-// after a kill or Ctrl-C runs only the others. Its first line names the run it belongs to.
-class Journal {
- public:
-  Journal(fs::path path, json run_key, bool resume) : path_(std::move(path)) {
-    const std::string header = json{{"ipbench_table4_journal", 1}, {"run", run_key}}.dump();
-    if (resume) {
-      std::ifstream in(path_);
-      std::string line;
-      if (in && std::getline(in, line)) {
-        if (line != header)
-          throw ConfigError("--resume: " + path_.string() + " was written by another table4 run (other spec, presets, "
-                            "controllers, --set, shard or ipbench revision); run without --resume to start afresh");
-        while (std::getline(in, line)) {
-          if (in.eof()) break;  // a last line without its newline was cut by the kill: that item runs again
-          try {
-            const json j = json::parse(line);
-            loaded_[j.at("id").get<std::string>()] = item_from_record(j);
-          } catch (const std::exception&) {
-            break;
-          }
-        }
-      }
-    }
-    fs::create_directories(path_.parent_path());
-    // Rewritten with what was kept, so a torn last line never sits in the middle of the file.
-    std::string keep = header + "\n";
-    for (const auto& [id, r] : loaded_) {
-      json j = item_record(r);
-      j["id"] = id;
-      keep += j.dump() + "\n";
-    }
-    app::write_file_atomic(path_.string(), keep);
-    file_ = std::fopen(path_.c_str(), "ab");
-    if (!file_) throw app::io_error(path_.string(), "cannot open the resume journal", errno);
-  }
-  ~Journal() {
-    if (file_) std::fclose(file_);
-  }
-  Journal(const Journal&) = delete;
-  Journal& operator=(const Journal&) = delete;
-
-  const std::map<std::string, ItemResult>& loaded() const { return loaded_; }
-  void append(const std::string& id, const ItemResult& r) {
-    json j = item_record(r);
-    j["id"] = id;
-    const std::string line = j.dump() + "\n";
-    if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
-      throw app::io_error(path_.string(), "cannot write the resume journal", errno);
-  }
-  void remove() {
-    std::fclose(file_);
-    file_ = nullptr;
-    std::error_code ec;
-    fs::remove(path_, ec);
-  }
-
- private:
-  fs::path path_;
-  std::map<std::string, ItemResult> loaded_;
-  std::FILE* file_ = nullptr;
-};
-
 // Configures every controller of every preset once, in workers, before any item: a bad --set or block is bad
 // input (exit 2) before anything is computed; a controller whose configure() crashes or hangs loses its items.
 Blocks configure_all(const Table4Plan& plan, const Table4Runner& runner, const Table4Options& o,
@@ -135,7 +74,7 @@ Blocks configure_all(const Table4Plan& plan, const Table4Runner& runner, const T
 
 // Runs the selected items in the engine's workers; results by item id, recorded in the journals as they come.
 void run_items(const Table4Runner& runner, const std::vector<const Item*>& todo, const Table4Options& o,
-               std::map<std::string, Journal>& journals, Results& results, Timing& timing, std::ostream& log) {
+               std::map<std::string, app::Journal>& journals, Results& results, Timing& timing, std::ostream& log) {
   if (todo.empty()) return;
   engine::IsolationOptions iso = engine::isolation_for(runner.preset(todo.front()->preset).scenario(), o.isolation);
   iso.label = [&](std::size_t i) { return todo[i]->id(); };
@@ -156,7 +95,7 @@ void run_items(const Table4Runner& runner, const std::vector<const Item*>& todo,
       [&](std::size_t i, const ItemResult& r) {
         results[todo[i]->id()] = r.value;
         if (r.step_cost_ns >= 0) timing[todo[i]->id()] = r.step_cost_ns;
-        journals.at(todo[i]->preset).append(todo[i]->id(), r);
+        journals.at(todo[i]->preset).append(todo[i]->id(), item_record(r));
       });
 }
 
@@ -238,22 +177,26 @@ int command_table4(const Table4Options& o, std::ostream& log) {
   // journals beside the preset folders are written under the same locks.
   Outputs outputs = open_outputs(o, plan.presets);
 
-  std::map<std::string, Journal> journals;
+  std::map<std::string, app::Journal> journals;
   const json key = run_key(plan, o);
   const std::string shard_suffix = o.shard_count > 0 ? fmt::format("-shard-{}-of-{}", o.shard_index, o.shard_count) : "";
   for (const auto& preset : plan.presets)
-    journals.try_emplace(preset, fs::path(o.out_dir) / ("." + preset + ".resume" + shard_suffix + ".jsonl"), key, o.resume);
+    journals.try_emplace(preset, fs::path(o.out_dir) / ("." + preset + ".resume" + shard_suffix + ".jsonl"), "table4", key,
+                         o.resume);
   Results results;
   Timing timing;
   std::vector<const Item*> remaining;
   std::size_t resumed = 0;
   for (const Item* it : todo) {
-    const Journal& j = journals.at(it->preset);
-    const auto done = j.loaded().find(it->id());
+    const app::Journal& j = journals.at(it->preset);
+    const auto found = j.loaded().find(it->id());
+    const std::optional<ItemResult> done_result =
+        found == j.loaded().end() ? std::nullopt : std::optional<ItemResult>(item_from_record(found->second));
+    const auto* done = done_result ? &*done_result : nullptr;
     const auto failed = configure_failures.find(it->preset + "/" + it->controller);
-    if (done != j.loaded().end()) {
-      results[it->id()] = done->second.value;
-      if (done->second.step_cost_ns >= 0) timing[it->id()] = done->second.step_cost_ns;
+    if (done) {
+      results[it->id()] = done->value;
+      if (done->step_cost_ns >= 0) timing[it->id()] = done->step_cost_ns;
       ++resumed;
     } else if (failed != configure_failures.end()) {
       results[it->id()] = failed_item_json(*it, failed->second);

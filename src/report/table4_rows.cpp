@@ -1,5 +1,7 @@
 #include "report/table4_rows.hpp"
 
+#include "report/stats.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -160,6 +162,17 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
         for (int k = 0; k < spec.mc_plants; ++k) ok += get(c, Task::monte_carlo, k).value("within_stable_range", false);
         return json(static_cast<double>(ok) / spec.mc_plants);
       });
+  // How far the share of the sampled plants can be from the share of all plants: Wilson's 95 % score interval.
+  auto mc_interval = [&](bool upper) {
+    return [&, upper](const std::string& c) {
+      int ok = 0;
+      for (int k = 0; k < spec.mc_plants; ++k) ok += get(c, Task::monte_carlo, k).value("within_stable_range", false);
+      const auto [lo, hi] = wilson_interval(ok, spec.mc_plants);
+      return json(upper ? hi : lo);
+    };
+  };
+  add("mc_share_within_wilson95_low", "Monte Carlo: share within, Wilson 95 % interval, lower end", "", "", mc_interval(false));
+  add("mc_share_within_wilson95_high", "Monte Carlo: share within, Wilson 95 % interval, upper end", "", "", mc_interval(true));
   add("mc_worst_peak_rad", "Monte Carlo: worst peak abs(theta)", "rad", "", [&](const std::string& c) {
     double worst = 0.0;
     bool any = false;

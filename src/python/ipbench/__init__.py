@@ -18,7 +18,7 @@ from . import _ipbench
 
 __all__ = [
     "Controller", "Context", "Step", "Result", "CommandResult", "Error", "RunError", "ScenarioError",
-    "run", "design", "linearize", "controllers", "register", "unregister", "table4", "merge", "render", "tune",
+    "run", "design", "linearize", "controllers", "register", "unregister", "table4", "merge", "render", "sweep", "tune",
     "version",
 ]
 
@@ -265,6 +265,23 @@ def render(scenario, out=None, gif=None, fps=None, size=None, layout=None, prese
         if line.startswith("wrote ") and line.rstrip().endswith(".mp4"):
             path = line[len("wrote "):].split(" ")[0]
     return _command(path, code_log)
+
+
+def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, plugins=None, isolation="process", figures=True):
+    """``ipbench sweep``: the runs of a sweep file (docs/sweep.md); writes ``out`` (default results/sweeps/<name>)
+    as the CLI does: runs.csv, runs.json, summary.csv, the plots (or out/shard-K-of-N.json with ``shard="K/N"``).
+    Read the runs with ``pandas.read_csv(result.out + "/runs.csv")``."""
+    k, n = (0, 0)
+    if shard:
+        k, n = (int(v) for v in str(shard).split("/")) if isinstance(shard, str) else shard
+        if not 1 <= k <= n:
+            raise ScenarioError(f"--shard {k}/{n}: expected K/N with 1 <= K <= N, e.g. --shard 2/4", key="shard")
+    out_dir = _os.fspath(out) if out else ""
+    code_log = _ipbench.sweep(_os.fspath(sweep_file), out_dir, int(jobs), k, n, bool(resume), _list(plugins), isolation,
+                              bool(figures), False, [])
+    if not out_dir:
+        out_dir = _os.path.join("results", "sweeps", _os.path.splitext(_os.path.basename(_os.fspath(sweep_file)))[0])
+    return _command(out_dir, code_log)
 
 
 def tune(scenario, controllers=None, budget=None, seed=None, front=False, out=None, jobs=0, preset=None, set=None,
