@@ -37,6 +37,8 @@ packages=(
 if [ "$main_only" -eq 0 ] && [ "$sanitize" -eq 0 ]; then
   packages+=(python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest
              python3-pandas python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel)
+  # The Slurm test (tests/slurm) starts a single-node Slurm with munge (scripts/slurm/local_slurm.sh).
+  packages+=(slurm-wlm munge)
 fi
 missing=()
 for p in "${packages[@]}"; do
