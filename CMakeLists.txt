@@ -137,14 +137,16 @@ add_library(ipbench_engine STATIC
   src/engine/controller_runs.cpp)
 target_link_libraries(ipbench_engine PUBLIC ipbench_sim Threads::Threads PRIVATE fmt::fmt)
 
-# Layer 5: the application: the built-in catalog and plugins, the commands run/list/linearize/design, writers.
+# Layer 5: the application: the built-in catalog and plugins, the commands run/list/linearize/design, writers,
+# `ipbench slurm` (a sharded command as a Slurm job array and a merge job).
 add_library(ipbench_app STATIC
   src/app/catalog.cpp
   src/app/plugins.cpp
   src/app/writers.cpp
   src/app/output_folder.cpp
   src/app/data_files.cpp
-  src/app/commands.cpp)
+  src/app/commands.cpp
+  src/app/slurm.cpp)
 target_link_libraries(ipbench_app PUBLIC ipbench_engine ipbench_controllers nlohmann_json::nlohmann_json
   spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
 target_compile_definitions(ipbench_app PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

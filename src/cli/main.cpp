@@ -1,4 +1,4 @@
-// ipbench command line: run, list, linearize, design, tune, table4, merge, render. Exit codes: 0 ok, 1 a run failed, 2 bad input,
+// ipbench command line: run, list, linearize, design, tune, table4, merge, slurm, render. Exit codes: 0 ok, 1 a run failed, 2 bad input,
 // 3 an output could not be written (kExitCodes).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -13,6 +13,7 @@
 #include "tune/tune.hpp"
 #include "app/commands.hpp"
 #include "app/output_folder.hpp"
+#include "app/slurm.hpp"
 #include "app/writers.hpp"
 
 namespace {
@@ -135,6 +136,22 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("--set", table.sets, "the --set options the shards ran with; repeatable");
   add_isolation(merge_cmd, isolation);
 
+  ipbench::app::SlurmOptions slurm;
+  auto* slurm_cmd = app.add_subcommand(
+      "slurm", "run table4 or sweep as a Slurm job array (one shard per task) and a merge job, and wait for them");
+  slurm_cmd->add_option("subcommand", slurm.subcommand, "the sharded command: table4 or sweep")->required();
+  slurm_cmd->add_option("args", slurm.args,
+                        "after --: the command's own arguments, e.g. -- --preset ctms (not --out, --shard, --jobs)");
+  slurm_cmd->add_option("--tasks", slurm.tasks, "array tasks, one shard each")->required();
+  slurm_cmd->add_option("--out", slurm.out_dir,
+                        "output folder: the command's outputs, DIR/shards and DIR/slurm (scripts, logs); on storage "
+                        "every node sees")
+      ->required();
+  slurm_cmd->add_option("--partition", slurm.partition, "Slurm partition (default: the cluster's default)");
+  slurm_cmd->add_option("--time-limit", slurm.time_limit_min, "time limit of each job, minutes (default: the partition's)");
+  slurm_cmd->add_option("--cpus-per-task", slurm.cpus_per_task, "CPUs per array task, its --jobs (default: Slurm's, 1)");
+  slurm_cmd->add_flag("!--no-wait", slurm.wait, "submit, print the job ids and return without waiting");
+
   ipbench::render::RenderOptions render;
   int render_fps = 0;
   std::string render_size, render_layout;
@@ -193,6 +210,11 @@ int main(int argc, char** argv) {
       return ipbench::tune::command_tune(tune, std::cerr);
     }
     if (*list_cmd) return ipbench::app::command_list(plugins, std::cout);
+    if (*slurm_cmd) {
+      // `ipbench --plugin SO slurm ...`: the tasks and the merge load it too.
+      for (const auto& p : plugins) slurm.args.insert(slurm.args.end(), {"--plugin", p});
+      return ipbench::app::command_slurm(slurm, std::cerr);
+    }
     if (*lin_cmd) return ipbench::app::command_linearize(model, lin_overrides, json, std::cout);
     if (*design_cmd) return ipbench::app::command_design(run, design_controller, json, std::cout);
     if (*table_cmd || *merge_cmd) {
