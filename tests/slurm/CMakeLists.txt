@@ -12,6 +12,6 @@ endif()
 foreach(case table4)
   add_test(NAME slurm.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_${case}.sh $<TARGET_FILE:ipbench> ${PROJECT_SOURCE_DIR}
-                   ${CMAKE_CURRENT_BINARY_DIR}/tmp/${case})
+                   ${CMAKE_CURRENT_BINARY_DIR}/tmp/${case} $<TARGET_FILE:isolation_fault_plugin>)
   set_tests_properties(slurm.${case} PROPERTIES TIMEOUT 900 RESOURCE_LOCK slurm PROCESSORS 2)
 endforeach()

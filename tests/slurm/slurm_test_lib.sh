@@ -2,11 +2,12 @@
 # Sourced by the tests of `ipbench slurm` (test_slurm_<case>.sh): starts a real single-node Slurm
 # (scripts/slurm/local_slurm.sh) in a fresh state folder, stops it on every exit, and provides the checks.
 # Slurm that does not start is a failure (with the daemons' logs), never a skip.
-# The sourcing script is called as: test_slurm_<case>.sh IPBENCH SOURCE_DIR WORK_DIR
+# The sourcing script is called as: test_slurm_<case>.sh IPBENCH SOURCE_DIR WORK_DIR [FAULTY_PLUGIN]
 set -uo pipefail
 ipbench="$1"
 src="$2"
 work="$3"
+faulty_plugin="${4:-}"  # tests/cli's deliberately faulty controller plugin
 local_slurm="$src/scripts/slurm/local_slurm.sh"
 state="$work/slurm-state"
 
@@ -44,25 +45,32 @@ seconds_since() { local ms=$(( $(now_ms) - $1 )); printf '%d.%03d' $((ms / 1000)
 # files (timing.csv: compute time per step, machine-dependent; docs/table4.md).
 outputs() { (cd "$1" && find . -type f ! -path './slurm/*' ! -path './shards/*' ! -name timing.csv | sort); }
 
-# same_as_local NAME SUBCOMMAND ARGS...: `ipbench slurm SUBCOMMAND --tasks 4 --out A -- ARGS` and the local
-# `ipbench SUBCOMMAND ARGS --out B` write the same files, byte for byte (provenance too: same binary, same tree).
+# [EXPECT_RC=1] same_as_local NAME SUBCOMMAND ARGS...: `ipbench slurm SUBCOMMAND --tasks 4 --out A -- ARGS` and
+# the local `ipbench SUBCOMMAND ARGS --out B` write the same files, byte for byte (provenance too: same binary,
+# same tree), and both exit EXPECT_RC (default 0; 1: some runs fail, their results are still written, and
+# ipbench slurm names a task that exited 1 and its log).
 same_as_local() {
   local name="$1" sub="$2"
   shift 2
-  local a="$work/$name/array" b="$work/$name/local" t f n=0 rc
+  local a="$work/$name/array" b="$work/$name/local" t f n=0 rc expect="${EXPECT_RC:-0}" msg slurm_s
   mkdir -p "$work/$name"
   t=$(now_ms)
-  "$ipbench" slurm "$sub" --tasks 4 --out "$a" -- "$@"
+  msg="$("$ipbench" slurm "$sub" --tasks 4 --out "$a" -- "$@" 2>&1)"
   rc=$?
-  local slurm_s
   slurm_s=$(seconds_since "$t")
-  if [ "$rc" -ne 0 ]; then
-    fail "$name: ipbench slurm $sub exited $rc"
+  echo "$msg"
+  if [ "$rc" -ne "$expect" ]; then
+    fail "$name: ipbench slurm $sub exited $rc, expected $expect"
     show_job_logs "$a"
     return
   fi
+  if [ "$expect" -eq 1 ] && ! grep -Eq "array task [0-9]+_[0-9]+ failed \(exit 1: .*\); log: $a/slurm/logs/[0-9]+_[0-9]+\.out" <<< "$msg"; then
+    fail "$name: no line naming a task that exited 1 and its log"
+  fi
   t=$(now_ms)
-  "$ipbench" "$sub" "$@" --out "$b" >"$work/$name/local.log" 2>&1 || fail "$name: local ipbench $sub exited $? ($work/$name/local.log)"
+  "$ipbench" "$sub" "$@" --out "$b" >"$work/$name/local.log" 2>&1
+  rc=$?
+  [ "$rc" -eq "$expect" ] || fail "$name: local ipbench $sub exited $rc, expected $expect ($work/$name/local.log)"
   echo "slurm test: $name: wall time $slurm_s s through Slurm (4 tasks + merge), $(seconds_since "$t") s local"
   if [ "$(outputs "$a")" != "$(outputs "$b")" ]; then
     fail "$name: the Slurm run and the local run wrote different files (< Slurm, > local):"
