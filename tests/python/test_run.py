@@ -151,3 +151,24 @@ def test_controllers_lists_the_built_ins():
     assert names[:8] == ["lqr", "pid", "fuzzy", "fsmc", "hinf", "smc", "blqg", "kfmpc"]
     details = ipbench.controllers(details=True)
     assert all(c["default_yaml"] for c in details[:8])
+
+
+def test_sweep_writes_the_same_files_as_the_cli(tmp_path):
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(f"base_scenario: {IMPULSE}\npreset: ctms\ncontrollers: [lqr, pid]\nseeds: [1]\n"
+                     "set: [duration_s=2.0]\naxes:\n  plant.pole_mass_kg: [0.15, 0.25]\n")
+    code, _, _ = run_cli("sweep", str(sweep), "--out", str(tmp_path / "cli"))
+    assert code == 0
+    r = ipbench.sweep(sweep, out=tmp_path / "py")
+    assert r.code == 0 and r.out == str(tmp_path / "py")
+    for name in ["runs.csv", "runs.json", "summary.csv", "resolved_sweep.yaml", "max_abs_theta_rad.png"]:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    pd = pytest.importorskip("pandas")
+    runs = pd.read_csv(tmp_path / "py" / "runs.csv")
+    assert len(runs) == 4 and set(runs["controller"]) == {"lqr", "pid"}
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(f"base_scenario: {IMPULSE}\naxes:\n  plant.pole_mas_kg: [0.1]\n")
+    with pytest.raises(ipbench.ScenarioError) as e:
+        ipbench.sweep(bad, out=tmp_path / "never")
+    assert e.value.line == 3 and e.value.file == str(bad)
+    assert not (tmp_path / "never").exists()
