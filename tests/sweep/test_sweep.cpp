@@ -190,3 +190,28 @@ TEST(SweepCli, BadSweepFilesAreExit2WithOneLineAndWriteNothing) {
     EXPECT_FALSE(fs::exists(dir / "out")) << text;
   }
 }
+
+TEST(SweepCli, ResumeAfterKillsFinishesWithTheSameBytesAsAnUninterruptedRun) {
+  const fs::path dir = tmp_dir("sweep_resume");
+  const std::string sweep = write_file(dir / "r.yaml", "base_scenario: " + kScenario +
+                                                           "\npreset: ctms\ncontrollers: [lqr, hinf, kfmpc]\nseeds: [1, 2]\n"
+                                                           "axes:\n  plant.pole_mass_kg: {from: 0.1, to: 0.3, num: 4}\n");
+  ASSERT_EQ(run_ipbench("sweep " + sweep + " --jobs 2 --out " + (dir / "whole").string()).code, 0);
+  // SIGKILL once the journal (beside the output folder) holds a few and then more runs.
+  const fs::path killed = dir / "killed", journal = dir / ".killed.resume.jsonl";
+  auto run_and_kill_after = [&](int lines) {
+    ipbench::test::run_command("bash -c '" + std::string(IPBENCH_BIN) + " sweep " + sweep + " --jobs 2 --resume --out " +
+                               killed.string() + " & pid=$!; for i in $(seq 1200); do n=$(cat " + journal.string() +
+                               " 2>/dev/null | wc -l); [ \"$n\" -ge " + std::to_string(lines) +
+                               " ] && break; sleep 0.02; done; kill -9 $pid; wait $pid'");
+  };
+  run_and_kill_after(4);
+  run_and_kill_after(12);
+  ASSERT_TRUE(fs::exists(journal)) << "the kills came too late to test resuming";
+  const auto r = run_ipbench("sweep " + sweep + " --jobs 2 --resume --out " + killed.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("done before, resumed"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("(0 done before"), std::string::npos) << r.out;
+  EXPECT_TRUE(tree(dir / "whole") == tree(killed));
+  EXPECT_FALSE(fs::exists(journal));  // a finished run leaves no journal
+}
