@@ -1,6 +1,6 @@
 # The work of docs/scale.md's measurements: the eight built-ins on 8 Latin-hypercube plants (+/-30 % of ctms),
 # one seed each: 64 runs of impulse_1N (6 s simulated). scripts/measure_scale.sh times it with 1 and 2 workers
-# and as 1, 2 and 4 Slurm tasks, and with duration_s = 0.01 for the fixed cost of a work item.
+# and as 1, 2 and 4 Slurm tasks, and with duration_s = 0.05 for the fixed cost of a work item.
 base_scenario: ../impulse_1N.yaml
 preset: ctms
 controllers: [lqr, pid, fuzzy, fsmc, hinf, smc, blqg, kfmpc]

@@ -1,6 +1,7 @@
 #include "sweep/sweep.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <mgl2/mgl.h>
 
 #include <algorithm>
@@ -351,18 +352,20 @@ json worker_failure_json(const engine::WorkerFailure& f) {
 }
 
 // Every key, value and controller is checked before anything runs or is written, so a typo is exit 2 naming the
-// sweep file's line and key, not a sweep of failed runs: each swept key alone at its first and last value, then
-// the first and last points whole, configured for every controller.
-// Controllers are configured in workers here too: a plugin that crashes in configure() costs its runs, not this.
+// sweep file's line and key, not a sweep of failed runs: each swept key alone at its first and last value (a
+// scenario key with the plant loaded; a controller's key configured for that controller), then the first and last
+// points whole, configured for every controller. Controllers are configured in workers here too: a plugin that
+// crashes in configure() costs its runs, not this process. Each shard repeats the check, so it is kept small.
 void check_plan(const SweepPlan& plan, const std::vector<std::string>& plugins, engine::Isolation isolation) {
   if (plan.points.empty()) return;
   const SweepSpec& s = plan.spec;
-  auto load = [&](const std::vector<std::string>& sets, const std::string& controller) {
+  auto load = [&](const std::vector<std::string>& sets, const std::vector<std::string>& controllers) {
     sim::ScenarioOverrides o;
     o.preset = s.preset;
     o.set = sets;
-    o.controllers = {controller};
+    o.controllers = controllers.empty() ? std::vector<std::string>{s.controllers.front()} : controllers;
     const engine::Experiment ex = app::load_experiment(s.base_scenario, o, plugins, engine::ConfigureWhen::later);
+    if (controllers.empty()) return;
     (void)engine::configure_contained(ex, ex.scenario().controllers, {.jobs = 1}, engine::isolation_for(ex.scenario(), isolation));
   };
   auto checked = [&](const std::string& where_prefix, const std::function<void()>& f) {
@@ -372,21 +375,26 @@ void check_plan(const SweepPlan& plan, const std::vector<std::string>& plugins, 
       throw ConfigError(where_prefix + ": " + e.what());
     }
   };
-  for (const auto& c : s.controllers) checked(s.file + ": controllers", [&] { load(s.sets, c); });
+  checked(s.file + ": set", [&] { load(s.sets, {}); });
   for (std::size_t k = 0; k < plan.keys.size(); ++k) {
     const bool axis = k < s.axes.size();
     const int line = axis ? s.axes[k].line : s.sampled[k - s.axes.size()].line;
     const std::string prefix = s.file + ":" + std::to_string(line) + ": " + (axis ? "axes." : "samples.keys.") + plan.keys[k];
+    // controllers.NAME.KEY: configure NAME (when the sweep runs it); any other key: the scenario and its plant.
+    std::vector<std::string> configure;
+    if (plan.keys[k].rfind("controllers.", 0) == 0) {
+      const std::string rest = plan.keys[k].substr(12), name = rest.substr(0, rest.find('.'));
+      if (std::find(s.controllers.begin(), s.controllers.end(), name) != s.controllers.end()) configure = {name};
+    }
     for (std::size_t p : {std::size_t{0}, plan.points.size() - 1}) {
       std::vector<std::string> sets = s.sets;
       sets.push_back(plan.keys[k] + "=" + plan.points[p].values[k]);
-      for (const auto& c : s.controllers) checked(prefix, [&] { load(sets, c); });
+      checked(prefix, [&] { load(sets, configure); });
     }
   }
   for (std::size_t p : {std::size_t{0}, plan.points.size() - 1})
-    for (const auto& c : s.controllers)
-      checked(s.file + ": point " + std::to_string(p) + ", controller " + c,
-              [&] { load(item_sets(plan, {p, c, s.seeds.front()}), c); });
+    checked(s.file + ": point " + std::to_string(p) + " (controllers " + fmt::format("{}", fmt::join(s.controllers, ", ")) + ")",
+            [&] { load(item_sets(plan, {p, s.controllers.front(), s.seeds.front()}), s.controllers); });
 }
 
 std::string csv_cell(const json& v) {
