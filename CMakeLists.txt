@@ -212,7 +212,9 @@ if(IPBENCH_BUILD_PYTHON)
   endif()
   find_package(pybind11 2.10 CONFIG REQUIRED)
   set(IPBENCH_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
-  pybind11_add_module(ipbench_python MODULE src/python/module.cpp src/python/py_controller.cpp)
+  # NO_EXTRAS: no link-time optimization (minutes of serial LTRANS for the whole engine, nothing gained: the
+  # engine is the same code as the program's) and no stripping.
+  pybind11_add_module(ipbench_python MODULE NO_EXTRAS src/python/module.cpp src/python/py_controller.cpp)
   target_link_libraries(ipbench_python PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep)
   set_target_properties(ipbench_python PROPERTIES OUTPUT_NAME _ipbench
     LIBRARY_OUTPUT_DIRECTORY ${IPBENCH_PYTHON_DIR}/ipbench
