@@ -197,9 +197,15 @@ add_library(ipbench_sweep STATIC src/sweep/sweep.cpp)
 target_link_libraries(ipbench_sweep PUBLIC ipbench_report PRIVATE ${MGL_LIBRARY})
 ipbench_embed_text(ipbench_sweep sweep_default_yaml ${PROJECT_SOURCE_DIR}/src/sweep/default.yaml)
 
+# Layer 5f: the report site (`ipbench report`): static HTML over the outputs the other commands wrote.
+add_library(ipbench_site STATIC src/site/site.cpp)
+target_link_libraries(ipbench_site PUBLIC ipbench_app)
+ipbench_embed_text(ipbench_site report_css ${PROJECT_SOURCE_DIR}/src/site/report.css)
+ipbench_embed_text(ipbench_site report_js ${PROJECT_SOURCE_DIR}/src/site/report.js)
+
 # Layer 6: the ipbench program (the command line over app, report and render).
 add_executable(ipbench src/cli/main.cpp)
-target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep CLI11::CLI11)
+target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep ipbench_site CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Layer 6b: the Python module (pybind11, Debian python3-pybind11 / pybind11-dev) over the same layers as the
@@ -215,7 +221,7 @@ if(IPBENCH_BUILD_PYTHON)
   # NO_EXTRAS: no link-time optimization (minutes of serial LTRANS for the whole engine, nothing gained: the
   # engine is the same code as the program's) and no stripping.
   pybind11_add_module(ipbench_python MODULE NO_EXTRAS src/python/module.cpp src/python/py_controller.cpp)
-  target_link_libraries(ipbench_python PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep)
+  target_link_libraries(ipbench_python PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep ipbench_site)
   set_target_properties(ipbench_python PROPERTIES OUTPUT_NAME _ipbench
     LIBRARY_OUTPUT_DIRECTORY ${IPBENCH_PYTHON_DIR}/ipbench
     BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")

@@ -23,11 +23,13 @@ while [ $# -gt 0 ]; do
 done
 
 # libqhull-dev: Debian's mujoco CMake config lists /usr/include/libqhull_r in its include path.
+# libjs-chart.js: `ipbench report` copies its Chart.js into the site.
 packages=(
   build-essential cmake pkg-config gfortran git
   libmujoco-dev libqhull-dev libeigen3-dev libslicot-dev liblapack-dev libblas-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libosmesa6-dev libopencv-dev libgif-dev libfuzzylite-dev libmgl-dev libpagmo-dev
+  libjs-chart.js
 )
 # The tests and benchmarks need these; the main job does not.
 # clang: the plugin tests build the example plugin with a second compiler (the C ABI must not care).
@@ -39,6 +41,8 @@ if [ "$main_only" -eq 0 ] && [ "$sanitize" -eq 0 ]; then
              python3-pandas python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel)
   # The Slurm test (tests/slurm) starts a single-node Slurm with munge (scripts/slurm/local_slurm.sh).
   packages+=(slurm-wlm munge)
+  # The report's browser tests (tests/site) open it in headless Chromium through chromedriver and Selenium.
+  packages+=(chromium chromium-driver python3-selenium python3-pil)
 fi
 missing=()
 for p in "${packages[@]}"; do

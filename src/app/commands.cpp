@@ -65,6 +65,10 @@ RunOutput run_scenario(const RunOptions& o, std::ostream& log, bool write) {
     result.runs.emplace_back(c.entry.name, std::move(c.run));
   }
   metrics["provenance"] = provenance_json();
+  std::vector<std::string> words{"ipbench", "run", o.scenario_path};
+  const auto overrides = override_words(o.overrides, o.plugins);
+  words.insert(words.end(), overrides.begin(), overrides.end());
+  metrics["provenance"]["command"] = shell_line(words);
   result.resolved_scenario_yaml = "# Resolved from " + s.file + " by ipbench run: every default filled in.\n" +
                                   yaml_text(ex.resolved_with(resolved_blocks));
   if (out) {

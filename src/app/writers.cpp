@@ -5,7 +5,10 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
+#include <cstring>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -249,6 +252,34 @@ CodeRevision code_revision() {
 }
 
 }  // namespace
+
+std::string shell_line(const std::vector<std::string>& words) {
+  std::string line;
+  for (const auto& w : words) {
+    const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("-_./=:,+@%", ch) != nullptr;
+    });
+    if (!line.empty()) line += ' ';
+    if (plain) {
+      line += w;
+      continue;
+    }
+    line += '\'';
+    for (char ch : w) line += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    line += '\'';
+  }
+  return line;
+}
+
+std::vector<std::string> override_words(const sim::ScenarioOverrides& o, const std::vector<std::string>& plugins) {
+  std::vector<std::string> words;
+  for (const auto& p : plugins) words.insert(words.end(), {"--plugin", p});
+  if (o.preset) words.insert(words.end(), {"--preset", *o.preset});
+  for (const auto& c : o.controllers) words.insert(words.end(), {"--controller", c});
+  if (o.tuned) words.insert(words.end(), {"--tuned", o.tuned->dir});
+  for (const auto& s : o.set) words.insert(words.end(), {"--set", s});
+  return words;
+}
 
 std::string version_line() {
   const CodeRevision r = code_revision();

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "engine/experiment.hpp"
 #include "sim/simulation.hpp"
@@ -34,6 +35,15 @@ nlohmann::json metrics_json(const sim::RunResult& result);
 /// How results were made: ipbench version, the last git revision that changed anything outside results/ and README.md,
 /// whether that tree had uncommitted changes, library versions.
 nlohmann::json provenance_json();
+
+/// The words as one POSIX shell command line: a word with anything but letters, digits and -_./=:,+@% in it is
+/// single-quoted. Provenance records such a line as "command".
+std::string shell_line(const std::vector<std::string>& words);
+
+/// The words of the options that change what a scenario computes, in a fixed order: --plugin, --preset,
+/// --controller, --tuned, --set. The options results do not depend on (--jobs, --isolation, --out, --shard,
+/// --resume) are left out, so the shards, the merge, a resume and Python's call of one run record the same line.
+std::vector<std::string> override_words(const sim::ScenarioOverrides& overrides, const std::vector<std::string>& plugins);
 
 /// `ipbench --version`: "ipbench VERSION (git REVISION[, uncommitted changes])", the revision as provenance_json
 /// records it ("unknown" without the source tree's git history).

@@ -1,4 +1,4 @@
-// ipbench command line: run, list, linearize, design, tune, table4, sweep, merge, slurm, render. Exit codes: 0 ok, 1 a run failed, 2 bad input,
+// ipbench command line: run, list, linearize, design, tune, table4, sweep, merge, slurm, render, report. Exit codes: 0 ok, 1 a run failed, 2 bad input,
 // 3 an output could not be written (kExitCodes).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -10,6 +10,7 @@
 #include "plant/cartpole_plant.hpp"
 #include "render/render.hpp"
 #include "report/table4.hpp"
+#include "site/site.hpp"
 #include "sweep/sweep.hpp"
 #include "tune/tune.hpp"
 #include "app/commands.hpp"
@@ -184,6 +185,12 @@ int main(int argc, char** argv) {
   add_tuned(render_cmd, tuned_dir);
   add_isolation(render_cmd, isolation);
 
+  ipbench::site::ReportOptions report;
+  auto* report_cmd = app.add_subcommand(
+      "report", "a static site (no network, no server) of the results: Table 4, figures, plots, videos, tuning, sweeps");
+  report_cmd->add_option("results", report.results_dir, "the folder the other commands wrote into (default results)");
+  report_cmd->add_option("--out", report.out_dir, "the site's folder (default RESULTS/report); open DIR/index.html");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -210,6 +217,7 @@ int main(int argc, char** argv) {
   run.isolation = render.isolation = table.isolation = iso;
   try {
     if (*run_cmd) return ipbench::app::command_run(run, std::cerr);
+    if (*report_cmd) return ipbench::site::command_report(report, std::cerr);
     if (*render_cmd) {
       render.plugins = plugins;
       if (render_fps > 0) render.video.fps = render_fps;

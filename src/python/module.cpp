@@ -15,6 +15,7 @@
 #include "plant/cartpole_plant.hpp"
 #include "python/py_controller.hpp"
 #include "render/render.hpp"
+#include "site/site.hpp"
 #include "report/table4.hpp"
 #include "sweep/sweep.hpp"
 #include "tune/tune.hpp"
@@ -58,6 +59,18 @@ py::array trace_array(const sim::RunResult& r) {
 
 // A command's exit code and its log, for the Python side to read.
 py::tuple code_and_log(int code, const std::string& log) { return py::make_tuple(code, log); }
+
+// Runs command(log) with the GIL released (a Python thread goes on meanwhile) and returns (exit code, log text).
+template <class Command>
+py::tuple released_command(Command command) {
+  std::ostringstream log;
+  int code = 0;
+  {
+    py::gil_scoped_release release;
+    code = command(log);
+  }
+  return code_and_log(code, log.str());
+}
 
 // Raises the Python class ipbench.errors.NAME(message, file, line, key).
 void raise_python(const char* name, const std::string& message, const std::string& file = "", int line = 0,
@@ -175,13 +188,9 @@ PYBIND11_MODULE(_ipbench, m) {
   m.def("unregister", [](const std::string& name) { return app::unregister_session_controller(name); });
 
   m.def("table4", [](const report::Table4Options& options, bool merge, const std::vector<std::string>& merge_dirs) {
-    std::ostringstream log;
-    int code = 0;
-    {
-      py::gil_scoped_release release;
-      code = merge ? report::command_merge(merge_dirs, options, log) : report::command_table4(options, log);
-    }
-    return code_and_log(code, log.str());
+    return released_command([&](std::ostream& log) {
+      return merge ? report::command_merge(merge_dirs, options, log) : report::command_table4(options, log);
+    });
   });
   py::class_<report::Table4Options>(m, "Table4Options")
       .def(py::init<>())
@@ -214,13 +223,14 @@ PYBIND11_MODULE(_ipbench, m) {
     if (!size.empty()) o.video.size = size;
     if (!layout.empty()) o.video.layout = layout;
     o.isolation = isolation_of(c.isolation);
-    std::ostringstream log;
-    int code = 0;
-    {
-      py::gil_scoped_release release;
-      code = render::command_render(o, log);
-    }
-    return code_and_log(code, log.str());
+    return released_command([&](std::ostream& log) { return render::command_render(o, log); });
+  });
+
+  m.def("report", [](const std::string& results, const std::string& out) {
+    site::ReportOptions o;
+    o.results_dir = results;
+    o.out_dir = out;
+    return released_command([&](std::ostream& log) { return site::command_report(o, log); });
   });
 
   m.def("sweep", [](const std::string& sweep_file, const std::string& out, int jobs, int shard_index, int shard_count,
@@ -236,13 +246,9 @@ PYBIND11_MODULE(_ipbench, m) {
     o.plugins = plugins;
     o.isolation = isolation_of(isolation);
     o.figures = figures;
-    std::ostringstream log;
-    int code = 0;
-    {
-      py::gil_scoped_release release;
-      code = merge ? sweep::command_merge_sweep(merge_dirs, sweep_file, o, log) : sweep::command_sweep(o, log);
-    }
-    return code_and_log(code, log.str());
+    return released_command([&](std::ostream& log) {
+      return merge ? sweep::command_merge_sweep(merge_dirs, sweep_file, o, log) : sweep::command_sweep(o, log);
+    });
   });
 
   m.def("tune", [](const std::string& scenario, const Common& c, const std::string& out, int budget, long long seed,
@@ -257,12 +263,6 @@ PYBIND11_MODULE(_ipbench, m) {
     if (budget > 0) o.spec.budget_episodes = budget;
     if (seed >= 0) o.spec.seed = static_cast<std::uint64_t>(seed);
     if (front) o.spec.front = true;
-    std::ostringstream log;
-    int code = 0;
-    {
-      py::gil_scoped_release release;
-      code = tune::command_tune(o, log);
-    }
-    return code_and_log(code, log.str());
+    return released_command([&](std::ostream& log) { return tune::command_tune(o, log); });
   });
 }

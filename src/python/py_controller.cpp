@@ -159,7 +159,7 @@ Eigen::MatrixXd numpy_to_matrix(const py::handle& h, const std::string& what) {
 
 class PyController final : public Controller {
  public:
-  PyController(py::object instance, std::string name) : instance_(std::move(instance)), name_(std::move(name)) {}
+  explicit PyController(py::object instance) : instance_(std::move(instance)) {}
   ~PyController() override {
     py::gil_scoped_acquire gil;
     compute_ = py::object();
@@ -315,7 +315,6 @@ class PyController final : public Controller {
  private:
   py::object instance_, compute_, step_;
   py::str name_t_, name_x_ref_;
-  std::string name_;
   int num_outputs_ = 0;
   int preview_samples_ = 0;
   double* y_ = nullptr;        // owned by step_.y's capsule
@@ -349,7 +348,7 @@ ControllerFactory python_factory(const std::string& name, py::object cls, const 
     } catch (py::error_already_set& e) {
       throw ConfigError(name + ": creating the Python controller raised " + python_error_text(e));
     }
-    return ControllerPtr(new PyController(std::move(instance), name));
+    return ControllerPtr(new PyController(std::move(instance)));
   };
   return f;
 }

@@ -240,6 +240,13 @@ int command_render(const RenderOptions& o, std::ostream& log) {
                          {"disturbance", s.disturbances.describe()},
                          {"controllers", metrics},
                          {"provenance", app::provenance_json()}};
+  std::vector<std::string> words{"ipbench", "render", o.scenario_path};
+  const auto overrides = app::override_words(o.overrides, o.plugins);
+  words.insert(words.end(), overrides.begin(), overrides.end());
+  if (o.video.fps) words.insert(words.end(), {"--fps", std::to_string(*o.video.fps)});
+  if (o.video.size) words.insert(words.end(), {"--size", *o.video.size});
+  if (o.video.layout) words.insert(words.end(), {"--layout", *o.video.layout});
+  side["provenance"]["command"] = app::shell_line(words);
   side_out.write(side.dump(2) + "\n");
   side_out.commit();
   log << "wrote " << side_path << "\n";

@@ -159,6 +159,19 @@ json run_key(const Table4Plan& plan, const Table4Options& o) {
           {"dirty", provenance.value("git_tree_dirty", json())}};
 }
 
+// See Table4Plan::command_options.
+std::vector<std::string> command_options(const Table4Options& o) {
+  std::vector<std::string> words;
+  for (const auto& p : o.plugins) words.insert(words.end(), {"--plugin", p});
+  if (!o.spec_path.empty()) words.insert(words.end(), {"--spec", o.spec_path});
+  for (const auto& c : o.controllers) words.insert(words.end(), {"--controller", c});
+  for (const auto& s : o.sets) words.insert(words.end(), {"--set", s});
+  if (!o.tuned_dir.empty()) words.insert(words.end(), {"--tuned", o.tuned_dir});
+  if (!o.tuning_tables_dir.empty()) words.insert(words.end(), {"--tuning-tables", o.tuning_tables_dir});
+  if (!o.figures) words.emplace_back("--no-figures");
+  return words;
+}
+
 }  // namespace
 
 int command_table4(const Table4Options& o, std::ostream& log) {
@@ -166,6 +179,7 @@ int command_table4(const Table4Options& o, std::ostream& log) {
                               o.controllers);
   plan.tuned_dir = o.tuned_dir;
   plan.tuning_tables_dir = o.tuning_tables_dir;
+  plan.command_options = command_options(o);
   const Table4Runner runner(plan);
   std::vector<const Item*> todo;
   for (size_t i = 0; i < plan.items.size(); ++i)
@@ -257,6 +271,7 @@ int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, 
   Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), presets, o.sets);
   plan.tuned_dir = o.tuned_dir;
   plan.tuning_tables_dir = o.tuning_tables_dir;
+  plan.command_options = command_options(o);
   if (plan.controllers != controllers)
     throw ConfigError("merge: the shards ran controllers " + json(controllers).dump() + " but this ipbench has " +
                       json(plan.controllers).dump() + " (pass the same --plugin options)");

@@ -37,6 +37,9 @@ struct Table4Plan {
   std::vector<std::string> sets;  ///< --set assignments on the base scenario (controllers.NAME.KEY ones set blocks)
   std::string tuned_dir;          ///< --tuned DIR: blocks from DIR/<preset>/ (or DIR when it was tuned for that preset)
   std::string tuning_tables_dir;  ///< --tuning-tables DIR: `ipbench tune` outputs whose tables table4.md shows
+  /// The options of the table4 command line that decide the tables (provenance "command" adds --preset P);
+  /// --jobs, --shard, --resume, --out and --isolation are not among them.
+  std::vector<std::string> command_options;
 };
 
 /// The `ipbench tune` folder of one preset under --tuned DIR: DIR/<preset> when it holds tuning.json, else DIR.

@@ -11,11 +11,19 @@
 
 namespace ipbench::report {
 
+/// Which value of a row is the best one, for marking it; `none` where no order is right (a gain margin of an
+/// open-loop unstable plant, a count of settings, an interval end).
+enum class Better { none, lower, higher };
+/// "lower", "higher" or "" (table4.json's "better").
+const char* better_name(Better b);
+
 /// One row: a metric for every controller.
 struct Row {
   std::string key, label, unit;
   std::string paper_key;                            ///< row of data/table4_paper.csv ("" if none)
   std::map<std::string, nlohmann::json> values;     ///< controller -> value (number, bool, string or null)
+  std::string definition;                           ///< one line; docs/table4.md#rows has the whole story
+  Better better = Better::none;
 };
 
 /// Rows of one preset; `results` maps item ids to the items' JSON (all the preset's items must be there).

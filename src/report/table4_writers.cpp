@@ -47,7 +47,9 @@ std::pair<std::string, json> csv_and_json(const std::vector<std::string>& contro
   std::string csv = "metric,unit,controller,paper,ours\n";
   json jrows = json::array();
   for (const auto& r : rows) {
-    json jr = {{"metric", r.key}, {"label", r.label}, {"unit", r.unit}, {"values", json::object()}};
+    json jr = {{"metric", r.key},           {"label", r.label},
+               {"unit", r.unit},            {"definition", r.definition},
+               {"better", better_name(r.better)}, {"values", json::object()}};
     for (const auto& c : controllers) {
       const std::string p = paper_value(paper, r, c);
       const json& v = r.values.at(c);
@@ -181,6 +183,9 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   if (!tuning_dir.empty()) md += tuning_section(tuning_dir, o.preset, !o.plan.tuned_dir.empty(), o.out);
   json provenance = app::provenance_json();
   if (!o.plan.tuned_dir.empty()) provenance["tuned_from"] = tuned_dir_for(o.plan.tuned_dir, o.preset);
+  std::vector<std::string> words{"ipbench", "table4", "--preset", o.preset};
+  words.insert(words.end(), o.plan.command_options.begin(), o.plan.command_options.end());
+  provenance["command"] = app::shell_line(words);
   provenance["spec"] = spec.file;
   provenance["base_scenario"] = spec.base_scenario_shown;
   provenance["seed"] = base.seed;

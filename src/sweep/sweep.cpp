@@ -621,6 +621,10 @@ Outputs build_outputs(const SweepPlan& plan, const std::map<std::string, json>& 
               {"points", points},
               {"runs", runs},
               {"provenance", app::provenance_json()}};
+  std::vector<std::string> words{"ipbench", "sweep", s.file};
+  for (const auto& p : plugins) words.insert(words.end(), {"--plugin", p});
+  if (!figures) words.emplace_back("--no-figures");
+  doc["provenance"]["command"] = app::shell_line(words);
   out.runs_json = doc.dump(1) + "\n";
   if (figures) draw_figures(plan, by_controller, out);
   return out;

@@ -517,7 +517,15 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
   for (std::size_t c = 0; c < targets.size(); ++c)
     if (results[c].best)
       results[c].tuned_block = with_values(targets[c].base_block, targets[c].tunables, results[c].best->values);
-  const TuneReportInputs in{s, spec, ex.resolved_with({}), results, app::provenance_json(), &out};
+  json provenance = app::provenance_json();
+  std::vector<std::string> words{"ipbench", "tune", o.scenario_path};
+  const auto overrides = app::override_words(o.overrides, o.plugins);
+  words.insert(words.end(), overrides.begin(), overrides.end());
+  if (o.spec.budget_episodes) words.insert(words.end(), {"--budget", std::to_string(*o.spec.budget_episodes)});
+  if (o.spec.seed) words.insert(words.end(), {"--seed", std::to_string(*o.spec.seed)});
+  if (o.spec.front) words.emplace_back("--front");
+  provenance["command"] = app::shell_line(words);
+  const TuneReportInputs in{s, spec, ex.resolved_with({}), results, provenance, &out};
   write_tune_report(in);
   out.commit();
   bool any_failed = false;

@@ -12,6 +12,7 @@ namespace fs = std::filesystem;
 using ipbench::test::read_json;
 using ipbench::test::run_ipbench;
 using ipbench::test::slurp;
+using ipbench::test::file_tree;
 using ipbench::test::tmp_dir;
 
 namespace {
@@ -21,14 +22,6 @@ const std::string kScenario = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impu
 std::string tune_args(const std::string& out, const std::string& extra) {
   const std::string budget = extra.find("--budget") == std::string::npos ? " --budget 48" : "";
   return "tune " + kScenario + " --preset ctms" + budget + " --out " + out + " " + extra;
-}
-
-// Every file under dir, relative path -> bytes.
-std::map<std::string, std::string> tree(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = slurp(e.path());
-  return files;
 }
 
 }  // namespace
@@ -79,7 +72,7 @@ TEST(TuneCli, ByteIdenticalForAnyJobsAndIsolation) {
   ASSERT_EQ(run_ipbench(tune_args(a.string(), what + " --jobs 1")).code, 0);
   ASSERT_EQ(run_ipbench(tune_args(b.string(), what + " --jobs 2")).code, 0);
   ASSERT_EQ(run_ipbench(tune_args(c.string(), what + " --jobs 2 --isolation none")).code, 0);
-  const auto ta = tree(a), tb = tree(b), tc = tree(c);
+  const auto ta = file_tree(a), tb = file_tree(b), tc = file_tree(c);
   EXPECT_GE(ta.size(), 9u);
   EXPECT_TRUE(ta == tb) << "--jobs 1 and --jobs 2 differ";
   EXPECT_TRUE(ta == tc) << "process and thread isolation differ";

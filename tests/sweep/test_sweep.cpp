@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 using ipbench::test::read_json;
 using ipbench::test::run_ipbench;
 using ipbench::test::slurp;
+using ipbench::test::file_tree;
 using ipbench::test::tmp_dir;
 using ipbench::test::write_file;
 
@@ -41,13 +42,6 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
     rows.push_back(cells);
   }
   return rows;
-}
-
-std::map<std::string, std::string> tree(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = slurp(e.path());
-  return files;
 }
 
 }  // namespace
@@ -128,7 +122,7 @@ TEST(SweepCli, SameBytesForAnyJobsIsolationAndMergedShards) {
     ASSERT_EQ(run_ipbench("sweep " + sweep + " --shard " + std::to_string(k) + "/3 --out " + (dir / "shards").string()).code, 0);
   const auto m = run_ipbench("merge " + (dir / "shards").string() + " --out " + (dir / "c").string());
   ASSERT_EQ(m.code, 0) << m.out;
-  const auto a = tree(dir / "a"), b = tree(dir / "b"), c = tree(dir / "c");
+  const auto a = file_tree(dir / "a"), b = file_tree(dir / "b"), c = file_tree(dir / "c");
   EXPECT_TRUE(a.count("max_abs_theta_rad_heatmap.png"));
   // runs.json carries provenance: the same code and tree, so the same bytes.
   EXPECT_TRUE(a == b) << "--jobs/--isolation changed the outputs";
@@ -212,6 +206,6 @@ TEST(SweepCli, ResumeAfterKillsFinishesWithTheSameBytesAsAnUninterruptedRun) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("done before, resumed"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("(0 done before"), std::string::npos) << r.out;
-  EXPECT_TRUE(tree(dir / "whole") == tree(killed));
+  EXPECT_TRUE(file_tree(dir / "whole") == file_tree(killed));
   EXPECT_FALSE(fs::exists(journal));  // a finished run leaves no journal
 }

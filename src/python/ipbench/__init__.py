@@ -18,7 +18,8 @@ from . import _ipbench
 
 __all__ = [
     "Controller", "Context", "Step", "Result", "CommandResult", "Error", "RunError", "ScenarioError",
-    "run", "design", "linearize", "controllers", "register", "unregister", "table4", "merge", "render", "sweep", "tune",
+    "run", "design", "linearize", "controllers", "register", "unregister", "table4", "merge", "render", "report", "sweep",
+    "tune",
     "version",
 ]
 
@@ -265,6 +266,15 @@ def render(scenario, out=None, gif=None, fps=None, size=None, layout=None, prese
         if line.startswith("wrote ") and line.rstrip().endswith(".mp4"):
             path = line[len("wrote "):].split(" ")[0]
     return _command(path, code_log)
+
+
+def report(results="results", out=None):
+    """``ipbench report``: the static site of a results folder (docs/report.md): Table 4, figures, interactive
+    plots, videos, tuning and sweeps; returns a CommandResult whose ``out`` is the site's index.html."""
+    results = _os.fspath(results)
+    out_dir = _os.fspath(out) if out else ""
+    code_log = _ipbench.report(results, out_dir)
+    return _command(_os.path.join(out_dir or _os.path.join(results, "report"), "index.html"), code_log)
 
 
 def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, plugins=None, isolation="process", figures=True):

@@ -1,0 +1,815 @@
+#include "site/site.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "api/config.hpp"
+#include "app/data_files.hpp"
+#include "app/output_folder.hpp"
+#include "app/writers.hpp"
+#include "report_css.hpp"
+#include "report_js.hpp"
+
+namespace ipbench::site {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------------------------
+// Small text helpers.
+
+std::string esc(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  return out;
+}
+
+// A path in a URL: every byte but unreserved ones and '/' percent-encoded.
+std::string url_path(const std::string& p) {
+  std::string out;
+  for (unsigned char c : p) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~')
+      out += static_cast<char>(c);
+    else
+      out += fmt::format("%{:02X}", c);
+  }
+  return out;
+}
+
+std::string slug(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) out += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '-';
+  return out;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw ConfigError(p.string() + ": cannot be read");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+json read_json(const fs::path& p) {
+  try {
+    return json::parse(read_text(p));
+  } catch (const json::exception& e) {
+    throw ConfigError(p.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+// A JSON value, null when a key on the way is missing.
+const json& at(const json& j, std::initializer_list<const char*> keys) {
+  static const json null_value;
+  const json* cur = &j;
+  for (const char* k : keys) {
+    if (!cur->is_object()) return null_value;
+    const auto it = cur->find(k);
+    if (it == cur->end()) return null_value;
+    cur = &*it;
+  }
+  return *cur;
+}
+
+std::string text_of(const json& j, const std::string& fallback = "") { return j.is_string() ? j.get<std::string>() : fallback; }
+
+// A number as a table shows it: 4 significant digits; '-' for null; yes/no; text as is.
+std::string cell_text(const json& v) {
+  if (v.is_null()) return "-";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number()) return fmt::format("{:.4g}", v.get<double>());
+  return v.dump();
+}
+
+// Numbers for the charts' data: 6 significant digits (the traces are written with 9), null for NaN and inf.
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null"); }
+
+// CSV as rows of cells; double quotes group a cell and "" is a quote inside it.
+std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
+  const std::string text = read_text(p);
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false, any = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      quoted = any = true;
+    } else if (c == ',') {
+      row.push_back(cell);
+      cell.clear();
+      any = true;
+    } else if (c == '\n') {
+      row.push_back(cell);
+      rows.push_back(row);
+      row.clear();
+      cell.clear();
+      any = false;
+    } else if (c != '\r') {
+      cell += c;
+      any = true;
+    }
+  }
+  if (any) {
+    row.push_back(cell);
+    rows.push_back(row);
+  }
+  if (quoted) throw ConfigError(p.string() + ": unterminated quoted CSV cell");
+  return rows;
+}
+
+std::optional<double> parse_number(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// What the results folder holds.
+
+struct Found {
+  std::map<std::string, std::vector<fs::path>> table_sets;  ///< set folder name -> preset folders
+  std::vector<fs::path> runs, tunings, sweeps, videos;      ///< folders (videos: the .mp4 files)
+};
+
+const std::vector<std::string> kPresetOrder = {"paper", "ctms"};
+
+// Sort key of a preset folder: the paper's presets first, in the paper's order.
+std::pair<int, std::string> preset_key(const fs::path& p) {
+  const std::string name = p.filename().string();
+  const auto it = std::find(kPresetOrder.begin(), kPresetOrder.end(), name);
+  return {it == kPresetOrder.end() ? 99 : static_cast<int>(it - kPresetOrder.begin()), name};
+}
+
+Found scan(const fs::path& root, const fs::path& skip) {
+  Found f;
+  std::error_code ec;
+  fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec), end;
+  if (ec) throw ConfigError(root.string() + ": cannot be read: " + ec.message());
+  for (; it != end; it.increment(ec)) {
+    if (ec) break;
+    const fs::path p = it->path();
+    const std::string name = p.filename().string();
+    // Staging folders, locks and journals of the commands start with a dot; the site itself is not an input.
+    if (!name.empty() && name[0] == '.') {
+      if (it->is_directory()) it.disable_recursion_pending();
+      continue;
+    }
+    if (it->is_directory()) {
+      // A report (this one or another) holds copies of its inputs: reading them would show everything twice.
+      const bool report = fs::equivalent(p, skip, ec) ||
+                          (fs::is_regular_file(p / "index.html") && fs::is_regular_file(p / "assets" / "report.js"));
+      if (report || it.depth() >= 3) it.disable_recursion_pending();
+      if (report) continue;
+      if (fs::is_regular_file(p / "table4.json")) f.table_sets[p.parent_path().lexically_relative(root).string()].push_back(p);
+      if (fs::is_regular_file(p / "tuning.json")) f.tunings.push_back(p);
+      if (fs::is_regular_file(p / "runs.json") && fs::is_regular_file(p / "summary.csv")) f.sweeps.push_back(p);
+      if (fs::is_regular_file(p / "metrics.json") && fs::is_regular_file(p / "resolved_scenario.yaml")) f.runs.push_back(p);
+      continue;
+    }
+    if (p.extension() == ".mp4" && fs::is_regular_file(fs::path(p).replace_extension(".json"))) f.videos.push_back(p);
+  }
+  for (auto& [set, presets] : f.table_sets)
+    std::sort(presets.begin(), presets.end(), [](const fs::path& a, const fs::path& b) { return preset_key(a) < preset_key(b); });
+  for (auto* v : {&f.runs, &f.tunings, &f.sweeps, &f.videos}) std::sort(v->begin(), v->end());
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The site being built: HTML, data scripts and the files it copies in.
+
+class Site {
+ public:
+  Site(fs::path results, fs::path out_final) : results_(std::move(results)), out_final_(std::move(out_final)) {}
+
+  /// The site's URL of a results file, which is copied in under files/ (same relative path).
+  std::string file(const fs::path& source) {
+    const std::string rel = "files/" + source.lexically_relative(results_).generic_string();
+    copies_[rel] = source;
+    return url_path(rel);
+  }
+  /// A link to a results file, named by its file name.
+  std::string file_link(const fs::path& source) {
+    return fmt::format("<a href=\"{}\">{}</a>", file(source), esc(source.filename().string()));
+  }
+  /// Links to those of `names` that exist in `dir`.
+  std::string file_links(const fs::path& dir, std::initializer_list<const char*> names) {
+    std::string out;
+    for (const char* n : names)
+      if (fs::is_regular_file(dir / n)) out += (out.empty() ? "" : " · ") + file_link(dir / n);
+    return out;
+  }
+  /// The results-relative name of a folder, for headings.
+  std::string shown(const fs::path& p) const {
+    const std::string r = p.lexically_relative(results_).generic_string();
+    return r.empty() || r == "." ? results_.filename().string() : r;
+  }
+  /// A link from the site to a file of the ipbench source or installation (docs), "" when it is not there.
+  std::string doc_link(const std::string& relative) const {
+    const fs::path doc = fs::path(app::data_dir()) / relative;
+    std::error_code ec;
+    if (!fs::is_regular_file(doc, ec)) return "";
+    const fs::path rel = fs::weakly_canonical(doc, ec).lexically_relative(fs::weakly_canonical(out_final_, ec));
+    return url_path(rel.generic_string());
+  }
+  void data(const std::string& name, const std::string& js) { data_[name] = js; }
+
+  const std::map<std::string, fs::path>& copies() const { return copies_; }
+  const std::map<std::string, std::string>& data_scripts() const { return data_; }
+
+  std::string html;
+  std::vector<std::pair<std::string, std::string>> toc;  ///< section id, title
+
+ private:
+  fs::path results_, out_final_;
+  std::map<std::string, fs::path> copies_;
+  std::map<std::string, std::string> data_;
+};
+
+// "Made by `COMMAND` at revision REV (ipbench V, MuJoCo M)" from an output's provenance.
+std::string made_by(const json& provenance, const std::string& fallback_command) {
+  const std::string command = text_of(provenance["command"], fallback_command);
+  const std::string rev = text_of(provenance["git_revision"], "unknown");
+  std::string extra;
+  if (provenance.value("git_tree_dirty", false)) extra += ", with uncommitted changes";
+  return fmt::format(
+      "Made by <code class=\"command\">{}</code> at revision <code class=\"revision\">{}</code>{} (ipbench {}, MuJoCo "
+      "{}, {}).",
+      esc(command), esc(rev.substr(0, 12)), extra, esc(text_of(provenance["ipbench_version"], "?")),
+      esc(text_of(provenance["mujoco_version"], "?")), esc(text_of(provenance["compiler"], "?")));
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Table 4.
+
+struct Ranked {
+  std::set<std::string> ours, paper;  ///< controllers holding the best value of the row
+};
+
+// The best of ours and of the paper's in a row, by the row's "better"; equal values share the mark. A controller
+// whose nominal run failed is not ranked: its peak or effort would be cut short by the failure.
+Ranked rank_row(const json& row, const std::vector<std::string>& controllers, const std::set<std::string>& failed) {
+  Ranked r;
+  const std::string better = text_of(row["better"]);
+  if (better != "lower" && better != "higher") return r;
+  const double sign = better == "lower" ? 1.0 : -1.0;
+  auto pick = [&](auto value_of, std::set<std::string>& marked) {
+    std::optional<double> best;
+    std::map<std::string, double> values;
+    for (const auto& c : controllers) {
+      if (failed.count(c)) continue;
+      const std::optional<double> v = value_of(c);
+      if (!v) continue;
+      values[c] = sign * *v;
+      if (!best || sign * *v < *best) best = sign * *v;
+    }
+    if (values.size() < 2) return;  // one value is not a ranking
+    for (const auto& [c, v] : values)
+      if (std::abs(v - *best) <= 1e-12 * std::max(1.0, std::abs(*best))) marked.insert(c);
+  };
+  const json& values = row["values"];
+  pick(
+      [&](const std::string& c) -> std::optional<double> {
+        const json& v = at(values, {c.c_str(), "ours"});
+        return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
+      },
+      r.ours);
+  pick(
+      [&](const std::string& c) -> std::optional<double> {
+        const json& v = at(values, {c.c_str(), "paper"});
+        return v.is_string() ? parse_number(v.get<std::string>()) : std::nullopt;
+      },
+      r.paper);
+  return r;
+}
+
+std::string table_set_title(const std::string& set) {
+  if (set == "table4") return "Table 4, the defaults";
+  if (set == "table4_tuned") return "Table 4, every controller tuned with the same budget";
+  if (set == "table4_ideal_impulse") return "Table 4, the other reading of \"1 N impulsive\": an ideal 1 N s impulse";
+  return "Table 4: " + set;
+}
+
+std::string table_html(Site& site, const fs::path& dir, const json& t, const std::string& rows_doc) {
+  std::vector<std::string> controllers;
+  for (const auto& c : t["controllers"]) controllers.push_back(c.get<std::string>());
+  std::set<std::string> failed;
+  for (const auto& row : t["rows"])
+    if (text_of(row["metric"]) == "failed")
+      for (const auto& c : controllers)
+        if (at(row["values"], {c.c_str(), "ours"}) == json(true)) failed.insert(c);
+  std::string h = "<div class=\"table-wrap\"><table class=\"table4\">\n<thead><tr><th rowspan=\"2\">row</th>"
+                  "<th rowspan=\"2\">unit</th>";
+  for (const auto& c : controllers) h += fmt::format("<th colspan=\"2\" class=\"controller\">{}</th>", esc(c));
+  h += "</tr>\n<tr>";
+  for (std::size_t i = 0; i < controllers.size(); ++i) h += "<th class=\"paper\">paper</th><th class=\"ours\">ours</th>";
+  h += "</tr></thead>\n<tbody>\n";
+  for (const auto& row : t["rows"]) {
+    const Ranked ranked = rank_row(row, controllers, failed);
+    const std::string definition = text_of(row["definition"]);
+    const std::string better = text_of(row["better"]);
+    h += fmt::format("<tr id=\"{}-{}\"><th class=\"row\"><span class=\"label\">{}</span>", slug(site.shown(dir)),
+                     esc(text_of(row["metric"])), esc(text_of(row["label"])));
+    if (!definition.empty() || !better.empty()) {
+      h += "<div class=\"definition\">" + esc(definition);
+      if (!better.empty()) h += fmt::format(" <em>({} is better)</em>", esc(better));
+      if (!rows_doc.empty()) h += fmt::format(" <a href=\"{}#rows\">docs/table4.md</a>", rows_doc);
+      h += "</div>";
+    }
+    h += fmt::format("</th><td class=\"unit\">{}</td>", esc(text_of(row["unit"])));
+    for (const auto& c : controllers) {
+      const json& paper = at(row["values"], {c.c_str(), "paper"});
+      const json& ours = at(row["values"], {c.c_str(), "ours"});
+      std::string paper_class = "paper", ours_class = "ours";
+      if (ranked.paper.count(c)) paper_class += " paper-best";
+      if (ranked.ours.count(c)) ours_class += " best";
+      if (ours == json(true) || (text_of(row["metric"]) == "failure_reason" && ours.is_string())) ours_class += " bad";
+      const std::string title = ours.is_number() ? fmt::format(" title=\"{:.9g}\"", ours.get<double>()) : "";
+      h += fmt::format("<td class=\"{}\">{}</td><td class=\"{}\"{}>{}{}</td>", paper_class, esc(cell_text(paper)), ours_class,
+                       title, ranked.ours.count(c) ? "&#9733; " : "", esc(cell_text(ours)));
+    }
+    h += "</tr>\n";
+  }
+  h += "</tbody></table></div>\n";
+  if (!failed.empty()) {
+    std::string names;
+    for (const auto& c : failed) names += (names.empty() ? "" : ", ") + c;
+    h += "<p class=\"note\">Not ranked (their nominal run failed): " + esc(names) + ".</p>\n";
+  }
+  return h;
+}
+
+// The captions of the figures `ipbench table4` draws (src/report/figures.cpp).
+std::string figure_caption(const std::string& file) {
+  static const std::map<std::string, std::string> captions = {
+      {"fig2_open_loop.png", "Fig. 2: the open-loop plant (u = 0) after the disturbance"},
+      {"fig5_states.png", "Fig. 5: the states of every controller in the base scenario"},
+      {"fig6_control.png", "Fig. 6: the control force u(t) of every controller"},
+      {"fig7_forces.png", "Fig. 7: the pole angle under pulses of several amplitudes"},
+      {"fig8_poles.png", "Fig. 8: closed-loop poles of the linearized loops"},
+      {"fig9_bode.png", "Fig. 9: Bode plot of the loop broken at the plant input"},
+      {"front.png", "The tuned fronts: state cost against control effort"},
+      {"convergence.png", "Tuning convergence: the best cost after each episode"},
+  };
+  const auto it = captions.find(file);
+  return it == captions.end() ? file : it->second;
+}
+
+std::string figures_html(Site& site, const std::vector<fs::path>& pngs, const std::string& made) {
+  std::string h = "<div class=\"figures\">\n";
+  for (const auto& png : pngs)
+    h += fmt::format(
+        "<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a><figcaption>{1} ({2}). {3}</figcaption></figure>\n",
+        site.file(png), esc(figure_caption(png.filename().string())), esc(site.shown(png)), made);
+  return h + "</div>\n";
+}
+
+std::vector<fs::path> pngs_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".png") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+int table_sections(Site& site, const Found& found, int& figure_count) {
+  const std::string rows_doc = site.doc_link("docs/table4.md");
+  std::vector<std::string> sets;
+  for (const auto& [set, presets] : found.table_sets) sets.push_back(set);
+  // The defaults' table first: it is the one the README shows.
+  std::stable_sort(sets.begin(), sets.end(), [](const std::string& a, const std::string& b) {
+    return (a == "table4" ? 0 : 1) < (b == "table4" ? 0 : 1);
+  });
+  int tables = 0;
+  std::string figures;
+  for (const auto& set : sets) {
+    const std::string id = "table-" + slug(set);
+    site.toc.emplace_back(id, table_set_title(set));
+    site.html += fmt::format("<section id=\"{}\" class=\"table-set\">\n<h2>{}</h2>\n", id, esc(table_set_title(set)));
+    site.html += "<p class=\"legend\">Each cell reads <span class=\"paper\">paper</span> | <span class=\"ours\">ours</span>. "
+                 "<span class=\"best\">&#9733; ours</span>: the best of our measured values in the row; "
+                 "<span class=\"paper-best\">underlined</span>: the best of the paper's values (copied by the paper "
+                 "from other papers and other plants). Rows without an order (a count, a margin of an open-loop "
+                 "unstable plant) are not marked. Hover over a value for all its digits.</p>\n";
+    for (const auto& dir : found.table_sets.at(set)) {
+      const json t = read_json(dir / "table4.json");
+      const std::string preset = text_of(t["preset"], dir.filename().string());
+      const std::string made = made_by(t["provenance"], "ipbench table4 --preset " + preset);
+      site.html += fmt::format("<div class=\"preset\" id=\"{}-{}\"><h3>Preset <code>{}</code></h3>\n", id, slug(preset),
+                               esc(preset));
+      site.html += "<p class=\"made\">" + made + " " +
+                   site.file_links(dir, {"table4.md", "table4.csv", "table4.json", "provenance.json", "resolved_scenario.yaml",
+                                         "resolved_table4_spec.yaml"}) +
+                   "</p>\n";
+      site.html += "<p class=\"caption\">" + esc(text_of(t["caption"])) + "</p>\n";
+      site.html += table_html(site, dir, t, rows_doc);
+      site.html += "</div>\n";
+      ++tables;
+      std::vector<fs::path> pngs = pngs_in(dir / "figures");
+      for (const auto& p : pngs_in(dir / "tuning")) pngs.push_back(p);
+      if (!pngs.empty()) {
+        figures += fmt::format("<h3 id=\"figures-{}-{}\">{}, preset <code>{}</code></h3>\n", slug(set), slug(preset),
+                               esc(table_set_title(set)), esc(preset));
+        figures += figures_html(site, pngs, made);
+        figure_count += static_cast<int>(pngs.size());
+      }
+    }
+    site.html += "</section>\n";
+  }
+  if (!figures.empty()) {
+    site.toc.emplace_back("figures", "The paper's figures, regenerated");
+    site.html += "<section id=\"figures\">\n<h2>The paper's figures, regenerated</h2>\n"
+                 "<p>Drawn by <code>ipbench table4</code> from runs of the same code as the tables (click for full size).</p>\n" +
+                 figures + "</section>\n";
+  }
+  return tables;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Runs: interactive traces.
+
+// One controller's trace: the columns the charts draw, from trace.csv.
+std::string trace_js(const fs::path& csv) {
+  const auto rows = read_csv(csv);
+  if (rows.empty()) throw ConfigError(csv.string() + ": empty trace");
+  const std::vector<std::string>& header = rows.front();
+  std::string js = "{";
+  bool first = true;
+  for (const char* col : {"t", "theta", "x", "u", "F"}) {
+    const auto it = std::find(header.begin(), header.end(), col);
+    if (it == header.end()) {
+      if (std::string(col) == "t" || std::string(col) == "theta")
+        throw ConfigError(csv.string() + ": no '" + col + "' column (is it an ipbench trace.csv?)");
+      continue;
+    }
+    const std::size_t k = static_cast<std::size_t>(it - header.begin());
+    std::string values;
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      const std::optional<double> v = k < rows[r].size() ? parse_number(rows[r][k]) : std::nullopt;
+      values += (r > 1 ? "," : "") + (v ? num(*v) : std::string("null"));
+    }
+    js += fmt::format("{}\"{}\":[{}]", first ? "" : ",", col, values);
+    first = false;
+  }
+  return js + "}";
+}
+
+void run_section(Site& site, const std::vector<fs::path>& runs) {
+  if (runs.empty()) return;
+  site.toc.emplace_back("traces", "Responses, interactive");
+  site.html += "<section id=\"traces\">\n<h2>Responses, interactive</h2>\n"
+               "<p>Every controller of each <code>ipbench run</code> output on one plot (the true state, as trace.csv "
+               "records it). Click a legend entry to hide or show a controller; "
+               "hover for values.</p>\n";
+  int index = 0;
+  for (const auto& dir : runs) {
+    const json m = read_json(dir / "metrics.json");
+    const json& controllers = m["controllers"];
+    if (!controllers.is_object()) throw ConfigError((dir / "metrics.json").string() + ": controllers: expected an object");
+    std::string data = "{\"controllers\":{";
+    std::string rows;
+    bool first = true;
+    for (const auto& [name, c] : controllers.items()) {
+      const fs::path trace = dir / name / "trace.csv";
+      if (fs::is_regular_file(trace)) {
+        data += fmt::format("{}\"{}\":{}", first ? "" : ",", name, trace_js(trace));
+        first = false;
+      }
+      const bool failed = c.value("failed", false);
+      rows += fmt::format(
+          "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
+          esc(name), esc(text_of(c["type"])), esc(cell_text(c["max_abs_theta_rad"])), esc(cell_text(c["settling_time_s"])),
+          esc(cell_text(c["control_energy_N2s"])), esc(cell_text(c["max_abs_u_N"])), failed ? "bad" : "", failed ? "yes" : "no",
+          esc(text_of(c["failure_reason"]))) ;
+    }
+    data += "}}";
+    const std::string id = fmt::format("run-{}", index++);
+    site.data(id, data);
+    const std::string title = fmt::format("{}, preset {}", text_of(m["scenario"], site.shown(dir)), text_of(m["preset"], "?"));
+    site.html += fmt::format("<div class=\"run\" id=\"{}\">\n<h3>{} <span class=\"folder\">({})</span></h3>\n", id, esc(title),
+                             esc(site.shown(dir)));
+    site.html += "<p class=\"made\">" +
+                 made_by(m["provenance"], "ipbench run " + text_of(m["scenario_file"], "?")) + " " +
+                 site.file_links(dir, {"metrics.json", "resolved_scenario.yaml"}) + "</p>\n";
+    site.html += fmt::format("<p class=\"caption\">{} Disturbance: {}.</p>\n", esc(text_of(m["description"])),
+                             esc(text_of(m["disturbance"])));
+    site.html += "<div class=\"table-wrap\"><table class=\"metrics\"><thead><tr><th>controller</th><th>type</th>"
+                 "<th>peak abs(theta) [rad]</th><th>settling [s]</th><th>energy [N^2 s]</th><th>max abs(u) [N]</th>"
+                 "<th>failed</th><th>reason</th></tr></thead>\n<tbody>\n" +
+                 rows + "</tbody></table></div>\n";
+    site.html += "<div class=\"charts\">\n";
+    for (const auto& [signal, axis] : std::vector<std::pair<std::string, std::string>>{
+             {"theta", "theta [rad]"}, {"x", "x [m]"}, {"u", "u [N]"}}) {
+      site.html += fmt::format(
+          "<div class=\"chart\"><canvas class=\"ipbench-chart\" id=\"{0}-{1}\" data-kind=\"trace\" data-source=\"{0}\" "
+          "data-signal=\"{1}\" data-axis=\"{2}\" aria-label=\"{2} against time\"></canvas></div>\n",
+          id, signal, esc(axis));
+    }
+    site.html += "</div>\n</div>\n";
+  }
+  site.html += "</section>\n";
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Videos.
+
+int video_section(Site& site, const std::vector<fs::path>& videos) {
+  if (videos.empty()) return 0;
+  site.toc.emplace_back("videos", "Videos");
+  site.html += "<section id=\"videos\">\n<h2>Videos</h2>\n";
+  for (const auto& mp4 : videos) {
+    const fs::path side = fs::path(mp4).replace_extension(".json");
+    const json j = read_json(side);
+    const std::string codec = text_of(j["codec"]);
+    site.html += fmt::format("<div class=\"video\" id=\"video-{}\">\n<h3>{}, preset {}</h3>\n", slug(site.shown(mp4)),
+                             esc(text_of(j["scenario"], mp4.stem().string())), esc(text_of(j["preset"], "?")));
+    site.html += "<p class=\"made\">" + made_by(j["provenance"], "ipbench render " + text_of(j["scenario_file"], "?")) + " " +
+                 site.file_link(mp4) + " · " + site.file_link(side) + "</p>\n";
+    site.html += fmt::format("<video controls muted loop preload=\"auto\" playsinline src=\"{}\"></video>\n", site.file(mp4));
+    // OpenCV falls back to MPEG-4 Part 2 where H.264 is missing; browsers play neither that nor its container.
+    if (codec != "avc1" && codec != "vp09" && codec != "vp80" && !codec.empty())
+      site.html += fmt::format("<p class=\"bad\">This video is encoded with {}, which browsers do not play; render it "
+                               "where OpenCV's FFmpeg has H.264 (docs/render.md).</p>\n",
+                               esc(codec));
+    std::string peaks;
+    for (const auto& [name, c] : at(j, {"controllers"}).items())
+      peaks += fmt::format("{}{}: {}", peaks.empty() ? "" : "; ", name,
+                           c.value("failed", false) ? "FAILED (" + text_of(c["failure_reason"]) + ")"
+                                                    : "peak " + cell_text(c["max_abs_theta_rad"]) + " rad");
+    site.html += fmt::format("<p class=\"caption\">Disturbance: {}. Codec {}. {}.</p>\n</div>\n", esc(text_of(j["disturbance"])),
+                             esc(codec), esc(peaks));
+  }
+  site.html += "</section>\n";
+  return static_cast<int>(videos.size());
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Tuning.
+
+void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figure_count) {
+  if (tunings.empty()) return;
+  site.toc.emplace_back("tuning", "Tuning with one optimizer, one budget, one cost");
+  site.html += "<section id=\"tuning\">\n<h2>Tuning with one optimizer, one budget, one cost</h2>\n";
+  int index = 0;
+  for (const auto& dir : tunings) {
+    const json t = read_json(dir / "tuning.json");
+    const std::string id = fmt::format("tuning-{}", index++);
+    site.html += fmt::format("<div class=\"tuning\" id=\"{}\">\n<h3>{}, preset {} <span class=\"folder\">({})</span></h3>\n", id,
+                             esc(text_of(t["scenario"], "?")), esc(text_of(t["preset"], "?")), esc(site.shown(dir)));
+    const std::string made = made_by(t["provenance"], "ipbench tune " + text_of(t["scenario_file"], "?"));
+    site.html += "<p class=\"made\">" + made + " " +
+                 site.file_links(dir, {"tuned.md", "front.md", "tuning.json", "tuned.csv", "resolved_scenario.yaml"}) + "</p>\n";
+    site.html += "<p class=\"caption\">" + esc(text_of(t["how_made"])) + "</p>\n";
+    site.html += "<div class=\"table-wrap\"><table class=\"metrics\"><thead><tr><th>controller</th><th>J default</th>"
+                 "<th>J tuned</th><th>peak default [rad]</th><th>peak tuned [rad]</th><th>settling default [s]</th>"
+                 "<th>settling tuned [s]</th><th>energy default [N^2 s]</th><th>energy tuned [N^2 s]</th>"
+                 "<th>failed default</th><th>failed tuned</th></tr></thead>\n<tbody>\n";
+    std::string data = "{\"controllers\":{";
+    bool first = true;
+    for (const auto& [name, c] : at(t, {"controllers"}).items()) {
+      const json& d = at(c, {"default", "test"});
+      const json& u = at(c, {"tuned", "test"});
+      auto failed = [](const json& s) {
+        return s.is_object() ? fmt::format("{}/{}", s.value("failed", 0), s.value("episodes", 0)) : std::string("-");
+      };
+      site.html += fmt::format(
+          "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td>{}</td></tr>\n",
+          esc(name), cell_text(at(d, {"cost"})), cell_text(at(u, {"cost"})), cell_text(at(d, {"max_abs_theta_rad"})),
+          cell_text(at(u, {"max_abs_theta_rad"})), cell_text(at(d, {"settling_time_s"})), cell_text(at(u, {"settling_time_s"})),
+          cell_text(at(d, {"control_energy_N2s"})), cell_text(at(u, {"control_energy_N2s"})), failed(d), failed(u));
+      // The front: test-seed effort against test-seed peak, one point per front candidate.
+      std::string points;
+      if (c.contains("front") && c["front"].is_array())
+        for (const auto& p : c["front"]) {
+          const json& e = at(p, {"test", "control_energy_N2s"});
+          const json& pk = at(p, {"test", "max_abs_theta_rad"});
+          if (e.is_number() && pk.is_number())
+            points += fmt::format("{}[{},{}]", points.empty() ? "" : ",", num(e.get<double>()), num(pk.get<double>()));
+        }
+      std::string defaults;
+      if (at(d, {"control_energy_N2s"}).is_number() && at(d, {"max_abs_theta_rad"}).is_number())
+        defaults = fmt::format("[{},{}]", num(at(d, {"control_energy_N2s"}).get<double>()),
+                               num(at(d, {"max_abs_theta_rad"}).get<double>()));
+      data += fmt::format("{}\"{}\":{{\"front\":[{}],\"default\":{}}}", first ? "" : ",", name, points,
+                          defaults.empty() ? "null" : defaults);
+      first = false;
+    }
+    data += "}}";
+    site.html += "</tbody></table></div>\n";
+    site.data(id, data);
+    site.html += fmt::format(
+        "<div class=\"charts\"><div class=\"chart wide\"><canvas class=\"ipbench-chart\" id=\"{0}-front\" data-kind=\"front\" "
+        "data-source=\"{0}\" aria-label=\"front: peak against effort\"></canvas></div></div>\n"
+        "<p class=\"note\">The front on the held-out test seeds: each point is one candidate of the NSGA-II front, "
+        "its mean control effort against its mean peak abs(theta); the larger marker is the default setting.</p>\n",
+        id);
+    const std::vector<fs::path> pngs = pngs_in(dir);
+    site.html += figures_html(site, pngs, made);
+    figure_count += static_cast<int>(pngs.size());
+    site.html += "</div>\n";
+  }
+  site.html += "</section>\n";
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Sweeps.
+
+void sweep_section(Site& site, const std::vector<fs::path>& sweeps, int& figure_count) {
+  if (sweeps.empty()) return;
+  site.toc.emplace_back("sweeps", "Sweeps");
+  site.html += "<section id=\"sweeps\">\n<h2>Sweeps</h2>\n";
+  int index = 0;
+  for (const auto& dir : sweeps) {
+    const json runs = read_json(dir / "runs.json");
+    const auto summary = read_csv(dir / "summary.csv");
+    if (summary.empty()) throw ConfigError((dir / "summary.csv").string() + ": empty");
+    const std::string id = fmt::format("sweep-{}", index++);
+    const std::string made = made_by(runs["provenance"], "ipbench sweep " + text_of(runs["sweep_file"], "?"));
+    site.html += fmt::format("<div class=\"sweep\" id=\"{}\">\n<h3>{}</h3>\n", id, esc(site.shown(dir)));
+    site.html += "<p class=\"made\">" + made + " " +
+                 site.file_links(dir, {"summary.csv", "runs.csv", "runs.json", "resolved_sweep.yaml"}) + "</p>\n";
+    std::vector<std::string> keys;
+    for (const auto& k : at(runs, {"keys"})) keys.push_back(k.get<std::string>());
+    site.html += fmt::format("<p class=\"caption\">{} runs over {}: controllers {}.</p>\n", at(runs, {"runs"}).size(),
+                             esc(keys.empty() ? std::string("seeds only") : fmt::format("{}", fmt::join(keys, ", "))),
+                             esc(fmt::format("{}", fmt::join(at(runs, {"controllers"}).get<std::vector<std::string>>(), ", "))));
+    // The summary as it is: per point and controller, pass rate with its interval, metric means and quantiles.
+    const auto& header = summary.front();
+    site.html += "<div class=\"table-wrap\"><table class=\"metrics summary\"><thead><tr>";
+    for (const auto& h : header) site.html += "<th>" + esc(h) + "</th>";
+    site.html += "</tr></thead>\n<tbody>\n";
+    for (std::size_t r = 1; r < summary.size(); ++r) {
+      site.html += "<tr>";
+      for (std::size_t k = 0; k < summary[r].size(); ++k) {
+        const std::optional<double> v = parse_number(summary[r][k]);
+        site.html += "<td>" + esc(v && summary[r][k].size() > 6 ? fmt::format("{:.4g}", *v) : summary[r][k]) + "</td>";
+      }
+      site.html += "</tr>\n";
+    }
+    site.html += "</tbody></table></div>\n";
+    // One axis: the plot metric's median (and outer quantiles) against the axis, per controller.
+    const std::string metric = text_of(at(runs, {"sweep", "plot", "metric"}), "max_abs_theta_rad");
+    const auto col = [&](const std::string& name) -> int {
+      const auto it = std::find(header.begin(), header.end(), name);
+      return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+    };
+    std::vector<int> qcols;
+    std::vector<std::string> qnames;
+    for (const auto& h : header)
+      if (h.rfind(metric + "_q", 0) == 0) {
+        qcols.push_back(col(h));
+        qnames.push_back(h.substr(metric.size() + 1));
+      }
+    const int axis = keys.size() == 1 ? col(keys[0]) : -1;
+    if (axis >= 0 && !qcols.empty()) {
+      std::map<std::string, std::vector<std::string>> series;  // controller -> [x, q...] points
+      const int controller = col("controller");
+      for (std::size_t r = 1; r < summary.size(); ++r) {
+        const auto& row = summary[r];
+        if (row.empty() || row[0] == "all" || controller < 0 || static_cast<std::size_t>(controller) >= row.size()) continue;
+        const std::optional<double> x = parse_number(row[static_cast<std::size_t>(axis)]);
+        if (!x) continue;
+        std::string p = "[" + num(*x);
+        for (int q : qcols) {
+          const std::optional<double> v = static_cast<std::size_t>(q) < row.size() ? parse_number(row[static_cast<std::size_t>(q)])
+                                                                                   : std::nullopt;
+          p += "," + (v ? num(*v) : std::string("null"));
+        }
+        series[row[static_cast<std::size_t>(controller)]].push_back(p + "]");
+      }
+      std::string data = fmt::format("{{\"axis\":{},\"metric\":{},\"quantiles\":{},\"controllers\":{{", json(keys[0]).dump(),
+                                     json(metric).dump(), json(qnames).dump());
+      bool first = true;
+      for (const auto& [c, pts] : series) {
+        data += fmt::format("{}{}:[{}]", first ? "" : ",", json(c).dump(), fmt::join(pts, ","));
+        first = false;
+      }
+      site.data(id, data + "}}");
+      site.html += fmt::format(
+          "<div class=\"charts\"><div class=\"chart wide\"><canvas class=\"ipbench-chart\" id=\"{0}-chart\" data-kind=\"sweep\" "
+          "data-source=\"{0}\" aria-label=\"{1} against {2}\"></canvas></div></div>\n"
+          "<p class=\"note\">{1} over the runs that did not fail: the median (solid) and the outer quantiles "
+          "(dashed) against {2}.</p>\n",
+          id, esc(metric), esc(keys[0]));
+    }
+    const std::vector<fs::path> pngs = pngs_in(dir);
+    site.html += figures_html(site, pngs, made);
+    figure_count += static_cast<int>(pngs.size());
+    site.html += "</div>\n";
+  }
+  site.html += "</section>\n";
+}
+
+}  // namespace
+
+ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
+  const fs::path results = o.results_dir.empty() ? fs::path("results") : fs::path(o.results_dir);
+  std::error_code ec;
+  if (!fs::is_directory(results, ec))
+    throw ConfigError(results.string() + ": no such folder (RESULTS_DIR: where ipbench run, table4, tune, sweep and "
+                      "render wrote their outputs)");
+  const fs::path out = o.out_dir.empty() ? results / "report" : fs::path(o.out_dir);
+  if (!fs::is_regular_file(o.chart_js, ec))
+    throw ConfigError(o.chart_js + ": Chart.js not found: install Debian's libjs-chart.js (scripts/setup.sh does)");
+  const Found found = scan(results, out);
+  if (found.table_sets.empty() && found.runs.empty() && found.tunings.empty() && found.sweeps.empty() && found.videos.empty())
+    throw ConfigError(results.string() + ": holds no ipbench output (table4.json, metrics.json, tuning.json, runs.json "
+                      "or a rendered .mp4 with its .json)");
+  // Checked, locked and staged before anything is read into it; a folder that is not a report is never replaced.
+  app::OutputFolder folder(out.string(), "index.html");
+  Site site(results, out);
+  ReportSummary sum;
+  sum.tables = table_sections(site, found, sum.figures);
+  run_section(site, found.runs);
+  sum.runs = static_cast<int>(found.runs.size());
+  sum.videos = video_section(site, found.videos);
+  tuning_section(site, found.tunings, sum.figures);
+  sum.tunings = static_cast<int>(found.tunings.size());
+  sweep_section(site, found.sweeps, sum.figures);
+  sum.sweeps = static_cast<int>(found.sweeps.size());
+
+  const json me = app::provenance_json();
+  // Without --out, as every output's command: where a site is written does not change what it says.
+  const std::string command = app::shell_line({"ipbench", "report", results.generic_string()});
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>ipbench report</title>\n"
+      // No favicon request: file:// pages would log a failed load for /favicon.ico.
+      "<link rel=\"icon\" href=\"data:,\">\n<link rel=\"stylesheet\" href=\"assets/report.css\">\n"
+      // Tests wait for this to become true: report.js sets it once every chart is drawn.
+      "<script>window.ipbenchReady = false;</script>\n</head>\n<body>\n"
+      "<header>\n<h1>ipbench report</h1>\n<p class=\"lead\">One MuJoCo cart-pole plant, every controller with the same "
+      "disturbances, sensor-noise samples, seeds and metric code. The paper's values are printed beside ours; where "
+      "they differ, docs/table4.md says why.</p>\n<p class=\"made\">This page: " +
+      made_by(me, command) + " Each table and figure below names the command and revision that made it.</p>\n<nav><ul>\n";
+  for (const auto& [id, title] : site.toc) html += fmt::format("<li><a href=\"#{}\">{}</a></li>\n", id, esc(title));
+  html += "</ul></nav>\n</header>\n<main>\n" + site.html + "</main>\n<footer>\n<p>Plots drawn with Chart.js " +
+          std::string("(<a href=\"assets/chart.js/LICENSE.txt\">licence</a>, from Debian's libjs-chart.js). ") +
+          "The page needs no network and no server.</p>\n</footer>\n"
+          "<script src=\"assets/chart.js/chart.min.js\"></script>\n";
+  for (const auto& [name, js] : site.data_scripts())
+    html += fmt::format("<script src=\"data/{}.js\"></script>\n", name);
+  html += "<script src=\"assets/report.js\"></script>\n</body>\n</html>\n";
+
+  folder.write("index.html", html);
+  folder.write("assets/report.css", report_css);
+  folder.write("assets/report.js", report_js);
+  folder.write("assets/chart.js/chart.min.js", read_text(o.chart_js));
+  const std::string licence = fs::is_regular_file(o.chart_js_licence, ec)
+                                  ? read_text(o.chart_js_licence)
+                                  : std::string("Chart.js is released under the MIT licence (Expat).\n");
+  folder.write("assets/chart.js/LICENSE.txt", licence);
+  for (const auto& [name, js] : site.data_scripts())
+    folder.write("data/" + name + ".js", "window.ipbenchData = window.ipbenchData || {};\nwindow.ipbenchData[" +
+                                             json(name).dump() + "] = " + js + ";\n");
+  for (const auto& [rel, source] : site.copies()) folder.write(rel, read_text(source));
+  folder.commit();
+  sum.index = (out / "index.html").string();
+  log << fmt::format("report: {} tables, {} figures, {} runs, {} videos, {} tunings, {} sweeps -> {}\n", sum.tables, sum.figures,
+                     sum.runs, sum.videos, sum.tunings, sum.sweeps, sum.index);
+  return sum;
+}
+
+int command_report(const ReportOptions& o, std::ostream& log) {
+  write_report(o, log);
+  return 0;
+}
+
+}  // namespace ipbench::site

@@ -1,0 +1,267 @@
+// `ipbench report` end to end on real outputs of the other commands (small: a short run, a small table4, a
+// two-point sweep, a tiny video): every file the page names is in the site, copies equal their sources, the
+// trace data equals trace.csv, the best marks agree with the values, every table names its command and
+// revision, the same results give the same bytes, and bad input is exit 2 with one line and nothing written.
+// What a browser makes of the page is tested in test_site_browser.py (headless Chromium, normal leg).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <regex>
+#include <set>
+#include <iostream>
+#include <sstream>
+
+#include "run_binary.hpp"
+
+namespace fs = std::filesystem;
+using ipbench::test::file_tree;
+using ipbench::test::read_json;
+using ipbench::test::run_ipbench;
+using ipbench::test::slurp;
+using ipbench::test::tmp_dir;
+using ipbench::test::write_file;
+
+namespace {
+
+const std::string kData = std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/";
+
+// The results folder every test reads. `test_site --make-results` (the ctest fixture site.results) makes it once
+// with the real commands, so tests running in parallel share it and never write into it.
+fs::path results() { return fs::path(IPBENCH_TEST_TMP) / "site_results"; }
+
+int make_results() {
+  const fs::path r = tmp_dir("site_results");
+  const std::string base = kData + "small_base.yaml";
+  const std::vector<std::string> commands = {
+      "run " + base + " --controller lqr --controller pid --out " + (r / "small_base" / "paper").string(),
+      "table4 --spec " + kData + "small_spec.yaml --preset ctms --controller lqr --controller pid --no-figures --out " +
+          (r / "table4").string(),
+      "sweep " + write_file(r.parent_path() / "site_sweep.yaml", "base_scenario: " + base +
+                                                                     "\npreset: ctms\ncontrollers: [lqr, pid]\nseeds: [1]\n"
+                                                                     "axes:\n  plant.pole_mass_kg: [0.15, 0.25]\n") +
+          " --out " + (r / "sweeps" / "mass").string(),
+      "render " + base + " --controller lqr --controller pid --size 160x120 --fps 5 --set duration_s=2 --out " +
+          (r / "videos" / "small.mp4").string()};
+  for (const auto& args : commands) {
+    const auto res = run_ipbench(args);
+    if (res.code != 0) {
+      std::cerr << "ipbench " << args << " exited " << res.code << ":\n" << res.out;
+      return 1;
+    }
+  }
+  return 0;
+}
+
+// Every src="..." and href="..." of the page.
+std::vector<std::string> references(const std::string& html) {
+  std::vector<std::string> out;
+  const std::regex attr("(?:src|href)=\"([^\"]*)\"");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), attr); it != std::sregex_iterator(); ++it)
+    out.push_back((*it)[1]);
+  return out;
+}
+
+std::string decode(const std::string& url) {
+  std::string out;
+  for (std::size_t i = 0; i < url.size(); ++i)
+    if (url[i] == '%' && i + 2 < url.size()) {
+      out += static_cast<char>(std::stoi(url.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += url[i];
+    }
+  return out;
+}
+
+// The JSON a data script assigns: window.ipbenchData["NAME"] = {...};
+nlohmann::json data_script(const fs::path& p) {
+  const std::string js = slurp(p);
+  const auto start = js.find("] = ");
+  const auto end = js.rfind(';');
+  if (start == std::string::npos || end == std::string::npos) throw std::runtime_error(p.string() + ": not a data script");
+  return nlohmann::json::parse(js.substr(start + 4, end - start - 4));
+}
+
+fs::path make_site(const std::string& name) {
+  const fs::path out = tmp_dir(name);
+  const auto res = run_ipbench("report " + results().string() + " --out " + out.string());
+  EXPECT_EQ(res.code, 0) << res.out;
+  EXPECT_NE(res.out.find("report: 1 tables, "), std::string::npos) << res.out;
+  EXPECT_NE(res.out.find(" figures, 1 runs, 1 videos, 0 tunings, 1 sweeps -> "), std::string::npos) << res.out;
+  return out;
+}
+
+}  // namespace
+
+TEST(Report, EveryReferenceResolvesInsideTheSiteAndCopiesEqualTheirSources) {
+  const fs::path site = make_site("site_refs");
+  const std::string html = slurp(site / "index.html");
+  int files = 0, docs = 0;
+  for (const auto& ref : references(html)) {
+    ASSERT_EQ(ref.find("://"), std::string::npos) << "the page needs no network: " << ref;
+    if (ref.rfind("data:", 0) == 0) continue;  // the empty favicon
+    if (ref.rfind("#", 0) == 0) {
+      EXPECT_NE(html.find("id=\"" + ref.substr(1) + "\""), std::string::npos) << "no element with id " << ref;
+      continue;
+    }
+    const std::string path = decode(ref.substr(0, ref.find('#')));
+    const fs::path target = site / path;
+    EXPECT_TRUE(fs::exists(target)) << ref;
+    if (path.rfind("../", 0) == 0) {
+      // Only the row definitions reach out of the site, to the docs of the source tree.
+      EXPECT_EQ(fs::weakly_canonical(target), fs::weakly_canonical(fs::path(IPBENCH_SOURCE_DIR) / "docs" / "table4.md")) << ref;
+      EXPECT_EQ(ref.substr(ref.find('#')), "#rows");
+      ++docs;
+      continue;
+    }
+    if (path.rfind("files/", 0) == 0) {
+      EXPECT_EQ(slurp(target), slurp(results() / path.substr(6))) << "copy differs from its source: " << path;
+      ++files;
+    }
+  }
+  EXPECT_GE(files, 10);
+  EXPECT_GT(docs, 0);
+  // Chart.js is Debian's, byte for byte, with its licence.
+  EXPECT_EQ(slurp(site / "assets/chart.js/chart.min.js"), slurp("/usr/share/javascript/chart.js/chart.min.js"));
+  EXPECT_NE(slurp(site / "assets/chart.js/LICENSE.txt").find("Expat"), std::string::npos);
+  EXPECT_NE(html.find("<video"), std::string::npos);
+  EXPECT_NE(html.find("files/videos/small.mp4"), std::string::npos);
+}
+
+TEST(Report, TraceDataEqualsTraceCsv) {
+  const fs::path site = make_site("site_traces");
+  const nlohmann::json d = data_script(site / "data" / "run-0.js");
+  for (const std::string c : {"lqr", "pid"}) {
+    std::istringstream csv(slurp(results() / "small_base" / "paper" / c / "trace.csv"));
+    std::string line;
+    std::getline(csv, line);
+    ASSERT_EQ(line.rfind("t,x,x_dot,theta,theta_dot,u,F", 0), 0u) << line;
+    std::size_t row = 0;
+    while (std::getline(csv, line)) {
+      std::vector<double> cells;
+      std::stringstream ls(line);
+      std::string cell;
+      while (std::getline(ls, cell, ',')) cells.push_back(std::stod(cell));
+      const auto& tr = d["controllers"][c];
+      ASSERT_LT(row, tr["t"].size());
+      // 6 significant digits in the page, 9 in trace.csv.
+      EXPECT_NEAR(tr["t"][row].get<double>(), cells[0], 1e-5 * std::max(1.0, std::abs(cells[0])));
+      EXPECT_NEAR(tr["x"][row].get<double>(), cells[1], 1e-5 * std::max(1e-6, std::abs(cells[1])));
+      EXPECT_NEAR(tr["theta"][row].get<double>(), cells[3], 1e-5 * std::max(1e-6, std::abs(cells[3])));
+      EXPECT_NEAR(tr["u"][row].get<double>(), cells[5], 1e-5 * std::max(1e-6, std::abs(cells[5])));
+      ++row;
+    }
+    EXPECT_EQ(row, d["controllers"][c]["t"].size());
+    EXPECT_GT(row, 100u);
+  }
+}
+
+TEST(Report, BestMarksAgreeWithTheValuesAndEveryRowHasItsDefinition) {
+  const fs::path site = make_site("site_marks");
+  const std::string html = slurp(site / "index.html");
+  const nlohmann::json t = read_json(results() / "table4" / "ctms" / "table4.json");
+  int marked_rows = 0;
+  for (const auto& row : t["rows"]) {
+    const std::string id = "table4-ctms-" + row["metric"].get<std::string>();
+    const auto start = html.find("<tr id=\"" + id + "\">");
+    ASSERT_NE(start, std::string::npos) << id;
+    const std::string tr = html.substr(start, html.find("</tr>", start) - start);
+    EXPECT_NE(tr.find(row["label"].get<std::string>()), std::string::npos) << id;
+    ASSERT_FALSE(row["definition"].get<std::string>().empty()) << id;
+    EXPECT_NE(tr.find("class=\"definition\""), std::string::npos) << id;
+    const std::string better = row["better"];
+    // Which controller should carry the star, computed here from table4.json.
+    std::set<std::string> expected;
+    if (better == "lower" || better == "higher") {
+      double best = better == "lower" ? INFINITY : -INFINITY;
+      int numbers = 0;
+      for (const auto& [c, v] : row["values"].items())
+        if (v["ours"].is_number()) {
+          ++numbers;
+          best = better == "lower" ? std::min(best, v["ours"].get<double>()) : std::max(best, v["ours"].get<double>());
+        }
+      for (const auto& [c, v] : row["values"].items())
+        if (numbers >= 2 && v["ours"].is_number() && v["ours"].get<double>() == best) expected.insert(c);
+    }
+    std::set<std::string> starred;
+    // Columns are in t["controllers"] order, two cells (paper, ours) each.
+    std::vector<std::string> cells;
+    const std::regex td("<td class=\"([^\"]*)\"[^>]*>");
+    for (auto it = std::sregex_iterator(tr.begin(), tr.end(), td); it != std::sregex_iterator(); ++it) cells.push_back((*it)[1]);
+    ASSERT_EQ(cells.size(), 1 + 2 * t["controllers"].size()) << id;  // the unit, then paper and ours per controller
+    for (std::size_t k = 0; k < t["controllers"].size(); ++k)
+      if (cells[2 + 2 * k].find("best") != std::string::npos) starred.insert(t["controllers"][k]);
+    EXPECT_EQ(starred, expected) << id;
+    marked_rows += !expected.empty();
+  }
+  EXPECT_GE(marked_rows, 10);
+  // Every table and every figure says which command and revision made it.
+  const std::regex made("Made by <code class=\"command\">ipbench (table4|run|sweep|render|report)[^<]*</code> at revision "
+                        "<code class=\"revision\">(?:[0-9a-f]{12}|unknown)");
+  const auto n = std::distance(std::sregex_iterator(html.begin(), html.end(), made), std::sregex_iterator());
+  EXPECT_GE(n, 5) << "page, table, run, video and sweep";
+  EXPECT_NE(html.find("ipbench table4 --preset ctms --spec"), std::string::npos);
+}
+
+TEST(Report, SameResultsGiveTheSameBytes) {
+  const fs::path a = make_site("site_det_a");
+  const fs::path b = make_site("site_det_b");
+  const auto ta = file_tree(a), tb = file_tree(b);
+  EXPECT_TRUE(ta == tb);
+  EXPECT_GE(ta.size(), 15u);
+}
+
+TEST(Report, BadInputIsExitTwoWithOneLineAndNothingWritten) {
+  const fs::path dir = tmp_dir("site_bad");
+  fs::create_directories(dir);
+  auto one_line = [](const ipbench::test::CommandResult& r, const std::string& what) {
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_NE(r.out.find(what), std::string::npos) << r.out;
+  };
+  one_line(run_ipbench("report " + (dir / "missing").string() + " --out " + (dir / "o1").string()), "no such folder");
+  EXPECT_FALSE(fs::exists(dir / "o1"));
+  fs::create_directories(dir / "empty");
+  one_line(run_ipbench("report " + (dir / "empty").string() + " --out " + (dir / "o2").string()), "holds no ipbench output");
+  EXPECT_FALSE(fs::exists(dir / "o2"));
+  // A broken table4.json: its path and the parser's reason.
+  write_file(dir / "broken" / "table4" / "ctms" / "table4.json", "{\"rows\": [");
+  one_line(run_ipbench("report " + (dir / "broken").string() + " --out " + (dir / "o3").string()),
+           (dir / "broken" / "table4" / "ctms" / "table4.json").string() + ": not valid JSON");
+  EXPECT_FALSE(fs::exists(dir / "o3"));
+  // --out naming a folder that is not a report is refused and left as it was.
+  write_file(dir / "precious" / "notes.txt", "mine");
+  const auto r = run_ipbench("report " + results().string() + " --out " + (dir / "precious").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(slurp(dir / "precious" / "notes.txt"), "mine");
+  EXPECT_FALSE(fs::exists(dir / "precious" / "index.html"));
+}
+
+TEST(Report, ASecondReportReplacesTheFirstAsAUnit) {
+  const fs::path site = make_site("site_replace");
+  write_file(site / "stale.txt", "from before");
+  const auto res = run_ipbench("report " + results().string() + " --out " + site.string());
+  ASSERT_EQ(res.code, 0) << res.out;
+  EXPECT_FALSE(fs::exists(site / "stale.txt"));
+  EXPECT_TRUE(fs::exists(site / "index.html"));
+  // The default folder is RESULTS/report, and no report, its own or another, is read as an input.
+  const fs::path copy = tmp_dir("site_results_copy");
+  fs::copy(results(), copy, fs::copy_options::recursive);
+  fs::copy(site, copy / "old_report", fs::copy_options::recursive);
+  const auto def = run_ipbench("report " + copy.string());
+  ASSERT_EQ(def.code, 0) << def.out;
+  EXPECT_NE(def.out.find("report: 1 tables, "), std::string::npos) << def.out;
+  EXPECT_TRUE(fs::exists(copy / "report" / "index.html"));
+  const auto again = run_ipbench("report " + copy.string());
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("report: 1 tables, "), std::string::npos) << again.out;
+  EXPECT_FALSE(fs::exists(copy / "report" / "files" / "report"));
+  EXPECT_FALSE(fs::exists(copy / "report" / "files" / "old_report"));
+}
+
+int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--make-results") return make_results();
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
