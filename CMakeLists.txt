@@ -146,6 +146,7 @@ add_library(ipbench_app STATIC
   src/app/output_folder.cpp
   src/app/data_files.cpp
   src/app/journal.cpp
+  src/app/shards.cpp
   src/app/commands.cpp
   src/app/slurm.cpp)
 target_link_libraries(ipbench_app PUBLIC ipbench_engine ipbench_controllers nlohmann_json::nlohmann_json

@@ -15,6 +15,7 @@
 #include "app/data_files.hpp"
 #include "app/journal.hpp"
 #include "app/output_folder.hpp"
+#include "app/shards.hpp"
 #include "app/writers.hpp"
 #include "engine/controller_runs.hpp"
 #include "report/table4_rows.hpp"
@@ -183,8 +184,7 @@ int command_table4(const Table4Options& o, std::ostream& log) {
   const Table4Runner runner(plan);
   std::vector<const Item*> todo;
   for (size_t i = 0; i < plan.items.size(); ++i)
-    if (o.shard_count == 0 || static_cast<int>(i % static_cast<size_t>(o.shard_count)) == o.shard_index - 1)
-      todo.push_back(&plan.items[i]);
+    if (app::in_shard(i, o.shard_index, o.shard_count)) todo.push_back(&plan.items[i]);
   std::map<std::string, engine::WorkerFailure> configure_failures;
   const Blocks blocks = configure_all(plan, runner, o, configure_failures, log);
   // Every output is checked, locked and staged before any item runs (an unwritable --out fails now); the
@@ -241,32 +241,17 @@ int command_merge(const std::vector<std::string>& dirs, const Table4Options& o, 
   Results results;
   Timing timing;
   std::vector<std::string> presets, controllers;
-  for (const auto& d : dirs) {
-    if (!fs::is_directory(d)) throw ConfigError(d + ": not a folder with shard-K-of-N.json files");
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(d))
-      if (e.path().filename().string().rfind("shard-", 0) == 0 && e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    if (files.empty()) throw ConfigError(d + ": no shard-K-of-N.json files in this folder");
-    for (const auto& f : files) {
-      std::ifstream in(f);
-      json j;
-      try {
-        j = json::parse(in);
-      } catch (const std::exception& e) {
-        throw ConfigError(f.string() + ": not a shard file: " + e.what());
-      }
-      const auto p = j.at("presets").get<std::vector<std::string>>();
-      const auto c = j.at("controllers").get<std::vector<std::string>>();
-      if (presets.empty()) {
-        presets = p;
-        controllers = c;
-      } else if (p != presets || c != controllers) {
-        throw ConfigError(f.string() + ": shard of a different run (presets or controllers differ)");
-      }
-      for (const auto& [k, v] : j.at("items").items()) results[k] = v;
-      for (const auto& [k, v] : j.at("timing_ns").items()) timing[k] = v.get<double>();
+  for (const auto& [f, j] : app::read_shard_files(dirs)) {
+    const auto p = j.at("presets").get<std::vector<std::string>>();
+    const auto c = j.at("controllers").get<std::vector<std::string>>();
+    if (presets.empty()) {
+      presets = p;
+      controllers = c;
+    } else if (p != presets || c != controllers) {
+      throw ConfigError(f.string() + ": shard of a different run (presets or controllers differ)");
     }
+    for (const auto& [k, v] : j.at("items").items()) results[k] = v;
+    for (const auto& [k, v] : j.at("timing_ns").items()) timing[k] = v.get<double>();
   }
   Table4Plan plan = make_plan(load_table4_spec(o.spec_path), app::controller_catalog(o.plugins), presets, o.sets);
   plan.tuned_dir = o.tuned_dir;

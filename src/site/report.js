@@ -27,6 +27,13 @@
       return { label: name, data: points, borderColor: color(i), backgroundColor: color(i), borderWidth: 1.5,
                pointRadius: 0, pointHitRadius: 4 };
     });
+    // The reference of a tracking scenario, once (every controller has the same), where it is not all zero.
+    const first = d.controllers[Object.keys(d.controllers)[0]];
+    if (signal === 'x' && first && first.x_ref && first.x_ref.some((v) => v !== 0 && v !== null)) {
+      datasets.push({ label: 'reference', data: first.t.map((t, k) => ({ x: t, y: first.x_ref[k] })),
+                      borderColor: '#888888', backgroundColor: '#888888', borderDash: [6, 4], borderWidth: 1.5,
+                      pointRadius: 0 });
+    }
     return new Chart(canvas, {
       type: 'line',
       data: { datasets },

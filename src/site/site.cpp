@@ -408,6 +408,17 @@ std::vector<fs::path> pngs_in(const fs::path& dir) {
   return out;
 }
 
+// Where the videos go: beside the numbers, right after the defaults' table.
+constexpr const char* kAfterMainTable = "<!-- videos -->\n";
+
+// "presets paper and ctms" of a table set's folders.
+std::string plural_presets(const std::vector<fs::path>& dirs) {
+  std::string names;
+  for (std::size_t i = 0; i < dirs.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == dirs.size() ? " and " : ", ") + dirs[i].filename().string();
+  return (dirs.size() == 1 ? "preset " : "presets ") + names;
+}
+
 int table_sections(Site& site, const Found& found, int& figure_count) {
   const std::string rows_doc = site.doc_link("docs/table4.md");
   std::vector<std::string> sets;
@@ -420,8 +431,12 @@ int table_sections(Site& site, const Found& found, int& figure_count) {
   std::string figures;
   for (const auto& set : sets) {
     const std::string id = "table-" + slug(set);
+    // The first set (the defaults) is open; the others are one click away, so the page stays short.
+    const bool open = set == sets.front();
     site.toc.emplace_back(id, table_set_title(set));
     site.html += fmt::format("<section id=\"{}\" class=\"table-set\">\n<h2>{}</h2>\n", id, esc(table_set_title(set)));
+    if (!open)
+      site.html += fmt::format("<details><summary>Show the tables of {} (<code>{}/</code>)</summary>\n", esc(plural_presets(found.table_sets.at(set))), esc(set));
     site.html += "<p class=\"legend\">Each cell reads <span class=\"paper\">paper</span> | <span class=\"ours\">ours</span>. "
                  "<span class=\"best\">&#9733; ours</span>: the best of our measured values in the row; "
                  "<span class=\"paper-best\">underlined</span>: the best of the paper's values (copied by the paper "
@@ -444,13 +459,17 @@ int table_sections(Site& site, const Found& found, int& figure_count) {
       std::vector<fs::path> pngs = pngs_in(dir / "figures");
       for (const auto& p : pngs_in(dir / "tuning")) pngs.push_back(p);
       if (!pngs.empty()) {
-        figures += fmt::format("<h3 id=\"figures-{}-{}\">{}, preset <code>{}</code></h3>\n", slug(set), slug(preset),
-                               esc(table_set_title(set)), esc(preset));
+        const std::string heading = fmt::format("{}, preset <code>{}</code>", esc(table_set_title(set)), esc(preset));
+        figures += open ? fmt::format("<h3 id=\"figures-{}-{}\">{}</h3>\n", slug(set), slug(preset), heading)
+                        : fmt::format("<details id=\"figures-{}-{}\"><summary>{}</summary>\n", slug(set), slug(preset), heading);
         figures += figures_html(site, pngs, made);
+        if (!open) figures += "</details>\n";
         figure_count += static_cast<int>(pngs.size());
       }
     }
+    if (!open) site.html += "</details>\n";
     site.html += "</section>\n";
+    if (open) site.html += kAfterMainTable;
   }
   if (!figures.empty()) {
     site.toc.emplace_back("figures", "The paper's figures, regenerated");
@@ -471,7 +490,7 @@ std::string trace_js(const fs::path& csv) {
   const std::vector<std::string>& header = rows.front();
   std::string js = "{";
   bool first = true;
-  for (const char* col : {"t", "theta", "x", "u", "F"}) {
+  for (const char* col : {"t", "theta", "x", "u", "x_ref"}) {
     const auto it = std::find(header.begin(), header.end(), col);
     if (it == header.end()) {
       if (std::string(col) == "t" || std::string(col) == "theta")
@@ -529,10 +548,10 @@ void run_section(Site& site, const std::vector<fs::path>& runs) {
                  site.file_links(dir, {"metrics.json", "resolved_scenario.yaml"}) + "</p>\n";
     site.html += fmt::format("<p class=\"caption\">{} Disturbance: {}.</p>\n", esc(text_of(m["description"])),
                              esc(text_of(m["disturbance"])));
-    site.html += "<div class=\"table-wrap\"><table class=\"metrics\"><thead><tr><th>controller</th><th>type</th>"
-                 "<th>peak abs(theta) [rad]</th><th>settling [s]</th><th>energy [N^2 s]</th><th>max abs(u) [N]</th>"
-                 "<th>failed</th><th>reason</th></tr></thead>\n<tbody>\n" +
-                 rows + "</tbody></table></div>\n";
+    site.html += "<details><summary>Metrics</summary><div class=\"table-wrap\"><table class=\"metrics\"><thead><tr>"
+                 "<th>controller</th><th>type</th><th>peak abs(theta) [rad]</th><th>settling [s]</th><th>energy [N^2 s]</th>"
+                 "<th>max abs(u) [N]</th><th>failed</th><th>reason</th></tr></thead>\n<tbody>\n" +
+                 rows + "</tbody></table></div></details>\n";
     site.html += "<div class=\"charts\">\n";
     for (const auto& [signal, axis] : std::vector<std::pair<std::string, std::string>>{
              {"theta", "theta [rad]"}, {"x", "x [m]"}, {"u", "u [N]"}}) {
@@ -757,9 +776,22 @@ ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
   Site site(results, out);
   ReportSummary sum;
   sum.tables = table_sections(site, found, sum.figures);
+  {
+    // The videos right after the defaults' table (or first, without tables), in the contents too.
+    Site videos(results, out);
+    sum.videos = video_section(videos, found.videos);
+    const auto marker = site.html.find(kAfterMainTable);
+    if (marker == std::string::npos) {
+      site.html.insert(0, videos.html);
+      site.toc.insert(site.toc.begin(), videos.toc.begin(), videos.toc.end());
+    } else {
+      site.html.replace(marker, std::string(kAfterMainTable).size(), videos.html);
+      site.toc.insert(site.toc.begin() + 1, videos.toc.begin(), videos.toc.end());
+    }
+    for (const auto& [rel, source] : videos.copies()) site.file(source);
+  }
   run_section(site, found.runs);
   sum.runs = static_cast<int>(found.runs.size());
-  sum.videos = video_section(site, found.videos);
   tuning_section(site, found.tunings, sum.figures);
   sum.tunings = static_cast<int>(found.tunings.size());
   sweep_section(site, found.sweeps, sum.figures);

@@ -17,6 +17,7 @@
 #include "app/catalog.hpp"
 #include "app/journal.hpp"
 #include "app/output_folder.hpp"
+#include "app/shards.hpp"
 #include "app/writers.hpp"
 #include "engine/controller_runs.hpp"
 #include "report/figures.hpp"
@@ -675,8 +676,7 @@ int command_sweep(const SweepOptions& in, std::ostream& log) {
   check_plan(plan, o.plugins, o.isolation);
   std::vector<const SweepPlan::Item*> todo;
   for (std::size_t i = 0; i < plan.items.size(); ++i)
-    if (o.shard_count == 0 || static_cast<int>(i % static_cast<std::size_t>(o.shard_count)) == o.shard_index - 1)
-      todo.push_back(&plan.items[i]);
+    if (app::in_shard(i, o.shard_index, o.shard_count)) todo.push_back(&plan.items[i]);
   // Outputs are checked, locked and staged before any run.
   std::unique_ptr<app::OutputFile> shard;
   std::unique_ptr<app::OutputFolder> folder;
@@ -756,31 +756,16 @@ int command_merge_sweep(const std::vector<std::string>& dirs, const std::string&
   std::map<std::string, json> results;
   std::string recorded_file, recorded_sweep;
   std::vector<std::string> plugins;
-  for (const auto& d : dirs) {
-    if (!fs::is_directory(d)) throw ConfigError(d + ": not a folder with shard-K-of-N.json files");
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(d))
-      if (e.path().filename().string().rfind("shard-", 0) == 0 && e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    if (files.empty()) throw ConfigError(d + ": no shard-K-of-N.json files in this folder");
-    for (const auto& f : files) {
-      std::ifstream is(f);
-      json j;
-      try {
-        j = json::parse(is);
-      } catch (const std::exception& e) {
-        throw ConfigError(f.string() + ": not a shard file: " + e.what());
-      }
-      if (j.value("kind", std::string()) != kShardKind) throw ConfigError(f.string() + ": not a sweep shard (a table4 one?)");
-      if (recorded_sweep.empty()) {
-        recorded_sweep = j.at("sweep").get<std::string>();
-        recorded_file = j.at("sweep_file").get<std::string>();
-        plugins = j.at("plugins").get<std::vector<std::string>>();
-      } else if (j.at("sweep").get<std::string>() != recorded_sweep) {
-        throw ConfigError(f.string() + ": shard of a different sweep (its resolved sweep differs)");
-      }
-      for (const auto& [k, v] : j.at("items").items()) results[k] = v;
+  for (const auto& [f, j] : app::read_shard_files(dirs)) {
+    if (j.value("kind", std::string()) != kShardKind) throw ConfigError(f.string() + ": not a sweep shard (a table4 one?)");
+    if (recorded_sweep.empty()) {
+      recorded_sweep = j.at("sweep").get<std::string>();
+      recorded_file = j.at("sweep_file").get<std::string>();
+      plugins = j.at("plugins").get<std::vector<std::string>>();
+    } else if (j.at("sweep").get<std::string>() != recorded_sweep) {
+      throw ConfigError(f.string() + ": shard of a different sweep (its resolved sweep differs)");
     }
+    for (const auto& [k, v] : j.at("items").items()) results[k] = v;
   }
   SweepOptions o = in;
   o.sweep_path = sweep_path.empty() ? recorded_file : sweep_path;

@@ -61,9 +61,9 @@ import urllib.request
 CHROMIUM = os.environ.get("IPBENCH_CHROMIUM", "/usr/bin/chromium")
 CHROMEDRIVER = os.environ.get("IPBENCH_CHROMEDRIVER", "/usr/bin/chromedriver")
 WINDOW = (1400, 1000)
-# Chromium 156 captures 31000 px tall pages fine; the cap bounds memory (1400 x 20000 RGBA is 112 MB) for a
+# Chromium 156 captures 31000 px tall pages fine; the cap bounds memory (1400 x 40000 RGBA is 224 MB) for a
 # runaway page.
-MAX_SCREENSHOT_HEIGHT = 20000
+MAX_SCREENSHOT_HEIGHT = 40000
 # Grey-level standard deviations (0..255): a blank page or a black video is ~0 (a flat frame's compression noise
 # should stay well below 2); the test site's page measures ~55 and the example video's middle frame ~35.
 BLANK_STD = 3.0
@@ -81,6 +81,8 @@ BROWSER_FLAGS = [
     "--hide-scrollbars",
     "--force-device-scale-factor=1",  # screenshot pixels == CSS pixels
     "--mute-audio",
+    # Containers often give /dev/shm 64 MB, too little for Chromium's shared memory: use /tmp instead.
+    "--disable-dev-shm-usage",
     "--autoplay-policy=no-user-gesture-required",
     # Less start-up work and no attempts to reach Google's servers from an offline machine.
     "--no-first-run",

@@ -74,6 +74,20 @@ std::string decode(const std::string& url) {
   return out;
 }
 
+// Text as the page writes it: &, <, >, " and ' escaped.
+std::string html_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '"') out += "&quot;";
+    else if (c == '\'') out += "&#39;";
+    else out += c;
+  }
+  return out;
+}
+
 // The JSON a data script assigns: window.ipbenchData["NAME"] = {...};
 nlohmann::json data_script(const fs::path& p) {
   const std::string js = slurp(p);
@@ -167,7 +181,7 @@ TEST(Report, BestMarksAgreeWithTheValuesAndEveryRowHasItsDefinition) {
     const auto start = html.find("<tr id=\"" + id + "\">");
     ASSERT_NE(start, std::string::npos) << id;
     const std::string tr = html.substr(start, html.find("</tr>", start) - start);
-    EXPECT_NE(tr.find(row["label"].get<std::string>()), std::string::npos) << id;
+    EXPECT_NE(tr.find(html_text(row["label"].get<std::string>())), std::string::npos) << id;
     ASSERT_FALSE(row["definition"].get<std::string>().empty()) << id;
     EXPECT_NE(tr.find("class=\"definition\""), std::string::npos) << id;
     const std::string better = row["better"];
