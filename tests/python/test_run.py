@@ -11,6 +11,8 @@ import pytest
 import ipbench
 from conftest import IMPULSE, read_json, run_cli
 
+BUILTINS = ["lqr", "pid", "fuzzy", "fsmc", "hinf", "smc", "blqg", "kfmpc"]
+
 
 @pytest.mark.parametrize("preset", ["paper", "ctms"])
 def test_metrics_equal_the_clis_metrics_json_exactly(tmp_path, preset):
@@ -120,7 +122,8 @@ def test_the_gil_is_released_while_the_engine_runs():
     t = threading.Thread(target=count)
     t.start()
     start = time.monotonic()
-    ipbench.run(IMPULSE, preset="ctms", isolation="none", jobs=1)
+    # Every built-in, so the call lasts long enough (a few tenths of a second) to count ticks in.
+    ipbench.run(IMPULSE, preset="ctms", isolation="none", jobs=1, controllers=BUILTINS)
     end = time.monotonic()
     stop.set()
     t.join()
