@@ -57,6 +57,35 @@ output:
   trace_period_s: 0.01
 plugins: []
 controllers:
+  pid:
+    type: pid
+    cascade: true
+    theta_loop:
+      kp: 10.7217
+      ki: 789.06700000000001
+      kd: 63.497900000000001
+      derivative_filter_s: 0.18352499999999999
+    cart_loop:
+      kp: 0.0148197
+      kd: 0.060985200000000003
+      derivative_filter_s: 2.0688599999999999
+    anti_windup:
+      method: back_calculation
+      tracking_time_s: 0
+  fuzzy:
+    type: fuzzy
+    rule_base: builtin
+    universes:
+      theta_rad: 0.050000000000000003
+      theta_dot_radps: 0.97095600000000004
+      x_m: 0.5
+      x_dot_mps: 0.75893299999999997
+    output_gains:
+      pendulum_N: 17.116700000000002
+      cart_N: 10.706200000000001
+    derivative_filter:
+      theta_s: 0.101012
+      x_s: 0.71418800000000005
   lqr:
     type: lqr
     Q:
@@ -66,6 +95,105 @@ controllers:
       - [0, 0, 0, 0]
     R: 1
     ideal_full_state: false
+    estimator:
+      process_noise: 1
+      measurement_noise: 0.0001
+  hinf:
+    type: hinf
+    Q:
+      - [1000, 0, 0, 0]
+      - [0, 0, 0, 0]
+      - [0, 0, 1000, 0]
+      - [0, 0, 0, 0]
+    R: 1
+    disturbance_intensity: 1
+    noise_intensity: 0.0001
+    gamma_margin: 0.10000000000000001
+    gamma_rel_tol: 0.001
+  fsmc:
+    type: fsmc
+    sliding_poles:
+      - [-1.8684000000000001, 1.7692099999999999]
+      - [-1.8684000000000001, -1.7692099999999999]
+      - [-4.2355, 0]
+    reaching_rate_per_s: 28.683800000000002
+    switching:
+      boundary_layer_Ns: 0.012268299999999999
+      gain_min_N: 0.10000000000000001
+      gain_max_N: 1
+      adaptation_rate_Nps: 9
+      fuzzy_gain: true
+    rule_base: builtin
+    estimator:
+      process_noise: 1
+      measurement_noise: 0.0001
+  blqg:
+    type: blqg
+    outer_lqr:
+      Q:
+        - [1000, 0]
+        - [0, 0]
+      R: 1000
+    backstepping:
+      theta_per_newton_rad: 0.01
+      disturbance_bound_N: 1
+      min_gain_per_s: 1
+      last_step: nonlinear
+    estimator:
+      process_noise: 1
+      measurement_noise: 0.0001
+  kfmpc:
+    type: kfmpc
+    outputs: [x, theta]
+    ideal_full_state: false
+    reference_preview: false
+    laguerre:
+      p: 6
+      N: 8
+    horizon_s: 2
+    q1:
+      - [1000]
+      - [1000]
+    q_dx:
+      - [0, 0, 0, 0]
+    R1: 1
+    weighting:
+      alpha: 2
+      beta: 0
+      correct_Q: true
+    estimator:
+      Q2: 100000
+      R2: 0.0025000000000000001
+      regularization: 0
+      disturbance_model: stochastic
+    quadrature:
+      tolerance: 9.9999999999999995e-07
+      max_intervals: 16384
+      prediction: exponential
+    constraints:
+      enabled: false
+      u_max_N: .inf
+      du_max_Nps: .inf
+      points_s: [0.0]
+      max_iterations: 100
+      tolerance: 9.9999999999999995e-07
+  smc:
+    type: smc
+    surface:
+      Q:
+        - [1000, 0, 0, 0]
+        - [0, 0, 0, 0]
+        - [0, 0, 1000, 0]
+        - [0, 0, 0, 0]
+      R: 1
+    reaching:
+      disturbance_bound_N: 1
+      switching_margin: 0.5
+      rate_per_s: 0
+    boundary_layer:
+      noise_sigmas: 3
+      sample_factor: 2
+      min_width: 9.9999999999999995e-07
     estimator:
       process_noise: 1
       measurement_noise: 0.0001
