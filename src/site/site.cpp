@@ -280,8 +280,9 @@ struct Ranked {
   std::set<std::string> ours, paper;  ///< controllers holding the best value of the row
 };
 
-// The best of ours and of the paper's in a row, by the row's "better"; equal values share the mark. A controller
-// whose nominal run failed is not ranked: its peak or effort would be cut short by the failure.
+// The best of ours and of the paper's in a row, by the row's "better"; equal values share the mark, and a row
+// where every value is equal is not marked. A controller whose nominal run failed is not ranked: its peak or
+// effort would be cut short by the failure.
 Ranked rank_row(const json& row, const std::vector<std::string>& controllers, const std::set<std::string>& failed) {
   Ranked r;
   const std::string better = text_of(row["better"]);
@@ -298,8 +299,11 @@ Ranked rank_row(const json& row, const std::vector<std::string>& controllers, co
       if (!best || sign * *v < *best) best = sign * *v;
     }
     if (values.size() < 2) return;  // one value is not a ranking
+    std::set<std::string> tied;
     for (const auto& [c, v] : values)
-      if (std::abs(v - *best) <= 1e-12 * std::max(1.0, std::abs(*best))) marked.insert(c);
+      if (std::abs(v - *best) <= 1e-12 * std::max(1.0, std::abs(*best))) tied.insert(c);
+    // Everyone equal (no faults anywhere, every plant within range) says nothing about who is better.
+    if (tied.size() < values.size()) marked = std::move(tied);
   };
   const json& values = row["values"];
   pick(

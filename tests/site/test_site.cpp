@@ -197,6 +197,7 @@ TEST(Report, BestMarksAgreeWithTheValuesAndEveryRowHasItsDefinition) {
         }
       for (const auto& [c, v] : row["values"].items())
         if (numbers >= 2 && v["ours"].is_number() && v["ours"].get<double>() == best) expected.insert(c);
+      if (static_cast<int>(expected.size()) == numbers) expected.clear();  // all equal: nobody is better
     }
     std::set<std::string> starred;
     // Columns are in t["controllers"] order, two cells (paper, ours) each.
@@ -209,7 +210,7 @@ TEST(Report, BestMarksAgreeWithTheValuesAndEveryRowHasItsDefinition) {
     EXPECT_EQ(starred, expected) << id;
     marked_rows += !expected.empty();
   }
-  EXPECT_GE(marked_rows, 10);
+  EXPECT_GE(marked_rows, 8);
   // Every table and every figure says which command and revision made it.
   const std::regex made("Made by <code class=\"command\">ipbench (table4|run|sweep|render|report)[^<]*</code> at revision "
                         "<code class=\"revision\">(?:[0-9a-f]{12}|unknown)");

@@ -116,7 +116,10 @@ def test_the_page_says_what_each_row_means_and_marks_the_best(driver, repo_site)
                 continue
             best = min(values.values()) if row["better"] == "lower" else max(values.values())
             starred = [c for c, cell in zip(table["controllers"], r["ours"]) if cell["best"]]
-            assert starred == [c for c in table["controllers"] if values.get(c) == best], (r["id"], starred, values)
+            expected = [c for c in table["controllers"] if c in values and values[c] == best]
+            if len(expected) == len(values):
+                expected = []  # everyone equal: nobody is better
+            assert starred == expected, (r["id"], starred, values)
             checked += 1
     assert checked >= 2 * 15
 
