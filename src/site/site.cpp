@@ -78,7 +78,8 @@ json read_json(const fs::path& p) {
   }
 }
 
-// A JSON value, null when a key on the way is missing.
+// A JSON value, null when a key on the way is missing. Every read of an output's JSON goes through here:
+// operator[] of a const json with a missing key is undefined behaviour, and older outputs lack newer keys.
 const json& at(const json& j, std::initializer_list<const char*> keys) {
   static const json null_value;
   const json* cur = &j;
@@ -262,15 +263,15 @@ class Site {
 
 // "Made by `COMMAND` at revision REV (ipbench V, MuJoCo M)" from an output's provenance.
 std::string made_by(const json& provenance, const std::string& fallback_command) {
-  const std::string command = text_of(provenance["command"], fallback_command);
-  const std::string rev = text_of(provenance["git_revision"], "unknown");
+  const std::string command = text_of(at(provenance, {"command"}), fallback_command);
+  const std::string rev = text_of(at(provenance, {"git_revision"}), "unknown");
   std::string extra;
-  if (provenance.value("git_tree_dirty", false)) extra += ", with uncommitted changes";
+  if (at(provenance, {"git_tree_dirty"}) == json(true)) extra += ", with uncommitted changes";
   return fmt::format(
       "Made by <code class=\"command\">{}</code> at revision <code class=\"revision\">{}</code>{} (ipbench {}, MuJoCo "
       "{}, {}).",
-      esc(command), esc(rev.substr(0, 12)), extra, esc(text_of(provenance["ipbench_version"], "?")),
-      esc(text_of(provenance["mujoco_version"], "?")), esc(text_of(provenance["compiler"], "?")));
+      esc(command), esc(rev.substr(0, 12)), extra, esc(text_of(at(provenance, {"ipbench_version"}), "?")),
+      esc(text_of(at(provenance, {"mujoco_version"}), "?")), esc(text_of(at(provenance, {"compiler"}), "?")));
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -285,7 +286,7 @@ struct Ranked {
 // effort would be cut short by the failure.
 Ranked rank_row(const json& row, const std::vector<std::string>& controllers, const std::set<std::string>& failed) {
   Ranked r;
-  const std::string better = text_of(row["better"]);
+  const std::string better = text_of(at(row, {"better"}));
   if (better != "lower" && better != "higher") return r;
   const double sign = better == "lower" ? 1.0 : -1.0;
   auto pick = [&](auto value_of, std::set<std::string>& marked) {
@@ -305,7 +306,7 @@ Ranked rank_row(const json& row, const std::vector<std::string>& controllers, co
     // Everyone equal (no faults anywhere, every plant within range) says nothing about who is better.
     if (tied.size() < values.size()) marked = std::move(tied);
   };
-  const json& values = row["values"];
+  const json& values = at(row, {"values"});
   pick(
       [&](const std::string& c) -> std::optional<double> {
         const json& v = at(values, {c.c_str(), "ours"});
@@ -330,38 +331,38 @@ std::string table_set_title(const std::string& set) {
 
 std::string table_html(Site& site, const fs::path& dir, const json& t, const std::string& rows_doc) {
   std::vector<std::string> controllers;
-  for (const auto& c : t["controllers"]) controllers.push_back(c.get<std::string>());
+  for (const auto& c : at(t, {"controllers"})) controllers.push_back(c.get<std::string>());
   std::set<std::string> failed;
-  for (const auto& row : t["rows"])
-    if (text_of(row["metric"]) == "failed")
+  for (const auto& row : at(t, {"rows"}))
+    if (text_of(at(row, {"metric"})) == "failed")
       for (const auto& c : controllers)
-        if (at(row["values"], {c.c_str(), "ours"}) == json(true)) failed.insert(c);
+        if (at(at(row, {"values"}), {c.c_str(), "ours"}) == json(true)) failed.insert(c);
   std::string h = "<div class=\"table-wrap\"><table class=\"table4\">\n<thead><tr><th rowspan=\"2\">row</th>"
                   "<th rowspan=\"2\">unit</th>";
   for (const auto& c : controllers) h += fmt::format("<th colspan=\"2\" class=\"controller\">{}</th>", esc(c));
   h += "</tr>\n<tr>";
   for (std::size_t i = 0; i < controllers.size(); ++i) h += "<th class=\"paper\">paper</th><th class=\"ours\">ours</th>";
   h += "</tr></thead>\n<tbody>\n";
-  for (const auto& row : t["rows"]) {
+  for (const auto& row : at(t, {"rows"})) {
     const Ranked ranked = rank_row(row, controllers, failed);
-    const std::string definition = text_of(row["definition"]);
-    const std::string better = text_of(row["better"]);
+    const std::string definition = text_of(at(row, {"definition"}));
+    const std::string better = text_of(at(row, {"better"}));
     h += fmt::format("<tr id=\"{}-{}\"><th class=\"row\"><span class=\"label\">{}</span>", slug(site.shown(dir)),
-                     esc(text_of(row["metric"])), esc(text_of(row["label"])));
+                     esc(text_of(at(row, {"metric"}))), esc(text_of(at(row, {"label"}))));
     if (!definition.empty() || !better.empty()) {
       h += "<div class=\"definition\">" + esc(definition);
       if (!better.empty()) h += fmt::format(" <em>({} is better)</em>", esc(better));
       if (!rows_doc.empty()) h += fmt::format(" <a href=\"{}#rows\">docs/table4.md</a>", rows_doc);
       h += "</div>";
     }
-    h += fmt::format("</th><td class=\"unit\">{}</td>", esc(text_of(row["unit"])));
+    h += fmt::format("</th><td class=\"unit\">{}</td>", esc(text_of(at(row, {"unit"}))));
     for (const auto& c : controllers) {
-      const json& paper = at(row["values"], {c.c_str(), "paper"});
-      const json& ours = at(row["values"], {c.c_str(), "ours"});
+      const json& paper = at(at(row, {"values"}), {c.c_str(), "paper"});
+      const json& ours = at(at(row, {"values"}), {c.c_str(), "ours"});
       std::string paper_class = "paper", ours_class = "ours";
       if (ranked.paper.count(c)) paper_class += " paper-best";
       if (ranked.ours.count(c)) ours_class += " best";
-      if (ours == json(true) || (text_of(row["metric"]) == "failure_reason" && ours.is_string())) ours_class += " bad";
+      if (ours == json(true) || (text_of(at(row, {"metric"})) == "failure_reason" && ours.is_string())) ours_class += " bad";
       const std::string title = ours.is_number() ? fmt::format(" title=\"{:.9g}\"", ours.get<double>()) : "";
       h += fmt::format("<td class=\"{}\">{}</td><td class=\"{}\"{}>{}{}</td>", paper_class, esc(cell_text(paper)), ours_class,
                        title, ranked.ours.count(c) ? "&#9733; " : "", esc(cell_text(ours)));
@@ -448,15 +449,15 @@ int table_sections(Site& site, const Found& found, int& figure_count) {
                  "unstable plant) are not marked. Hover over a value for all its digits.</p>\n";
     for (const auto& dir : found.table_sets.at(set)) {
       const json t = read_json(dir / "table4.json");
-      const std::string preset = text_of(t["preset"], dir.filename().string());
-      const std::string made = made_by(t["provenance"], "ipbench table4 --preset " + preset);
+      const std::string preset = text_of(at(t, {"preset"}), dir.filename().string());
+      const std::string made = made_by(at(t, {"provenance"}), "ipbench table4 --preset " + preset);
       site.html += fmt::format("<div class=\"preset\" id=\"{}-{}\"><h3>Preset <code>{}</code></h3>\n", id, slug(preset),
                                esc(preset));
       site.html += "<p class=\"made\">" + made + " " +
                    site.file_links(dir, {"table4.md", "table4.csv", "table4.json", "provenance.json", "resolved_scenario.yaml",
                                          "resolved_table4_spec.yaml"}) +
                    "</p>\n";
-      site.html += "<p class=\"caption\">" + esc(text_of(t["caption"])) + "</p>\n";
+      site.html += "<p class=\"caption\">" + esc(text_of(at(t, {"caption"}))) + "</p>\n";
       site.html += table_html(site, dir, t, rows_doc);
       site.html += "</div>\n";
       ++tables;
@@ -523,7 +524,7 @@ void run_section(Site& site, const std::vector<fs::path>& runs) {
   int index = 0;
   for (const auto& dir : runs) {
     const json m = read_json(dir / "metrics.json");
-    const json& controllers = m["controllers"];
+    const json& controllers = at(m, {"controllers"});
     if (!controllers.is_object()) throw ConfigError((dir / "metrics.json").string() + ": controllers: expected an object");
     std::string data = "{\"controllers\":{";
     std::string rows;
@@ -534,24 +535,24 @@ void run_section(Site& site, const std::vector<fs::path>& runs) {
         data += fmt::format("{}\"{}\":{}", first ? "" : ",", name, trace_js(trace));
         first = false;
       }
-      const bool failed = c.value("failed", false);
+      const bool failed = at(c, {"failed"}) == json(true);
       rows += fmt::format(
           "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
-          esc(name), esc(text_of(c["type"])), esc(cell_text(c["max_abs_theta_rad"])), esc(cell_text(c["settling_time_s"])),
+          esc(name), esc(text_of(at(c, {"type"}))), esc(cell_text(at(c, {"max_abs_theta_rad"}))), esc(cell_text(at(c, {"settling_time_s"}))),
           esc(cell_text(c["control_energy_N2s"])), esc(cell_text(c["max_abs_u_N"])), failed ? "bad" : "", failed ? "yes" : "no",
-          esc(text_of(c["failure_reason"]))) ;
+          esc(text_of(at(c, {"failure_reason"})))) ;
     }
     data += "}}";
     const std::string id = fmt::format("run-{}", index++);
     site.data(id, data);
-    const std::string title = fmt::format("{}, preset {}", text_of(m["scenario"], site.shown(dir)), text_of(m["preset"], "?"));
+    const std::string title = fmt::format("{}, preset {}", text_of(at(m, {"scenario"}), site.shown(dir)), text_of(at(m, {"preset"}), "?"));
     site.html += fmt::format("<div class=\"run\" id=\"{}\">\n<h3>{} <span class=\"folder\">({})</span></h3>\n", id, esc(title),
                              esc(site.shown(dir)));
     site.html += "<p class=\"made\">" +
-                 made_by(m["provenance"], "ipbench run " + text_of(m["scenario_file"], "?")) + " " +
+                 made_by(at(m, {"provenance"}), "ipbench run " + text_of(at(m, {"scenario_file"}), "?")) + " " +
                  site.file_links(dir, {"metrics.json", "resolved_scenario.yaml"}) + "</p>\n";
-    site.html += fmt::format("<p class=\"caption\">{} Disturbance: {}.</p>\n", esc(text_of(m["description"])),
-                             esc(text_of(m["disturbance"])));
+    site.html += fmt::format("<p class=\"caption\">{} Disturbance: {}.</p>\n", esc(text_of(at(m, {"description"}))),
+                             esc(text_of(at(m, {"disturbance"}))));
     site.html += "<details><summary>Metrics</summary><div class=\"table-wrap\"><table class=\"metrics\"><thead><tr>"
                  "<th>controller</th><th>type</th><th>peak abs(theta) [rad]</th><th>settling [s]</th><th>energy [N^2 s]</th>"
                  "<th>max abs(u) [N]</th><th>failed</th><th>reason</th></tr></thead>\n<tbody>\n" +
@@ -579,10 +580,10 @@ int video_section(Site& site, const std::vector<fs::path>& videos) {
   for (const auto& mp4 : videos) {
     const fs::path side = fs::path(mp4).replace_extension(".json");
     const json j = read_json(side);
-    const std::string codec = text_of(j["codec"]);
+    const std::string codec = text_of(at(j, {"codec"}));
     site.html += fmt::format("<div class=\"video\" id=\"video-{}\">\n<h3>{}, preset {}</h3>\n", slug(site.shown(mp4)),
-                             esc(text_of(j["scenario"], mp4.stem().string())), esc(text_of(j["preset"], "?")));
-    site.html += "<p class=\"made\">" + made_by(j["provenance"], "ipbench render " + text_of(j["scenario_file"], "?")) + " " +
+                             esc(text_of(at(j, {"scenario"}), mp4.stem().string())), esc(text_of(at(j, {"preset"}), "?")));
+    site.html += "<p class=\"made\">" + made_by(at(j, {"provenance"}), "ipbench render " + text_of(at(j, {"scenario_file"}), "?")) + " " +
                  site.file_link(mp4) + " · " + site.file_link(side) + "</p>\n";
     site.html += fmt::format("<video controls muted loop preload=\"auto\" playsinline src=\"{}\"></video>\n", site.file(mp4));
     // OpenCV falls back to MPEG-4 Part 2 where H.264 is missing; browsers play neither that nor its container.
@@ -593,9 +594,9 @@ int video_section(Site& site, const std::vector<fs::path>& videos) {
     std::string peaks;
     for (const auto& [name, c] : at(j, {"controllers"}).items())
       peaks += fmt::format("{}{}: {}", peaks.empty() ? "" : "; ", name,
-                           c.value("failed", false) ? "FAILED (" + text_of(c["failure_reason"]) + ")"
-                                                    : "peak " + cell_text(c["max_abs_theta_rad"]) + " rad");
-    site.html += fmt::format("<p class=\"caption\">Disturbance: {}. Codec {}. {}.</p>\n</div>\n", esc(text_of(j["disturbance"])),
+                           at(c, {"failed"}) == json(true) ? "FAILED (" + text_of(at(c, {"failure_reason"})) + ")"
+                                                    : "peak " + cell_text(at(c, {"max_abs_theta_rad"})) + " rad");
+    site.html += fmt::format("<p class=\"caption\">Disturbance: {}. Codec {}. {}.</p>\n</div>\n", esc(text_of(at(j, {"disturbance"}))),
                              esc(codec), esc(peaks));
   }
   site.html += "</section>\n";
@@ -614,11 +615,11 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
     const json t = read_json(dir / "tuning.json");
     const std::string id = fmt::format("tuning-{}", index++);
     site.html += fmt::format("<div class=\"tuning\" id=\"{}\">\n<h3>{}, preset {} <span class=\"folder\">({})</span></h3>\n", id,
-                             esc(text_of(t["scenario"], "?")), esc(text_of(t["preset"], "?")), esc(site.shown(dir)));
-    const std::string made = made_by(t["provenance"], "ipbench tune " + text_of(t["scenario_file"], "?"));
+                             esc(text_of(at(t, {"scenario"}), "?")), esc(text_of(at(t, {"preset"}), "?")), esc(site.shown(dir)));
+    const std::string made = made_by(at(t, {"provenance"}), "ipbench tune " + text_of(at(t, {"scenario_file"}), "?"));
     site.html += "<p class=\"made\">" + made + " " +
                  site.file_links(dir, {"tuned.md", "front.md", "tuning.json", "tuned.csv", "resolved_scenario.yaml"}) + "</p>\n";
-    site.html += "<p class=\"caption\">" + esc(text_of(t["how_made"])) + "</p>\n";
+    site.html += "<p class=\"caption\">" + esc(text_of(at(t, {"how_made"}))) + "</p>\n";
     site.html += "<div class=\"table-wrap\"><table class=\"metrics\"><thead><tr><th>controller</th><th>J default</th>"
                  "<th>J tuned</th><th>peak default [rad]</th><th>peak tuned [rad]</th><th>settling default [s]</th>"
                  "<th>settling tuned [s]</th><th>energy default [N^2 s]</th><th>energy tuned [N^2 s]</th>"
@@ -639,8 +640,8 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
           cell_text(at(d, {"control_energy_N2s"})), cell_text(at(u, {"control_energy_N2s"})), failed(d), failed(u));
       // The front: test-seed effort against test-seed peak, one point per front candidate.
       std::string points;
-      if (c.contains("front") && c["front"].is_array())
-        for (const auto& p : c["front"]) {
+      if (c.contains("front") && at(c, {"front"}).is_array())
+        for (const auto& p : at(c, {"front"})) {
           const json& e = at(p, {"test", "control_energy_N2s"});
           const json& pk = at(p, {"test", "max_abs_theta_rad"});
           if (e.is_number() && pk.is_number())
@@ -684,7 +685,7 @@ void sweep_section(Site& site, const std::vector<fs::path>& sweeps, int& figure_
     const auto summary = read_csv(dir / "summary.csv");
     if (summary.empty()) throw ConfigError((dir / "summary.csv").string() + ": empty");
     const std::string id = fmt::format("sweep-{}", index++);
-    const std::string made = made_by(runs["provenance"], "ipbench sweep " + text_of(runs["sweep_file"], "?"));
+    const std::string made = made_by(at(runs, {"provenance"}), "ipbench sweep " + text_of(at(runs, {"sweep_file"}), "?"));
     site.html += fmt::format("<div class=\"sweep\" id=\"{}\">\n<h3>{}</h3>\n", id, esc(site.shown(dir)));
     site.html += "<p class=\"made\">" + made + " " +
                  site.file_links(dir, {"summary.csv", "runs.csv", "runs.json", "resolved_sweep.yaml"}) + "</p>\n";

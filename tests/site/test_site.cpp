@@ -219,6 +219,22 @@ TEST(Report, BestMarksAgreeWithTheValuesAndEveryRowHasItsDefinition) {
   EXPECT_NE(html.find("ipbench table4 --preset ctms --spec"), std::string::npos);
 }
 
+TEST(Report, AnOutputWithoutTheNewerKeysStillMakesAPage) {
+  // A table4.json written before rows had definitions and order, and without provenance: no marks, the
+  // command's name and the preset instead of the recorded command line.
+  const fs::path dir = tmp_dir("site_old");
+  write_file(dir / "results" / "table4" / "ctms" / "table4.json",
+             R"({"preset": "ctms", "controllers": ["lqr", "pid"], "rows": [{"metric": "settling_time_s", "label": "settling",
+                 "unit": "s", "values": {"lqr": {"ours": 1.5, "paper": "0.4"}, "pid": {"ours": 0.5, "paper": null}}}]})");
+  const auto r = run_ipbench("report " + (dir / "results").string() + " --out " + (dir / "site").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string html = slurp(dir / "site" / "index.html");
+  EXPECT_NE(html.find("<code class=\"command\">ipbench table4 --preset ctms</code> at revision <code class=\"revision\">unknown"),
+            std::string::npos);
+  EXPECT_EQ(html.find("class=\"ours best\""), std::string::npos);
+  EXPECT_NE(html.find(">1.5</td>"), std::string::npos);
+}
+
 TEST(Report, SameResultsGiveTheSameBytes) {
   const fs::path a = make_site("site_det_a");
   const fs::path b = make_site("site_det_b");
