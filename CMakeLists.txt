@@ -137,40 +137,52 @@ add_library(ipbench_engine STATIC
   src/engine/controller_runs.cpp)
 target_link_libraries(ipbench_engine PUBLIC ipbench_sim Threads::Threads PRIVATE fmt::fmt)
 
-# Layer 5: the application: the built-in catalog and plugins, the commands run/list/linearize/design, writers,
-# `ipbench slurm` (a sharded command as a Slurm job array and a merge job).
-add_library(ipbench_app STATIC
-  src/app/catalog.cpp
-  src/app/plugins.cpp
-  src/app/writers.cpp
-  src/app/output_folder.cpp
-  src/app/data_files.cpp
-  src/app/journal.cpp
-  src/app/shards.cpp
-  src/app/commands.cpp
-  src/app/slurm.cpp)
-target_link_libraries(ipbench_app PUBLIC ipbench_engine ipbench_controllers nlohmann_json::nlohmann_json
-  spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
-target_compile_definitions(ipbench_app PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Layer 5: outputs: files written atomically, output folders replaced as a unit, metrics/trace/design JSON,
+# provenance.
+add_library(ipbench_outputs STATIC
+  src/outputs/writers.cpp
+  src/outputs/output_folder.cpp)
+target_link_libraries(ipbench_outputs PUBLIC ipbench_engine nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
+target_compile_definitions(ipbench_outputs PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Layer 5b: Table 4 (spec, plan, rows, writers) and the paper's figures.
+# Layer 5b: the host: which controllers exist (built-ins, session registrations, plugins over the C ABI), where
+# the program's own files are, and the one way a command prepares a scenario file.
+add_library(ipbench_host STATIC
+  src/host/catalog.cpp
+  src/host/plugins.cpp
+  src/host/data_files.cpp)
+target_link_libraries(ipbench_host PUBLIC ipbench_outputs ipbench_controllers ${CMAKE_DL_LIBS})
+target_compile_definitions(ipbench_host PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Layer 6: the study engine every many-run command uses: items, shards, the resume journal, one result record,
+# shard files that carry their kind and spec, one merge.
+add_library(ipbench_study STATIC
+  src/study/journal.cpp
+  src/study/shards.cpp
+  src/study/record.cpp
+  src/study/study.cpp)
+target_link_libraries(ipbench_study PUBLIC ipbench_host)
+
+# Layer 6b: statistics and plotting, shared by the studies' writers.
 find_library(MGL_LIBRARY NAMES mgl REQUIRED)
 # OpenCV encodes the figures' PNGs from MathGL's pixels (MathGL's own PNG writer aborts on a full disk).
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
-add_library(ipbench_report STATIC
-  src/report/table4_spec.cpp
-  src/report/table4_plan.cpp
-  src/report/table4_rows.cpp
-  src/report/table4_writers.cpp
-  src/report/table4.cpp
-  src/report/plot.cpp
-  src/report/stats.cpp
-  src/report/figures.cpp)
-target_link_libraries(ipbench_report PUBLIC ipbench_app ${MGL_LIBRARY} Threads::Threads
-  PRIVATE opencv_core opencv_imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc videoio)
+add_library(ipbench_stats STATIC src/stats/stats.cpp)
+add_library(ipbench_plot STATIC src/plot/plot.cpp)
+target_include_directories(ipbench_stats PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(ipbench_plot PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(ipbench_plot PUBLIC ${MGL_LIBRARY} PRIVATE opencv_core opencv_imgcodecs)
 
-# Layer 5c: videos (MuJoCo off-screen rendering through OSMesa; OpenCV draws overlays and encodes; giflib previews).
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+# Layer 7: the studies. Table 4 (spec, plan, rows, writers, the paper's figures).
+add_library(ipbench_table4 STATIC
+  src/table4/spec.cpp
+  src/table4/plan.cpp
+  src/table4/rows.cpp
+  src/table4/writers.cpp
+  src/table4/figures.cpp)
+target_link_libraries(ipbench_table4 PUBLIC ipbench_study ipbench_stats ipbench_plot Threads::Threads)
+
+# Videos (MuJoCo off-screen rendering through OSMesa; OpenCV draws overlays and encodes; giflib previews).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(GIF REQUIRED)
@@ -180,33 +192,45 @@ add_library(ipbench_render STATIC
   src/render/frames.cpp
   src/render/video_file.cpp
   src/render/render.cpp)
-target_link_libraries(ipbench_render PUBLIC ipbench_app opencv_core opencv_imgproc opencv_videoio
+target_link_libraries(ipbench_render PUBLIC ipbench_host opencv_core opencv_imgproc opencv_videoio
   PRIVATE PkgConfig::OSMESA GIF::GIF Threads::Threads)
 ipbench_embed_text(ipbench_render render_default_yaml ${PROJECT_SOURCE_DIR}/src/render/default.yaml)
 
-# Layer 5d: tuning (`ipbench tune`): every controller by pagmo's CMA-ES / NSGA-II on one cost and budget.
+# Tuning (`ipbench tune`): every controller by pagmo's CMA-ES / NSGA-II on one cost and budget.
 find_package(Pagmo REQUIRED)
 add_library(ipbench_tuner STATIC
   src/tune/tunables.cpp
   src/tune/tune_report.cpp
   src/tune/tune.cpp)
-target_link_libraries(ipbench_tuner PUBLIC ipbench_report PRIVATE Pagmo::pagmo ${MGL_LIBRARY})
+target_link_libraries(ipbench_tuner PUBLIC ipbench_study ipbench_plot ipbench_stats PRIVATE Pagmo::pagmo)
 ipbench_embed_text(ipbench_tuner tune_default_yaml ${PROJECT_SOURCE_DIR}/src/tune/default.yaml)
 
-# Layer 5e: sweeps (`ipbench sweep`): any scenario keys over grids, ranges and samples, one work item per run.
+# Sweeps: any scenario keys over grids, ranges and samples, one work item per run.
 add_library(ipbench_sweep STATIC src/sweep/sweep.cpp)
-target_link_libraries(ipbench_sweep PUBLIC ipbench_report PRIVATE ${MGL_LIBRARY})
+target_link_libraries(ipbench_sweep PUBLIC ipbench_study ipbench_plot ipbench_stats)
 ipbench_embed_text(ipbench_sweep sweep_default_yaml ${PROJECT_SOURCE_DIR}/src/sweep/default.yaml)
 
-# Layer 5f: the report site (`ipbench report`): static HTML over the outputs the other commands wrote.
+# The report site: static HTML over the outputs the other commands wrote.
 add_library(ipbench_site STATIC src/site/site.cpp)
-target_link_libraries(ipbench_site PUBLIC ipbench_app)
+target_link_libraries(ipbench_site PUBLIC ipbench_host)
 ipbench_embed_text(ipbench_site report_css ${PROJECT_SOURCE_DIR}/src/site/report.css)
 ipbench_embed_text(ipbench_site report_js ${PROJECT_SOURCE_DIR}/src/site/report.js)
 
-# Layer 6: the ipbench program (the command line over app, report and render).
+# Layer 8: the commands (run, list, linearize, design, table4, merge, slurm): what the CLI and Python call.
+add_library(ipbench_commands STATIC
+  src/commands/commands.cpp
+  src/commands/table4.cpp
+  src/commands/slurm.cpp
+  src/commands/tuned_inputs.cpp
+  src/commands/sweep.cpp
+  src/commands/tune.cpp
+  src/commands/render.cpp
+  src/commands/report.cpp)
+target_link_libraries(ipbench_commands PUBLIC ipbench_table4 ipbench_render ipbench_tuner ipbench_sweep ipbench_site)
+
+# Layer 9: the ipbench program (the command line over the commands).
 add_executable(ipbench src/cli/main.cpp)
-target_link_libraries(ipbench PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep ipbench_site CLI11::CLI11)
+target_link_libraries(ipbench PRIVATE ipbench_commands CLI11::CLI11)
 set_target_properties(ipbench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Layer 6b: the Python module (pybind11, Debian python3-pybind11 / pybind11-dev) over the same layers as the
@@ -222,7 +246,7 @@ if(IPBENCH_BUILD_PYTHON)
   # NO_EXTRAS: no link-time optimization (minutes of serial LTRANS for the whole engine, nothing gained: the
   # engine is the same code as the program's) and no stripping.
   pybind11_add_module(ipbench_python MODULE NO_EXTRAS src/python/module.cpp src/python/py_controller.cpp)
-  target_link_libraries(ipbench_python PRIVATE ipbench_report ipbench_render ipbench_tuner ipbench_sweep ipbench_site)
+  target_link_libraries(ipbench_python PRIVATE ipbench_commands)
   set_target_properties(ipbench_python PROPERTIES OUTPUT_NAME _ipbench
     LIBRARY_OUTPUT_DIRECTORY ${IPBENCH_PYTHON_DIR}/ipbench
     BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
@@ -246,7 +270,7 @@ install(TARGETS ipbench_control ipbench_api EXPORT ipbenchTargets
 install(TARGETS ipbench_plugin_sdk EXPORT ipbenchPluginSdkTargets)
 install(TARGETS ipbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The program's own files (the default Table 4 spec and its scenarios, the paper's values): an installed ipbench
-# finds them in <prefix>/share/ipbench from any working folder (src/app/data_files.hpp).
+# finds them in <prefix>/share/ipbench from any working folder (src/host/data_files.hpp).
 install(DIRECTORY scenarios data DESTINATION ${CMAKE_INSTALL_DATADIR}/ipbench)
 # The foreign models the shipped scenarios name (../models/third_party/... from scenarios/).
 install(DIRECTORY models/third_party DESTINATION ${CMAKE_INSTALL_DATADIR}/ipbench/models)

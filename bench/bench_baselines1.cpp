@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "app/catalog.hpp"
-#include "app/commands.hpp"
+#include "host/catalog.hpp"
+#include "commands/commands.hpp"
 
 using namespace ipbench;
 
@@ -21,7 +21,7 @@ sim::Scenario scenario(const std::string& controller, const std::string& preset)
 
 // compute() alone, fed a decaying oscillation plus 1 % noise so every rule region and filter state is visited.
 void compute_cost(benchmark::State& state, const std::string& controller, const std::string& preset) {
-  engine::Experiment ex = app::prepare_experiment(scenario(controller, preset));
+  engine::Experiment ex = host::prepare_experiment(scenario(controller, preset));
   engine::ConfiguredController& cc = ex.controller(0);
   std::mt19937_64 rng(1);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -48,7 +48,7 @@ void compute_cost(benchmark::State& state, const std::string& controller, const 
 }
 
 void closed_loop_step(benchmark::State& state, const std::string& controller, const std::string& preset) {
-  engine::Experiment ex = app::prepare_experiment(scenario(controller, preset));
+  engine::Experiment ex = host::prepare_experiment(scenario(controller, preset));
   engine::ConfiguredController& cc = ex.controller(0);
   sim::ClosedLoop loop(ex.model(), ex.scenario(), *cc.controller);
   loop.reset();

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "app/catalog.hpp"
-#include "app/commands.hpp"
+#include "host/catalog.hpp"
+#include "commands/commands.hpp"
 
 using namespace ipbench;
 
@@ -20,7 +20,7 @@ sim::Scenario scenario_for(const std::string& controller) {
 }
 
 void compute_only(benchmark::State& state, const std::string& controller) {
-  engine::Experiment ex = app::prepare_experiment(scenario_for(controller));
+  engine::Experiment ex = host::prepare_experiment(scenario_for(controller));
   engine::ConfiguredController& cc = ex.controller(0);
   cc.controller->reset();
   // A measurement that moves a little every call, so no branch or estimator settles into a fixed point.
@@ -40,7 +40,7 @@ void compute_only(benchmark::State& state, const std::string& controller) {
 }
 
 void closed_loop(benchmark::State& state, const std::string& controller) {
-  engine::Experiment ex = app::prepare_experiment(scenario_for(controller));
+  engine::Experiment ex = host::prepare_experiment(scenario_for(controller));
   engine::ConfiguredController& cc = ex.controller(0);
   sim::ClosedLoop loop(ex.model(), ex.scenario(), *cc.controller);
   loop.reset();

@@ -8,8 +8,8 @@
 
 #include "control/kfmpc.hpp"
 #include "controllers/kfmpc/kfmpc.hpp"
-#include "app/catalog.hpp"
-#include "app/commands.hpp"
+#include "host/catalog.hpp"
+#include "commands/commands.hpp"
 
 using namespace ipbench;
 
@@ -21,7 +21,7 @@ engine::Experiment setup(const std::string& preset, std::vector<std::string> set
   o.preset = preset;
   o.controllers = {"kfmpc"};
   o.set = std::move(sets);
-  return app::load_experiment(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);
+  return host::load_experiment(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);
 }
 
 // The control-layer design alone (augmented model, Laguerre gain, FARE, LTI form, ZOH matrices, sampled poles).

@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <map>
 
-#include "app/catalog.hpp"
+#include "host/catalog.hpp"
 #include "python/py_controller.hpp"
 
 namespace py = pybind11;
@@ -58,7 +58,7 @@ void BM_Compute(benchmark::State& state, const std::string& controller) {
   o.controllers = {controller};
   if (controller == "py_state_feedback" || controller == "cpp_state_feedback")
     o.set = {"controllers." + controller + ".K=[-1.0, -2.0, 30.0, 5.0]"};
-  const engine::Experiment ex = app::load_experiment(kScenario, o);
+  const engine::Experiment ex = host::load_experiment(kScenario, o);
   Controller& c = *ex.controller(0).controller;
   const double y[2] = {0.01, 0.002}, s[4] = {0.01, 0.0, 0.002, 0.0};
   StepInput in;
@@ -93,13 +93,13 @@ int main(int argc, char** argv) {
   py::module_::import("sys").attr("path").attr("insert")(0, std::string(IPBENCH_SOURCE_DIR) + "/examples/python");
   py::dict scope;
   py::exec(kPython, scope);
-  app::register_session_controller(
+  host::register_session_controller(
       python::python_factory("py_state_feedback", scope["StateFeedback"], "K: [0, 0, 0, 0]\n", "bench", "bench"));
   ControllerFactory cpp{"cpp_state_feedback", "bench", "K: [0, 0, 0, 0]\n", "bench",
                         [] { return ControllerPtr(new CppStateFeedback()); }};
-  app::register_session_controller(cpp);
+  host::register_session_controller(cpp);
   const py::module_ lqr_numpy = py::module_::import("lqr_numpy");
-  app::register_session_controller(python::python_factory("numpy_lqr", lqr_numpy.attr("NumpyLqr"),
+  host::register_session_controller(python::python_factory("numpy_lqr", lqr_numpy.attr("NumpyLqr"),
                                                           py::str(py::module_::import("pathlib").attr("Path")(
                                                                       lqr_numpy.attr("DEFAULTS")).attr("read_text")()),
                                                           "examples/python/lqr_numpy.yaml", "bench"));
@@ -122,6 +122,6 @@ int main(int argc, char** argv) {
   }
   benchmark::Shutdown();
   // The registered Python classes must go before the interpreter.
-  for (const char* n : {"py_state_feedback", "cpp_state_feedback", "numpy_lqr"}) app::unregister_session_controller(n);
+  for (const char* n : {"py_state_feedback", "cpp_state_feedback", "numpy_lqr"}) host::unregister_session_controller(n);
   return 0;
 }

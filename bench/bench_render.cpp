@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "render/render.hpp"
-#include "app/catalog.hpp"
+#include "host/catalog.hpp"
 
 namespace {
 
@@ -26,7 +26,7 @@ struct Fixture {
     o.preset = "ctms";
     o.controllers = {"lqr"};
     auto ex = std::make_shared<engine::Experiment>(
-        app::load_experiment(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o));
+        host::load_experiment(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o));
     std::vector<sim::RunResult> runs(n, ex->run(0));
     return {ex, ex->scenario(), ex->model(), std::move(runs)};
   }

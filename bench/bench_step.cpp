@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <map>
 
-#include "app/catalog.hpp"
-#include "app/commands.hpp"
+#include "host/catalog.hpp"
+#include "commands/commands.hpp"
 
 using namespace ipbench;
 
@@ -42,7 +42,7 @@ void BM_RawMjStep(benchmark::State& state) {
 }
 
 void closed_loop(benchmark::State& state, double control_period_s) {
-  engine::Experiment ex = app::prepare_experiment(bench_scenario(control_period_s));
+  engine::Experiment ex = host::prepare_experiment(bench_scenario(control_period_s));
   sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
   loop.reset();
   for (auto _ : state) {

@@ -9,13 +9,13 @@
 #include <map>
 #include <sstream>
 
-#include "report/table4.hpp"
+#include "commands/table4.hpp"
 
 namespace {
 
 void regenerate(benchmark::State& state, const std::string& preset, int jobs,
                 ipbench::engine::Isolation isolation = ipbench::engine::Isolation::process) {
-  ipbench::report::Table4Options o;
+  ipbench::commands::Table4Options o;
   o.isolation = isolation;
   o.spec_path = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/table4.yaml";
   o.presets = {preset};
@@ -24,7 +24,7 @@ void regenerate(benchmark::State& state, const std::string& preset, int jobs,
   o.out_dir = (std::filesystem::temp_directory_path() / "ipbench-bench-table4").string();
   for (auto _ : state) {
     std::ostringstream log;
-    if (ipbench::report::command_table4(o, log) != 0) state.SkipWithError("table4 failed");
+    if (ipbench::commands::command_table4(o, log) != 0) state.SkipWithError("table4 failed");
   }
 }
 

@@ -14,7 +14,7 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
-#include "app/catalog.hpp"
+#include "host/catalog.hpp"
 #include "tune/tune.hpp"
 
 using namespace ipbench;
@@ -28,7 +28,7 @@ engine::Experiment experiment(const std::string& controller) {
   o.preset = "ctms";
   o.controllers = {controller};
   o.set = {"tuning.budget_episodes=" + std::to_string(kBudget)};
-  return app::prepare_experiment(sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o),
+  return host::prepare_experiment(sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o),
                                  {}, engine::ConfigureWhen::later);
 }
 

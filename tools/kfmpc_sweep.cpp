@@ -19,10 +19,10 @@
 #include <vector>
 
 #include "controllers/kfmpc/kfmpc.hpp"
-#include "app/catalog.hpp"
+#include "host/catalog.hpp"
 #include "engine/work_pool.hpp"
-#include "app/commands.hpp"
-#include "app/writers.hpp"
+#include "commands/commands.hpp"
+#include "outputs/writers.hpp"
 
 using namespace ipbench;
 
@@ -62,7 +62,7 @@ sim::Metrics run(const std::string& scenario, const Point& p, bool* failed) {
   o.preset = p.preset;
   o.controllers = {"kfmpc"};
   o.set = overrides(p);
-  const sim::RunResult r = app::load_experiment(kSource + "/scenarios/" + scenario, o).run(0);
+  const sim::RunResult r = host::load_experiment(kSource + "/scenarios/" + scenario, o).run(0);
   *failed = r.failure != sim::FailureReason::none;
   return r.metrics;
 }
@@ -75,13 +75,13 @@ Row evaluate(const Point& p, bool simulate = true) {
     o.preset = p.preset;
     o.controllers = {"kfmpc"};
     o.set = overrides(p);
-    const engine::Experiment ex = app::load_experiment(kSource + "/scenarios/impulse_1N.yaml", o);
+    const engine::Experiment ex = host::load_experiment(kSource + "/scenarios/impulse_1N.yaml", o);
     // The design alone, timed on a second configuration of the same entry.
     const auto t0 = std::chrono::steady_clock::now();
     const engine::ConfiguredController cc = ex.configure(ex.scenario().controllers.front());
     const auto t1 = std::chrono::steady_clock::now();
     row.design_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    const nlohmann::json j = app::design_json(ex, cc);
+    const nlohmann::json j = outputs::design_json(ex, cc);
     row.cond_Omega = j["scalars"]["cond_Omega"];
     row.quad_err_K = j["scalars"]["quadrature_error_K"];
     row.intervals = j["scalars"]["quadrature_intervals"];
@@ -171,7 +171,7 @@ std::vector<Row> sweep(const std::string& dir, const std::string& name, const st
       {.jobs = 1, .unit = name + " points", .progress = &std::cerr});
   std::string out = csv_header(keys);
   for (const auto& r : rows) out += csv_row(r, keys);
-  app::write_file_atomic(dir + "/" + name + ".csv", out);
+  outputs::write_file_atomic(dir + "/" + name + ".csv", out);
   std::cerr << name << ": " << rows.size() << " points\n";
   return rows;
 }
@@ -308,7 +308,7 @@ int main(int argc, char** argv) {
                                   {"worst_case_lqr_gap", chosen->worst_gap}, {"best_worst_case_peak_rad", best}};
   // Are the shipped defaults the choices of this sweep (the sweep ran with them)?
   {
-    const engine::Catalog catalog = app::controller_catalog({});
+    const engine::Catalog catalog = host::controller_catalog({});
     const auto kf = std::find_if(catalog.begin(), catalog.end(), [](const ControllerFactory& f) { return f.name == "kfmpc"; });
     const YAML::Node def = engine::controller_defaults(*kf, "");
     const double q2 = def["estimator"]["Q2"].as<double>();
@@ -328,8 +328,8 @@ int main(int argc, char** argv) {
   for (const auto& r : per_rows) pj.push_back(row_json(r));
   summary["period"] = pj;
   summary["elapsed_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary["provenance"] = app::provenance_json();
-  app::write_file_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+  summary["provenance"] = outputs::provenance_json();
+  outputs::write_file_atomic(dir + "/summary.json", summary.dump(2) + "\n");
   std::cerr << "wrote " << dir << " in " << fmt(summary["elapsed_s"].get<double>()) << " s\n";
   return 0;
 }

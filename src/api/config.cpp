@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <map>
 #include <sstream>
 
@@ -133,10 +134,24 @@ ConfigBlock::ConfigBlock(YAML::Node node, std::shared_ptr<const ConfigSource> so
 
 std::string ConfigBlock::full_key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
+namespace {
+bool is_element_map(const YAML::Node& map, std::size_t size);
+void merge_elements(YAML::Node list, const YAML::Node& over);
+bool has_element_override(const YAML::Node& base, const YAML::Node& over);
+}  // namespace
+
 YAML::Node ConfigBlock::lookup(const std::string& key, bool* from_defaults) const {
   YAML::Node v = cget(node_, key);
   if (v.IsDefined()) {
     if (from_defaults) *from_defaults = false;
+    // {diag: {2: 500}} over a default {diag: [...]}: element 2 of the default list (--set KEY.2=500).
+    const YAML::Node d = cget(defaults_, key);
+    if (v.IsMap() && d.IsDefined() && (d.IsMap() || d.IsSequence()) && has_element_override(d, v)) {
+      YAML::Node merged = YAML::Clone(d);
+      if (merged.IsMap()) deep_merge_yaml(merged, v);
+      else merge_elements(merged, v);
+      return merged;
+    }
     return v;
   }
   v = cget(defaults_, key);
@@ -158,6 +173,9 @@ void ConfigBlock::use_defaults(YAML::Node defaults, std::shared_ptr<const Config
 std::string ConfigBlock::where(const std::string& key) const {
   const std::string fk = full_key(key);
   if (source_->overridden_keys.count(fk)) return "--set " + fk;
+  // An element set below the key (--set controllers.lqr.Q.diag.1=5, the dotted form tunables use) is the --set's.
+  for (const auto& o : source_->overridden_keys)
+    if (o.size() > fk.size() && o.compare(0, fk.size(), fk) == 0 && o[fk.size()] == '.') return "--set " + o;
   bool from_defaults = false;
   YAML::Node n = lookup(key, &from_defaults);
   const ConfigSource* src = from_defaults && defaults_source_ ? defaults_source_.get() : source_.get();
@@ -485,19 +503,90 @@ void apply_override(YAML::Node& root, const std::string& assignment, ConfigSourc
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
+  // A part that is a whole number indexes a list the scenario spells out; below a key the scenario leaves to the
+  // defaults it becomes a mapping {N: VALUE}, which the merge with the defaults applies to element N.
+  const auto index_of = [&](const YAML::Node& list, const std::string& part) -> std::optional<std::size_t> {
+    if (!list.IsSequence()) return std::nullopt;
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos)
+      throw ConfigError("--set " + key + ": '" + part + "' is not an element index of the list below it");
+    const std::size_t n = std::stoul(part);
+    if (n >= list.size())
+      throw ConfigError("--set " + key + ": element " + part + " of a list of " + std::to_string(list.size()));
+    return n;
+  };
   std::vector<YAML::Node> chain{root};
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = chain.back()[parts[i]];
-    if (!next.IsDefined() || next.IsNull()) {
-      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next;
+    if (const auto n = index_of(chain.back(), parts[i])) {
+      next = chain.back()[*n];
+    } else {
       next = chain.back()[parts[i]];
+      if (!next.IsDefined() || next.IsNull()) {
+        chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+        next = chain.back()[parts[i]];
+      }
     }
-    if (!next.IsMap())
-      throw ConfigError("--set " + key + ": '" + parts[i] + "' is not a mapping in the scenario, cannot set below it");
+    if (!next.IsMap() && !next.IsSequence())
+      throw ConfigError("--set " + key + ": '" + parts[i] + "' is not a mapping or list in the scenario, cannot set below it");
     chain.push_back(next);
   }
-  chain.back()[parts.back()] = value;
+  if (const auto n = index_of(chain.back(), parts.back())) chain.back()[*n] = value;
+  else chain.back()[parts.back()] = value;
   source.overridden_keys.insert(key);
 }
+
+void deep_merge_yaml(YAML::Node base, const YAML::Node& over);
+
+namespace {
+
+// Whether every key of a mapping is a whole number below `size`: {1: 5} over a list of 4 sets its element 1 (what
+// --set KEY.1=5 makes below a list the scenario leaves to the defaults, in the dotted form tunables use).
+bool is_element_map(const YAML::Node& map, std::size_t size) {
+  if (!map.IsMap() || map.size() == 0) return false;
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos || std::stoul(k) >= size) return false;
+  }
+  return true;
+}
+
+void merge_elements(YAML::Node list, const YAML::Node& over) {
+  for (const auto& kv : over) {
+    const std::size_t i = std::stoul(kv.first.as<std::string>());
+    YAML::Node element = list[i];
+    if (kv.second.IsMap() && element.IsMap()) deep_merge_yaml(element, kv.second);
+    else if (element.IsSequence() && is_element_map(kv.second, element.size())) merge_elements(element, kv.second);
+    else list[i] = YAML::Clone(kv.second);
+  }
+}
+
+// Whether `over` sets elements of a list of `base` somewhere below (a mapping of indices where base has a list).
+bool has_element_override(const YAML::Node& base, const YAML::Node& over) {
+  if (!over.IsMap()) return false;
+  if (base.IsSequence()) return is_element_map(over, base.size());
+  if (!base.IsMap()) return false;
+  for (const auto& kv : over) {
+    const YAML::Node& b = base;
+    const YAML::Node sub = b[kv.first.as<std::string>()];
+    if (sub.IsDefined() && has_element_override(sub, kv.second)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void deep_merge_yaml(YAML::Node base, const YAML::Node& over) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& cbase = base;
+    if (kv.second.IsMap() && cbase[key] && cbase[key].IsMap())
+      deep_merge_yaml(base[key], kv.second);
+    else if (cbase[key] && cbase[key].IsSequence() && is_element_map(kv.second, cbase[key].size()))
+      merge_elements(base[key], kv.second);
+    else
+      base[key] = YAML::Clone(kv.second);
+  }
+}
+
 
 }  // namespace ipbench

@@ -132,4 +132,9 @@ YAML::Node load_yaml_string(const std::string& text, const std::string& name);
 /// Applies "a.b.c=VALUE" (VALUE parsed as YAML) to root, recording the key in source.
 void apply_override(YAML::Node& root, const std::string& assignment, ConfigSource& source);
 
+/// Merges `over` into `base` (mappings key by key, recursively; other values replace). A mapping whose keys are all
+/// element indices of a list in `base` sets those elements ({2: 500} over [1, 2, 3, 4]): what --set KEY.2=500 makes
+/// below a list the scenario leaves to the defaults, the dotted form `tunables:` uses.
+void deep_merge_yaml(YAML::Node base, const YAML::Node& over);
+
 }  // namespace ipbench

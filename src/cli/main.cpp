@@ -8,15 +8,17 @@
 
 #include "control/riccati.hpp"
 #include "plant/cartpole_plant.hpp"
-#include "render/render.hpp"
-#include "report/table4.hpp"
-#include "site/site.hpp"
-#include "sweep/sweep.hpp"
-#include "tune/tune.hpp"
-#include "app/commands.hpp"
-#include "app/output_folder.hpp"
-#include "app/slurm.hpp"
-#include "app/writers.hpp"
+#include "commands/render.hpp"
+#include "commands/table4.hpp"
+#include "commands/tuned_inputs.hpp"
+#include "study/study.hpp"
+#include "commands/report.hpp"
+#include "commands/sweep.hpp"
+#include "commands/tune.hpp"
+#include "commands/commands.hpp"
+#include "outputs/output_folder.hpp"
+#include "commands/slurm.hpp"
+#include "outputs/writers.hpp"
 
 namespace {
 
@@ -49,11 +51,11 @@ int main(int argc, char** argv) {
   CLI::App app{"ipbench: one MuJoCo cart-pole plant, many controllers, honest metrics"};
   app.require_subcommand(1);
   app.footer(kExitCodes);
-  app.set_version_flag("--version", [] { return ipbench::app::version_line(); }, "print the version and git revision");
+  app.set_version_flag("--version", [] { return ipbench::outputs::version_line(); }, "print the version and git revision");
   std::vector<std::string> plugins;
   app.add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
 
-  ipbench::app::RunOptions run;
+  ipbench::commands::RunOptions run;
   std::string preset, isolation = "process";
   bool json = false;
   std::string model, design_controller, tuned_dir;
@@ -102,10 +104,15 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("--out", tune.out_dir, "output folder (default results/tuned/<scenario name>)");
   tune_cmd->add_flag("--front", tune.spec.front, "also find each controller's front of cost against control effort (NSGA-II)");
   tune_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+  std::string tune_shard;
+  tune_cmd->add_option("--shard", tune_shard,
+                       "run only slice K of N of the optimizer runs and write DIR/shard-K-of-N.json (K/N); "
+                       "`ipbench merge` runs the test seeds");
+  tune_cmd->add_flag("--resume", tune.resume, "keep the optimizer runs an interrupted tuning of the same study finished");
   add_overrides(tune_cmd, tune.overrides, preset);
   add_isolation(tune_cmd, isolation);
 
-  ipbench::report::Table4Options table;
+  ipbench::commands::Table4Options table;
   std::string table_preset = "all", shard;
   auto* table_cmd = app.add_subcommand("table4", "regenerate the paper's Table 4 and figures on one plant");
   table_cmd->add_option("--preset", table_preset, "plant preset")->check(CLI::IsMember({"paper", "ctms", "all"}));
@@ -143,17 +150,19 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> merge_dirs;
   std::string merge_sweep;
-  auto* merge_cmd = app.add_subcommand("merge", "combine table4 or sweep --shard outputs into the outputs of a single run");
+  auto* merge_cmd = app.add_subcommand(
+      "merge", "combine table4, sweep or tune --shard outputs into the outputs of a single run (the shards record "
+               "their spec and options)");
   merge_cmd->add_option("dirs", merge_dirs, "folders holding shard-K-of-N.json files")->required();
   merge_cmd->add_option("--out", table.out_dir, "output folder (default results/table4, for a sweep results/sweeps/<name>)");
-  merge_cmd->add_option("--spec", table.spec_path, "the spec the shards ran (default: scenarios/table4.yaml of the installation or source tree)");
+  merge_cmd->add_option("--spec", table.spec_path, "for table4 shards: the spec file, where it is not at the path they recorded");
   merge_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
-  merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with; repeatable");
-  merge_cmd->add_option("--set", table.sets, "the --set options the shards ran with; repeatable");
+  merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with (they are recorded; given, they must match); repeatable");
+  merge_cmd->add_option("--set", table.sets, "the --set options the shards ran with (they are recorded; given, they must match); repeatable");
   merge_cmd->add_option("--sweep", merge_sweep, "for sweep shards: the sweep file, where it is not at the path they recorded");
   add_isolation(merge_cmd, isolation);
 
-  ipbench::app::SlurmOptions slurm;
+  ipbench::commands::SlurmOptions slurm;
   auto* slurm_cmd = app.add_subcommand(
       "slurm", "run table4 or sweep as a Slurm job array (one shard per task) and a merge job, and wait for them");
   slurm_cmd->add_option("subcommand", slurm.subcommand, "the sharded command: table4 or sweep")->required();
@@ -206,7 +215,7 @@ int main(int argc, char** argv) {
   run.plugins = plugins;
   if (!tuned_dir.empty()) {
     try {
-      const auto tuned = std::make_shared<const ipbench::sim::TunedBlocks>(ipbench::sim::load_tuned_blocks(tuned_dir));
+      const auto tuned = std::make_shared<const ipbench::sim::TunedBlocks>(ipbench::commands::load_tuned_blocks(tuned_dir));
       run.overrides.tuned = render.overrides.tuned = tuned;
     } catch (const ipbench::ConfigError& e) {
       std::cerr << "ipbench: error: " << e.what() << "\n";
@@ -216,60 +225,73 @@ int main(int argc, char** argv) {
   const auto iso = isolation == "none" ? ipbench::engine::Isolation::none : ipbench::engine::Isolation::process;
   run.isolation = render.isolation = table.isolation = iso;
   try {
-    if (*run_cmd) return ipbench::app::command_run(run, std::cerr);
-    if (*report_cmd) return ipbench::site::command_report(report, std::cerr);
+    if (*run_cmd) return ipbench::commands::command_run(run, std::cerr);
+    if (*report_cmd) return ipbench::commands::command_report(report, std::cerr);
     if (*render_cmd) {
       render.plugins = plugins;
       if (render_fps > 0) render.video.fps = render_fps;
       if (!render_size.empty()) render.video.size = render_size;
       if (!render_layout.empty()) render.video.layout = render_layout;
-      return ipbench::render::command_render(render, std::cerr);
+      return ipbench::commands::command_render(render, std::cerr);
     }
+    if (*list_cmd) return ipbench::commands::command_list(plugins, std::cout);
+    if (*slurm_cmd) {
+      // `ipbench --plugin SO slurm ...`: the tasks and the merge load it too.
+      for (const auto& p : plugins) slurm.args.insert(slurm.args.end(), {"--plugin", p});
+      return ipbench::commands::command_slurm(slurm, std::cerr);
+    }
+    if (*lin_cmd) return ipbench::commands::command_linearize(model, lin_overrides, json, std::cout);
+    if (*design_cmd) return ipbench::commands::command_design(run, design_controller, json, std::cout);
+    const auto parse_shard = [](const std::string& text, int& index, int& count) {
+      const ipbench::study::Shard sh = ipbench::study::parse_shard(text);
+      index = sh.index;
+      count = sh.count;
+    };
     if (*tune_cmd) {
       tune.plugins = plugins;
       tune.isolation = iso;
       if (tune_budget > 0) tune.spec.budget_episodes = tune_budget;
       if (tune_seed >= 0) tune.spec.seed = static_cast<std::uint64_t>(tune_seed);
       tune.progress = &std::cerr;
-      return ipbench::tune::command_tune(tune, std::cerr);
+      parse_shard(tune_shard, tune.shard_index, tune.shard_count);
+      return ipbench::commands::command_tune(tune, std::cerr);
     }
-    if (*list_cmd) return ipbench::app::command_list(plugins, std::cout);
-    if (*slurm_cmd) {
-      // `ipbench --plugin SO slurm ...`: the tasks and the merge load it too.
-      for (const auto& p : plugins) slurm.args.insert(slurm.args.end(), {"--plugin", p});
-      return ipbench::app::command_slurm(slurm, std::cerr);
-    }
-    if (*lin_cmd) return ipbench::app::command_linearize(model, lin_overrides, json, std::cout);
-    if (*design_cmd) return ipbench::app::command_design(run, design_controller, json, std::cout);
-    const auto parse_shard = [](const std::string& text, int& index, int& count) {
-      if (text.empty()) return;
-      int k = 0, n = 0;
-      char slash = 0;
-      std::istringstream in(text);
-      if (!(in >> k >> slash >> n) || slash != '/' || n < 1 || k < 1 || k > n || !in.eof())
-        throw ipbench::ConfigError("--shard " + text + ": expected K/N with 1 <= K <= N, e.g. --shard 2/4");
-      index = k;
-      count = n;
-    };
     if (*sweep_cmd) {
       sweep.plugins = plugins;
       sweep.isolation = iso;
       parse_shard(sweep_shard, sweep.shard_index, sweep.shard_count);
-      return ipbench::sweep::command_sweep(sweep, std::cerr);
+      return ipbench::commands::command_sweep(sweep, std::cerr);
     }
-    if (*merge_cmd && !merge_dirs.empty() && ipbench::sweep::holds_sweep_shards(merge_dirs.front())) {
-      sweep.plugins = plugins;
-      sweep.isolation = iso;
-      sweep.out_dir = merge_cmd->get_option("--out")->count() > 0 ? table.out_dir : std::string();
-      sweep.figures = table.figures;
-      return ipbench::sweep::command_merge_sweep(merge_dirs, merge_sweep, sweep, std::cerr);
-    }
-    if (*table_cmd || *merge_cmd) {
+    if (*table_cmd) {
       table.plugins = plugins;
       if (table_preset != "all") table.presets = {table_preset};
       parse_shard(shard, table.shard_index, table.shard_count);
-      if (*table_cmd) return ipbench::report::command_table4(table, std::cerr);
-      return ipbench::report::command_merge(merge_dirs, table, std::cerr);
+      return ipbench::commands::command_table4(table, std::cerr);
+    }
+    if (*merge_cmd) {
+      // The kind the shard files recorded decides which study merges them.
+      const ipbench::study::MergedShards shards = ipbench::study::read_shards(merge_dirs);
+      const bool out_given = merge_cmd->get_option("--out")->count() > 0;
+      if (shards.kind == "sweep") {
+        sweep.plugins = plugins;
+        sweep.isolation = iso;
+        sweep.out_dir = out_given ? table.out_dir : std::string();
+        sweep.figures = table.figures;
+        return ipbench::commands::merge_sweep(shards, merge_sweep, sweep, std::cerr);
+      }
+      if (shards.kind == "tune") {
+        tune.plugins = plugins;
+        tune.isolation = iso;
+        tune.out_dir = out_given ? table.out_dir : std::string();
+        tune.progress = &std::cerr;
+        return ipbench::commands::merge_tune(shards, tune, std::cerr);
+      }
+      if (shards.kind == "table4") {
+        table.plugins = plugins;
+        return ipbench::commands::merge_table4(shards, table, std::cerr);
+      }
+      throw ipbench::ConfigError(shards.files.front().string() + ": a shard of kind '" + shards.kind +
+                                 "', which this ipbench cannot merge (expected table4, sweep or tune)");
     }
   } catch (const ipbench::IoError& e) {
     std::cerr << "ipbench: error: " << e.what() << "\n";

@@ -14,24 +14,12 @@ std::string controller_names(const Catalog& catalog) {
   return s;
 }
 
-// Recursively overlays `over` onto `base` (maps merge key by key, anything else replaces).
-void deep_merge(YAML::Node base, const YAML::Node& over) {
-  for (const auto& kv : over) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& cbase = base;
-    if (kv.second.IsMap() && cbase[key] && cbase[key].IsMap())
-      deep_merge(base[key], kv.second);
-    else
-      base[key] = YAML::Clone(kv.second);
-  }
-}
-
 }  // namespace
 
 YAML::Node merged_block(const YAML::Node& defaults, const YAML::Node& user) {
   YAML::Node out = YAML::Clone(defaults);
   if (!out.IsMap()) out = YAML::Node(YAML::NodeType::Map);
-  if (user.IsDefined() && user.IsMap()) deep_merge(out, user);
+  if (user.IsDefined() && user.IsMap()) deep_merge_yaml(out, user);
   return out;
 }
 
@@ -49,7 +37,7 @@ YAML::Node controller_defaults(const ControllerFactory& factory, const std::stri
       throw ConfigError(factory.default_source + ":" + std::to_string(by_preset.Mark().line + 1) +
                         ": by_preset: expected a mapping of preset names to default overrides");
     const YAML::Node& cbp = by_preset;
-    if (!preset.empty() && cbp[preset]) deep_merge(defaults, cbp[preset]);
+    if (!preset.empty() && cbp[preset]) deep_merge_yaml(defaults, cbp[preset]);
   }
   return defaults;
 }

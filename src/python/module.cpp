@@ -7,18 +7,20 @@
 
 #include <sstream>
 
-#include "app/catalog.hpp"
-#include "app/commands.hpp"
-#include "app/output_folder.hpp"
-#include "app/writers.hpp"
+#include "host/catalog.hpp"
+#include "commands/commands.hpp"
+#include "outputs/output_folder.hpp"
+#include "outputs/writers.hpp"
 #include "control/riccati.hpp"
 #include "plant/cartpole_plant.hpp"
 #include "python/py_controller.hpp"
-#include "render/render.hpp"
-#include "site/site.hpp"
-#include "report/table4.hpp"
-#include "sweep/sweep.hpp"
-#include "tune/tune.hpp"
+#include "commands/render.hpp"
+#include "commands/report.hpp"
+#include "commands/table4.hpp"
+#include "commands/tuned_inputs.hpp"
+#include "study/study.hpp"
+#include "commands/sweep.hpp"
+#include "commands/tune.hpp"
 
 namespace py = pybind11;
 using namespace ipbench;
@@ -45,7 +47,7 @@ sim::ScenarioOverrides overrides_of(const Common& c) {
   o.set = c.sets;
   o.preset = c.preset;
   o.controllers = c.controllers;
-  if (!c.tuned.empty()) o.tuned = std::make_shared<const sim::TunedBlocks>(sim::load_tuned_blocks(c.tuned));
+  if (!c.tuned.empty()) o.tuned = std::make_shared<const sim::TunedBlocks>(commands::load_tuned_blocks(c.tuned));
   return o;
 }
 
@@ -100,23 +102,23 @@ PYBIND11_MODULE(_ipbench, m) {
   });
   python::bind_block(m);
 
-  m.def("version", [] { return app::version_line(); });
+  m.def("version", [] { return outputs::version_line(); });
 
   m.def(
       "run",
       [](const std::string& scenario, const Common& c, const std::string& out, int jobs) {
-        app::RunOptions o;
+        commands::RunOptions o;
         o.scenario_path = scenario;
         o.plugins = c.plugins;
         o.jobs = jobs;
         o.out_dir = out;
         std::ostringstream log;
-        app::RunOutput r;
+        commands::RunOutput r;
         {
           o.overrides = overrides_of(c);
           o.isolation = isolation_of(c.isolation);
           py::gil_scoped_release release;
-          r = app::run_scenario(o, log, !out.empty());
+          r = commands::run_scenario(o, log, !out.empty());
         }
         py::list runs;
         for (std::size_t i = 0; i < r.runs.size(); ++i) {
@@ -145,7 +147,7 @@ PYBIND11_MODULE(_ipbench, m) {
       .def_readwrite("isolation", &Common::isolation);
 
   m.def("design", [](const std::string& scenario, const std::string& controller, const Common& c) {
-    app::RunOptions o;
+    commands::RunOptions o;
     o.scenario_path = scenario;
     o.plugins = c.plugins;
     o.overrides = overrides_of(c);
@@ -153,7 +155,7 @@ PYBIND11_MODULE(_ipbench, m) {
     std::string text;
     {
       py::gil_scoped_release release;
-      text = app::design_scenario(o, controller).dump();
+      text = commands::design_scenario(o, controller).dump();
     }
     return text;
   });
@@ -163,14 +165,14 @@ PYBIND11_MODULE(_ipbench, m) {
     const sim::ScenarioOverrides o = overrides_of(c);
     {
       py::gil_scoped_release release;
-      app::command_linearize(model, o, true, out);
+      commands::command_linearize(model, o, true, out);
     }
     return out.str();
   });
 
   m.def("controllers", [](const std::vector<std::string>& plugins) {
     py::list out;
-    for (const auto& f : app::controller_catalog(plugins)) {
+    for (const auto& f : host::controller_catalog(plugins)) {
       py::dict d;
       d["name"] = f.name;
       d["description"] = f.description;
@@ -183,33 +185,33 @@ PYBIND11_MODULE(_ipbench, m) {
 
   m.def("register", [](const std::string& name, py::object cls, const std::string& default_yaml, const std::string& source,
                        const std::string& description) {
-    app::register_session_controller(python::python_factory(name, std::move(cls), default_yaml, source, description));
+    host::register_session_controller(python::python_factory(name, std::move(cls), default_yaml, source, description));
   });
-  m.def("unregister", [](const std::string& name) { return app::unregister_session_controller(name); });
+  m.def("unregister", [](const std::string& name) { return host::unregister_session_controller(name); });
 
-  m.def("table4", [](const report::Table4Options& options, bool merge, const std::vector<std::string>& merge_dirs) {
+  m.def("table4", [](const commands::Table4Options& options, bool merge, const std::vector<std::string>& merge_dirs) {
     return released_command([&](std::ostream& log) {
-      return merge ? report::command_merge(merge_dirs, options, log) : report::command_table4(options, log);
+      return merge ? commands::merge_table4(study::read_shards(merge_dirs), options, log) : commands::command_table4(options, log);
     });
   });
-  py::class_<report::Table4Options>(m, "Table4Options")
+  py::class_<commands::Table4Options>(m, "Table4Options")
       .def(py::init<>())
-      .def_readwrite("spec_path", &report::Table4Options::spec_path)
-      .def_readwrite("presets", &report::Table4Options::presets)
-      .def_readwrite("out_dir", &report::Table4Options::out_dir)
-      .def_readwrite("jobs", &report::Table4Options::jobs)
-      .def_readwrite("shard_index", &report::Table4Options::shard_index)
-      .def_readwrite("shard_count", &report::Table4Options::shard_count)
-      .def_readwrite("plugins", &report::Table4Options::plugins)
-      .def_readwrite("figures", &report::Table4Options::figures)
-      .def_readwrite("sets", &report::Table4Options::sets)
-      .def_readwrite("controllers", &report::Table4Options::controllers)
-      .def_readwrite("resume", &report::Table4Options::resume)
-      .def_readwrite("tuned_dir", &report::Table4Options::tuned_dir)
-      .def_readwrite("tuning_tables_dir", &report::Table4Options::tuning_tables_dir)
+      .def_readwrite("spec_path", &commands::Table4Options::spec_path)
+      .def_readwrite("presets", &commands::Table4Options::presets)
+      .def_readwrite("out_dir", &commands::Table4Options::out_dir)
+      .def_readwrite("jobs", &commands::Table4Options::jobs)
+      .def_readwrite("shard_index", &commands::Table4Options::shard_index)
+      .def_readwrite("shard_count", &commands::Table4Options::shard_count)
+      .def_readwrite("plugins", &commands::Table4Options::plugins)
+      .def_readwrite("figures", &commands::Table4Options::figures)
+      .def_readwrite("sets", &commands::Table4Options::sets)
+      .def_readwrite("controllers", &commands::Table4Options::controllers)
+      .def_readwrite("resume", &commands::Table4Options::resume)
+      .def_readwrite("tuned_dir", &commands::Table4Options::tuned_dir)
+      .def_readwrite("tuning_tables_dir", &commands::Table4Options::tuning_tables_dir)
       .def_property(
-          "isolation", [](const report::Table4Options& o) { return std::string(engine::isolation_name(o.isolation)); },
-          [](report::Table4Options& o, const std::string& v) { o.isolation = isolation_of(v); });
+          "isolation", [](const commands::Table4Options& o) { return std::string(engine::isolation_name(o.isolation)); },
+          [](commands::Table4Options& o, const std::string& v) { o.isolation = isolation_of(v); });
 
   m.def("render", [](const std::string& scenario, const Common& c, const std::string& out, const std::string& gif, int fps,
                      const std::string& size, const std::string& layout) {
@@ -223,14 +225,14 @@ PYBIND11_MODULE(_ipbench, m) {
     if (!size.empty()) o.video.size = size;
     if (!layout.empty()) o.video.layout = layout;
     o.isolation = isolation_of(c.isolation);
-    return released_command([&](std::ostream& log) { return render::command_render(o, log); });
+    return released_command([&](std::ostream& log) { return commands::command_render(o, log); });
   });
 
   m.def("report", [](const std::string& results, const std::string& out) {
     site::ReportOptions o;
     o.results_dir = results;
     o.out_dir = out;
-    return released_command([&](std::ostream& log) { return site::command_report(o, log); });
+    return released_command([&](std::ostream& log) { return commands::command_report(o, log); });
   });
 
   m.def("sweep", [](const std::string& sweep_file, const std::string& out, int jobs, int shard_index, int shard_count,
@@ -247,7 +249,7 @@ PYBIND11_MODULE(_ipbench, m) {
     o.isolation = isolation_of(isolation);
     o.figures = figures;
     return released_command([&](std::ostream& log) {
-      return merge ? sweep::command_merge_sweep(merge_dirs, sweep_file, o, log) : sweep::command_sweep(o, log);
+      return merge ? commands::merge_sweep(study::read_shards(merge_dirs), sweep_file, o, log) : commands::command_sweep(o, log);
     });
   });
 
@@ -263,6 +265,6 @@ PYBIND11_MODULE(_ipbench, m) {
     if (budget > 0) o.spec.budget_episodes = budget;
     if (seed >= 0) o.spec.seed = static_cast<std::uint64_t>(seed);
     if (front) o.spec.front = true;
-    return released_command([&](std::ostream& log) { return tune::command_tune(o, log); });
+    return released_command([&](std::ostream& log) { return commands::command_tune(o, log); });
   });
 }

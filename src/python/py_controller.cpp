@@ -112,7 +112,21 @@ std::string python_error_text(py::error_already_set& e) {
     type = py::str(e.type().attr("__name__"));
   } catch (...) {
   }
-  return type + ": " + std::string(py::str(e.value()));
+  std::string text = type + ": " + std::string(py::str(e.value()));
+  // Where in the user's code: the innermost frame of the traceback (file, line, function).
+  try {
+    py::object tb = e.trace();
+    std::string where;
+    while (tb && !tb.is_none()) {
+      const py::object code = tb.attr("tb_frame").attr("f_code");
+      where = std::string(py::str(code.attr("co_filename"))) + ":" + std::string(py::str(tb.attr("tb_lineno"))) +
+              " in " + std::string(py::str(code.attr("co_name")));
+      tb = tb.attr("tb_next");
+    }
+    if (!where.empty()) text += " (at " + where + ")";
+  } catch (...) {
+  }
+  return text;
 }
 
 bool is_scenario_error(py::error_already_set& e) {
@@ -257,8 +271,8 @@ class PyController final : public Controller {
     std::string message = "compute() raised an exception";
     {
       py::error_already_set e;
-      message = (result ? "compute() returned something that is not a number: " : "compute() raised ") +
-                python_error_text(e);
+      // The runner prefixes "compute() threw: ".
+      message = (result ? "it returned something that is not a number: " : "Python ") + python_error_text(e);
     }
     PyGILState_Release(gil);
     throw std::runtime_error(message);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/output_folder.hpp"
+#include "outputs/output_folder.hpp"
 #include "engine/process_pool.hpp"
 
 #include "render/frames.hpp"
@@ -27,11 +27,6 @@ struct RenderOptions {
   engine::Isolation isolation = engine::Isolation::process;  ///< where the controllers' runs happen
 };
 
-/// Runs every controller of the scenario once, then writes FILE.mp4 from those runs' traces and FILE.json
-/// beside it (their metrics, the video settings used, provenance). Exit code as `ipbench run`: 0, or 1 when a
-/// run failed (the video is still written, the failed tile says FAILED).
-int command_render(const RenderOptions& options, std::ostream& log);
-
 /// How a video was written.
 struct WrittenVideo {
   VideoInfo info;                     ///< read back from the file
@@ -46,7 +41,7 @@ struct WrittenVideo {
 /// encodes them in order into out's temporary file; the caller commits `out`. Every `preview_every`-th frame is
 /// also appended to `preview` when it is not null. Progress goes to `log` (a bar on a terminal, plain lines
 /// otherwise).
-WrittenVideo write_video(const VideoPlan& plan, app::OutputFile& out, std::ostream& log,
+WrittenVideo write_video(const VideoPlan& plan, outputs::OutputFile& out, std::ostream& log,
                          std::vector<cv::Mat>* preview = nullptr, int preview_every = 1);
 /// The same into `path`, committed (temporary name beside it, then rename).
 WrittenVideo write_video(const VideoPlan& plan, const std::string& path, std::ostream& log,

@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "app/output_folder.hpp"
+#include "outputs/output_folder.hpp"
 
 namespace ipbench::render {
 namespace fs = std::filesystem;
@@ -99,11 +99,11 @@ VideoInfo VideoFile::finish() {
   try {
     info = probe_video(temp_);
   } catch (const std::exception& e) {
-    if (disk_full(temp_)) throw app::io_error(path_, "cannot write", ENOSPC);
+    if (disk_full(temp_)) throw outputs::io_error(path_, "cannot write", ENOSPC);
     throw std::runtime_error(path_ + ": the video written cannot be read back: " + e.what());
   }
   if (info.frames != written_ || info.width != size_.width || info.height != size_.height) {
-    if (disk_full(temp_)) throw app::io_error(path_, "cannot write", ENOSPC);
+    if (disk_full(temp_)) throw outputs::io_error(path_, "cannot write", ENOSPC);
     throw std::runtime_error(fmt::format("{}: read back {} frames of {}x{}, wrote {} of {}x{}", path_, info.frames,
                                          info.width, info.height, written_, size_.width, size_.height));
   }

@@ -1,6 +1,6 @@
 #pragma once
 // Writing and reading back MP4 files with OpenCV (FFmpeg backend): codec choice with fallback; the file is an
-// app::OutputFile's temporary name, renamed into place by its owner.
+// outputs::OutputFile's temporary name, renamed into place by its owner.
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 

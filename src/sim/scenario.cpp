@@ -179,29 +179,6 @@ std::shared_ptr<const ConfigSource> scenario_defaults_source() {
 
 const char* scenario_defaults_text() { return scenario_defaults_yaml; }
 
-TunedBlocks load_tuned_blocks(const std::string& dir) {
-  TunedBlocks t;
-  t.dir = dir;
-  const fs::path resolved = fs::path(dir) / "resolved_scenario.yaml";
-  if (!fs::is_directory(dir) || !fs::exists(fs::path(dir) / "tuning.json") || !fs::exists(resolved))
-    throw ConfigError("--tuned " + dir + ": expected a folder written by `ipbench tune` (tuning.json, "
-                      "resolved_scenario.yaml and one <controller>.yaml per tuned controller)");
-  const YAML::Node r = load_yaml_file(resolved.string());
-  t.preset = r["plant"] && r["plant"]["preset"] ? r["plant"]["preset"].as<std::string>() : "none";
-  t.scenario = r["name"] ? r["name"].as<std::string>() : "";
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".yaml" && e.path().filename() != "resolved_scenario.yaml")
-      files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files) {
-    const YAML::Node block = load_yaml_file(f.string());
-    if (!block.IsMap()) throw ConfigError(f.string() + ":1: expected a controller block (a mapping) written by ipbench tune");
-    t.blocks.emplace_back(f.stem().string(), block);
-  }
-  return t;
-}
-
 namespace {
 
 // --tuned: the tuned block replaces the file's block of each controller the scenario runs (listed in the file or

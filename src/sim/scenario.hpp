@@ -102,15 +102,14 @@ struct Scenario {
   YAML::Node resolved;       ///< the scenario with all defaults (controllers' blocks are added by the runner)
 };
 
-/// Controller blocks written by `ipbench tune` (DIR/<name>.yaml) and the preset they were tuned for.
+/// Controller blocks written by `ipbench tune` (DIR/<name>.yaml) and the preset they were tuned for; read by the
+/// command layer (commands/tuned_inputs.hpp).
 struct TunedBlocks {
   std::string dir;
   std::string preset;   ///< plant.preset of DIR/resolved_scenario.yaml
   std::string scenario; ///< the scenario name they were tuned on
   std::vector<std::pair<std::string, YAML::Node>> blocks;  ///< by controller name, sorted
 };
-/// Reads the tuned blocks of DIR; ConfigError naming DIR when it is not an `ipbench tune` output folder.
-TunedBlocks load_tuned_blocks(const std::string& dir);
 
 /// Command-line adjustments applied on top of the file.
 struct ScenarioOverrides {

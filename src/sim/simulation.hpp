@@ -76,7 +76,7 @@ class ClosedLoop {
   std::normal_distribution<double> normal_{0.0, 1.0};
   FailureReason failure_ = FailureReason::none;
   double failure_time_s_ = 0.0;
-  std::array<char, 256> failure_detail_{};  // why the run failed, one line
+  std::array<char, 512> failure_detail_{};  // why the run failed, one line
   bool done_ = false;
   RunWatch* watch_ = nullptr;        // published progress for a supervising process (null: none)
 };

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "api/config.hpp"
-#include "app/data_files.hpp"
-#include "app/output_folder.hpp"
-#include "app/writers.hpp"
+#include "host/data_files.hpp"
+#include "outputs/output_folder.hpp"
+#include "outputs/writers.hpp"
 #include "report_css.hpp"
 #include "report_js.hpp"
 
@@ -241,7 +241,7 @@ class Site {
   }
   /// A link from the site to a file of the ipbench source or installation (docs), "" when it is not there.
   std::string doc_link(const std::string& relative) const {
-    const fs::path doc = fs::path(app::data_dir()) / relative;
+    const fs::path doc = fs::path(host::data_dir()) / relative;
     std::error_code ec;
     if (!fs::is_regular_file(doc, ec)) return "";
     const fs::path rel = fs::weakly_canonical(doc, ec).lexically_relative(fs::weakly_canonical(out_final_, ec));
@@ -777,7 +777,7 @@ ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
     throw ConfigError(results.string() + ": holds no ipbench output (table4.json, metrics.json, tuning.json, runs.json "
                       "or a rendered .mp4 with its .json)");
   // Checked, locked and staged before anything is read into it; a folder that is not a report is never replaced.
-  app::OutputFolder folder(out.string(), "index.html");
+  outputs::OutputFolder folder(out.string(), "index.html");
   Site site(results, out);
   ReportSummary sum;
   sum.tables = table_sections(site, found, sum.figures);
@@ -802,9 +802,9 @@ ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
   sweep_section(site, found.sweeps, sum.figures);
   sum.sweeps = static_cast<int>(found.sweeps.size());
 
-  const json me = app::provenance_json();
+  const json me = outputs::provenance_json();
   // Without --out, as every output's command: where a site is written does not change what it says.
-  const std::string command = app::shell_line({"ipbench", "report", results.generic_string()});
+  const std::string command = outputs::shell_line({"ipbench", "report", results.generic_string()});
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>ipbench report</title>\n"
@@ -842,11 +842,6 @@ ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
   log << fmt::format("report: {} tables, {} figures, {} runs, {} videos, {} tunings, {} sweeps -> {}\n", sum.tables, sum.figures,
                      sum.runs, sum.videos, sum.tunings, sum.sweeps, sum.index);
   return sum;
-}
-
-int command_report(const ReportOptions& o, std::ostream& log) {
-  write_report(o, log);
-  return 0;
 }
 
 }  // namespace ipbench::site

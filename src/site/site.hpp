@@ -34,7 +34,4 @@ struct ReportSummary {
 /// CSV cannot be read (naming the file), or when Chart.js is not installed; IoError (exit 3) when it cannot write.
 ReportSummary write_report(const ReportOptions& options, std::ostream& log);
 
-/// `ipbench report [RESULTS_DIR] [--out DIR]`: write_report, returning the exit code (0).
-int command_report(const ReportOptions& options, std::ostream& log);
-
 }  // namespace ipbench::site

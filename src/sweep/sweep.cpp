@@ -14,17 +14,15 @@
 #include <random>
 #include <set>
 
-#include "app/catalog.hpp"
-#include "app/journal.hpp"
-#include "app/output_folder.hpp"
-#include "app/shards.hpp"
-#include "app/writers.hpp"
+#include "host/catalog.hpp"
+#include "outputs/output_folder.hpp"
+#include "outputs/writers.hpp"
 #include "engine/controller_runs.hpp"
-#include "report/figures.hpp"
-#include "report/plot.hpp"
-#include "report/stats.hpp"
-#include "report/table4_rows.hpp"
+#include "plot/plot.hpp"
+#include "stats/stats.hpp"
 #include "sweep_default_yaml.hpp"
+#include "study/record.hpp"
+#include "study/study.hpp"
 
 namespace ipbench::sweep {
 namespace fs = std::filesystem;
@@ -256,11 +254,12 @@ SweepSpec load_sweep(const std::string& path) {
     ax[a.key] = vals;
   }
   resolved["axes"] = ax;
-  resolved["base_scenario"] = s.base_scenario;
+  // As written (relative to the sweep file): the resolved sweep must not depend on how its path was given.
+  resolved["base_scenario"] = base;
   if (keys.IsDefined()) resolved["samples"]["keys"] = YAML::Clone(keys);
   resolved["seeds"] = YAML::Node(YAML::NodeType::Sequence);
   for (auto seed : s.seeds) resolved["seeds"].push_back(seed);
-  s.resolved_yaml = app::yaml_text(resolved);
+  s.resolved_yaml = outputs::yaml_text(resolved);
   return s;
 }
 
@@ -323,8 +322,6 @@ std::vector<std::string> item_sets(const SweepPlan& plan, const SweepPlan::Item&
   return sets;
 }
 
-namespace {
-
 sim::ScenarioOverrides item_overrides(const SweepPlan& plan, const SweepPlan::Item& item) {
   sim::ScenarioOverrides o;
   o.preset = plan.spec.preset;
@@ -337,19 +334,14 @@ sim::ScenarioOverrides item_overrides(const SweepPlan& plan, const SweepPlan::It
 // below 0, a design that fails at this point) are this run's failure, not bad input: the sweep goes on.
 json run_item(const SweepPlan& plan, const SweepPlan::Item& item, const std::vector<std::string>& plugins) {
   try {
-    engine::Experiment ex = app::load_experiment(plan.spec.base_scenario, item_overrides(plan, item), plugins);
+    engine::Experiment ex = host::load_experiment(plan.spec.base_scenario, item_overrides(plan, item), plugins);
     const sim::RunResult r = ex.run(0);
-    return app::controller_metrics_json(r, ex.controller(0).entry.type);
+    return outputs::controller_metrics_json(r, ex.controller(0).entry.type);
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
     return {{"failed", true}, {"failure_reason", "invalid_point"}, {"failure_detail", e.what()}};
   }
-}
-
-json worker_failure_json(const engine::WorkerFailure& f) {
-  return {{"failed", true}, {"failure_reason", sim::failure_reason_name(f.reason)}, {"failure_detail", f.detail},
-          {"failure_time_s", std::isfinite(f.t_s) ? json(f.t_s) : json(nullptr)}};
 }
 
 // Every key, value and controller is checked before anything runs or is written, so a typo is exit 2 naming the
@@ -365,7 +357,7 @@ void check_plan(const SweepPlan& plan, const std::vector<std::string>& plugins, 
     o.preset = s.preset;
     o.set = sets;
     o.controllers = controllers.empty() ? std::vector<std::string>{s.controllers.front()} : controllers;
-    const engine::Experiment ex = app::load_experiment(s.base_scenario, o, plugins, engine::ConfigureWhen::later);
+    const engine::Experiment ex = host::load_experiment(s.base_scenario, o, plugins, engine::ConfigureWhen::later);
     if (controllers.empty()) return;
     (void)engine::configure_contained(ex, ex.scenario().controllers, {.jobs = 1}, engine::isolation_for(ex.scenario(), isolation));
   };
@@ -398,6 +390,8 @@ void check_plan(const SweepPlan& plan, const std::vector<std::string>& plugins, 
             [&] { load(item_sets(plan, {p, s.controllers.front(), s.seeds.front()}), s.controllers); });
 }
 
+namespace {
+
 std::string csv_cell(const json& v) {
   if (v.is_null()) return "";
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
@@ -426,7 +420,7 @@ struct Outputs {
   std::vector<std::pair<std::string, std::string>> figures;  // file, PNG bytes
 };
 
-std::string png(mglGraph& gr) { return report::png_from_rgb(gr.GetRGB(), gr.GetWidth(), gr.GetHeight()); }
+std::string png(mglGraph& gr) { return plot::png_from_rgb(gr.GetRGB(), gr.GetWidth(), gr.GetHeight()); }
 
 // MathGL reads '_' as a TeX subscript: keys and metric names are shown with spaces.
 std::string plain(std::string s) {
@@ -462,7 +456,7 @@ void draw_figures(const SweepPlan& plan, const std::map<std::string, std::vector
   };
   auto stat = [&](const Summary& sm, double q) {
     const auto it = sm.values.find(metric);
-    return it == sm.values.end() ? std::nan("") : report::quantile(it->second, q);
+    return it == sm.values.end() ? std::nan("") : stats::quantile(it->second, q);
   };
   const double q_lo = s.quantiles.empty() ? 0.0 : *std::min_element(s.quantiles.begin(), s.quantiles.end());
   const double q_hi = s.quantiles.empty() ? 1.0 : *std::max_element(s.quantiles.begin(), s.quantiles.end());
@@ -473,12 +467,12 @@ void draw_figures(const SweepPlan& plan, const std::map<std::string, std::vector
                       std::abs(a.numeric[1] - a.numeric[0] - (a.numeric[2] - a.numeric[1])) > 1e-12;
     for (int figure = 0; figure < 2; ++figure) {
       mglGraph gr(0, 1200, 700);
-      std::vector<report::Series> series;
+      std::vector<plot::Series> series;
       std::size_t ci = 0;
       for (const auto& c : s.controllers) {
         const std::vector<Summary>& points = by_controller.at(c);
-        const std::string color = report::plot_color(ci++);
-        report::Series mid{{}, {}, c, color + "-o"}, lo{{}, {}, "", color + "|"}, hi{{}, {}, "", color + "|"};
+        const std::string color = plot::plot_color(ci++);
+        plot::Series mid{{}, {}, c, color + "-o"}, lo{{}, {}, "", color + "|"}, hi{{}, {}, "", color + "|"};
         for (std::size_t p = 0; p < points.size(); ++p) {
           const double x = a.numeric[p];
           if (figure == 0) {
@@ -486,7 +480,7 @@ void draw_figures(const SweepPlan& plan, const std::map<std::string, std::vector
             lo.x.push_back(x), lo.y.push_back(stat(points[p], q_lo));
             hi.x.push_back(x), hi.y.push_back(stat(points[p], q_hi));
           } else {
-            const auto [l, h] = report::wilson_interval(points[p].passed, points[p].runs);
+            const auto [l, h] = stats::wilson_interval(points[p].passed, points[p].runs);
             mid.x.push_back(x), mid.y.push_back(points[p].runs ? double(points[p].passed) / points[p].runs : std::nan(""));
             lo.x.push_back(x), lo.y.push_back(l);
             hi.x.push_back(x), hi.y.push_back(h);
@@ -498,7 +492,7 @@ void draw_figures(const SweepPlan& plan, const std::map<std::string, std::vector
       }
       const std::string title = figure == 0 ? fmt::format("median, dashed: q{} and q{}", q_lo, q_hi)
                                             : std::string("pass rate, dashed: Wilson 95 % interval");
-      report::panel(gr, series, title, plain(a.key), figure == 0 ? plain(metric) : "share of runs that did not fail", true,
+      plot::panel(gr, series, title, plain(a.key), figure == 0 ? plain(metric) : "share of runs that did not fail", true,
                     logx, "", -1.4);
       out.figures.emplace_back(figure == 0 ? metric + ".png" : "pass_rate.png", png(gr));
     }
@@ -586,7 +580,7 @@ Outputs build_outputs(const SweepPlan& plan, const std::map<std::string, json>& 
   auto row = [&](const std::string& point, const std::vector<std::string>& values, const std::string& c, const Summary& sm) {
     std::string r = point;
     for (const auto& v : values) r += "," + csv_cell(json(v));
-    const auto [lo, hi] = report::wilson_interval(sm.passed, sm.runs);
+    const auto [lo, hi] = stats::wilson_interval(sm.passed, sm.runs);
     r += fmt::format(",{},{},{},{},{},{}", c, sm.runs, sm.passed,
                      sm.runs ? number_text(double(sm.passed) / sm.runs) : std::string(), number_text(lo), number_text(hi));
     for (const auto& m : s.summary_metrics) {
@@ -596,7 +590,7 @@ Outputs build_outputs(const SweepPlan& plan, const std::map<std::string, json>& 
       double mean = 0;
       for (double x : v) mean += x;
       r += "," + (v.empty() ? std::string() : number_text(mean / v.size()));
-      for (double q : s.quantiles) r += "," + (v.empty() ? std::string() : number_text(report::quantile(v, q)));
+      for (double q : s.quantiles) r += "," + (v.empty() ? std::string() : number_text(stats::quantile(v, q)));
     }
     return r + "\n";
   };
@@ -614,25 +608,27 @@ Outputs build_outputs(const SweepPlan& plan, const std::map<std::string, json>& 
     points.push_back(v);
   }
   json doc = {{"sweep_file", s.file},
-              {"sweep", app::yaml_json(YAML::Load(s.resolved_yaml))},
+              {"sweep", outputs::yaml_json(YAML::Load(s.resolved_yaml))},
               {"keys", plan.keys},
               {"controllers", s.controllers},
               {"seeds", s.seeds},
               {"plugins", plugins},
               {"points", points},
               {"runs", runs},
-              {"provenance", app::provenance_json()}};
+              {"provenance", outputs::provenance_json()}};
   std::vector<std::string> words{"ipbench", "sweep", s.file};
   for (const auto& p : plugins) words.insert(words.end(), {"--plugin", p});
   if (!figures) words.emplace_back("--no-figures");
-  doc["provenance"]["command"] = app::shell_line(words);
+  doc["provenance"]["command"] = outputs::shell_line(words);
   out.runs_json = doc.dump(1) + "\n";
   if (figures) draw_figures(plan, by_controller, out);
   return out;
 }
 
+}  // namespace
+
 void write_outputs(const SweepPlan& plan, const std::map<std::string, json>& results, const SweepOptions& o,
-                   app::OutputFolder& folder, std::ostream& log) {
+                   outputs::OutputFolder& folder, std::ostream& log) {
   const Outputs out = build_outputs(plan, results, o.plugins, o.figures);
   folder.write("runs.csv", out.runs_csv);
   folder.write("runs.json", out.runs_json);
@@ -652,135 +648,25 @@ bool any_fault(const std::map<std::string, json>& results, std::ostream& log) {
   int faults = 0;
   std::string first;
   for (const auto& [id, m] : results)
-    if (report::is_fault(m) && faults++ == 0)
+    if (study::is_fault(m) && faults++ == 0)
       first = id + ": " + m.value("failure_reason", std::string()) + ": " + m.value("failure_detail", std::string());
   if (faults) log << "sweep: " << faults << " runs failed by their controller's own fault, first " << first << "\n";
   return faults > 0;
 }
 
-json run_key(const SweepPlan& plan, const SweepOptions& o) {
-  const json p = app::provenance_json();
-  return {{"sweep", plan.spec.resolved_yaml}, {"plugins", o.plugins}, {"shard", {o.shard_index, o.shard_count}},
-          {"revision", p.value("git_revision", json())}, {"dirty", p.value("git_tree_dirty", json())}};
+study::StudyKey study_key(const SweepPlan& plan, const SweepOptions& o) {
+  study::StudyKey key;
+  key.kind = "sweep";
+  key.spec = plan.spec.resolved_yaml;
+  key.overrides = {{"plugins", o.plugins}};
+  key.source = {{"sweep_file", fs::absolute(o.sweep_path).lexically_normal().string()}};
+  return key;
 }
 
-constexpr const char* kShardKind = "ipbench_sweep_shard";
-
-}  // namespace
-
-int command_sweep(const SweepOptions& in, std::ostream& log) {
-  SweepOptions o = in;
-  o.out_dir = default_out(in);
-  const SweepPlan plan = make_plan(load_sweep(o.sweep_path));
-  if (plan.items.empty()) throw ConfigError(o.sweep_path + ": the sweep has no runs");
-  check_plan(plan, o.plugins, o.isolation);
-  std::vector<const SweepPlan::Item*> todo;
-  for (std::size_t i = 0; i < plan.items.size(); ++i)
-    if (app::in_shard(i, o.shard_index, o.shard_count)) todo.push_back(&plan.items[i]);
-  // Outputs are checked, locked and staged before any run.
-  std::unique_ptr<app::OutputFile> shard;
-  std::unique_ptr<app::OutputFolder> folder;
-  fs::path journal_path;
-  if (o.shard_count > 0) {
-    shard = std::make_unique<app::OutputFile>(
-        (fs::path(o.out_dir) / fmt::format("shard-{}-of-{}.json", o.shard_index, o.shard_count)).string());
-    journal_path = fs::path(o.out_dir) / fmt::format(".sweep.resume-shard-{}-of-{}.jsonl", o.shard_index, o.shard_count);
-  } else {
-    folder = std::make_unique<app::OutputFolder>(o.out_dir, "runs.json");
-    const fs::path out = fs::absolute(o.out_dir).lexically_normal();
-    journal_path = out.parent_path() / ("." + out.filename().string() + ".resume.jsonl");
-  }
-  app::Journal journal(journal_path, "sweep", run_key(plan, o), o.resume);
-  std::map<std::string, json> results;
-  std::vector<const SweepPlan::Item*> remaining;
-  for (const auto* it : todo) {
-    const auto done = journal.loaded().find(it->id());
-    if (done != journal.loaded().end()) results[it->id()] = done->second.at("v");
-    else remaining.push_back(it);
-  }
-  log << fmt::format("sweep: {} points x {} controllers x {} seeds = {} runs, {} in this {}{}, {} workers ({} isolation)\n",
-                     plan.points.size(), plan.spec.controllers.size(), plan.spec.seeds.size(), plan.items.size(),
-                     todo.size(), o.shard_count ? "shard" : "run",
-                     o.resume ? fmt::format(" ({} done before, resumed)", todo.size() - remaining.size()) : "",
-                     engine::resolve_jobs(o.jobs), engine::isolation_name(o.isolation));
-  if (!remaining.empty()) {
-    sim::ScenarioOverrides first = item_overrides(plan, *remaining.front());
-    engine::IsolationOptions iso =
-        engine::isolation_for(sim::load_scenario(plan.spec.base_scenario, first), o.isolation);
-    iso.label = [&](std::size_t i) { return remaining[i]->id(); };
-    engine::Codec<json> codec{[](const json& j) {
-                                const std::vector<std::uint8_t> b = json::to_cbor(j);
-                                return std::string(b.begin(), b.end());
-                              },
-                              [](const std::string& s) { return json::from_cbor(s); },
-                              [](std::size_t, const engine::WorkerFailure& f) { return worker_failure_json(f); }};
-    engine::map_contained<json>(
-        remaining.size(), [&](std::size_t i) { return run_item(plan, *remaining[i], o.plugins); }, codec,
-        {.jobs = o.jobs, .unit = "runs", .progress = &log}, iso, [&](std::size_t i, const json& r) {
-          results[remaining[i]->id()] = r;
-          journal.append(remaining[i]->id(), {{"v", r}});
-        });
-  }
-  const bool faults = any_fault(results, log);
-  if (shard) {
-    const json doc = {{"kind", kShardKind}, {"shard", o.shard_index}, {"of", o.shard_count},
-                      {"sweep_file", fs::absolute(o.sweep_path).lexically_normal().string()},
-                      {"sweep", plan.spec.resolved_yaml}, {"plugins", o.plugins}, {"items", results}};
-    shard->write(doc.dump(1) + "\n");
-    shard->commit();
-    log << "wrote " << shard->final_path() << "\n";
-  } else {
-    write_outputs(plan, results, o, *folder, log);
-  }
-  journal.remove();
-  return faults ? 1 : 0;
-}
-
-bool holds_sweep_shards(const std::string& dir) {
-  if (!fs::is_directory(dir)) return false;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("shard-", 0) != 0 || e.path().extension() != ".json") continue;
-    std::ifstream in(e.path());
-    try {
-      return json::parse(in).value("kind", std::string()) == kShardKind;
-    } catch (const std::exception&) {
-      return false;
-    }
-  }
-  return false;
-}
-
-int command_merge_sweep(const std::vector<std::string>& dirs, const std::string& sweep_path, const SweepOptions& in,
-                        std::ostream& log) {
-  std::map<std::string, json> results;
-  std::string recorded_file, recorded_sweep;
-  std::vector<std::string> plugins;
-  for (const auto& [f, j] : app::read_shard_files(dirs)) {
-    if (j.value("kind", std::string()) != kShardKind) throw ConfigError(f.string() + ": not a sweep shard (a table4 one?)");
-    if (recorded_sweep.empty()) {
-      recorded_sweep = j.at("sweep").get<std::string>();
-      recorded_file = j.at("sweep_file").get<std::string>();
-      plugins = j.at("plugins").get<std::vector<std::string>>();
-    } else if (j.at("sweep").get<std::string>() != recorded_sweep) {
-      throw ConfigError(f.string() + ": shard of a different sweep (its resolved sweep differs)");
-    }
-    for (const auto& [k, v] : j.at("items").items()) results[k] = v;
-  }
-  SweepOptions o = in;
-  o.sweep_path = sweep_path.empty() ? recorded_file : sweep_path;
-  if (o.plugins.empty()) o.plugins = plugins;
-  o.out_dir = default_out(o);
-  const SweepPlan plan = make_plan(load_sweep(o.sweep_path));
-  if (plan.spec.resolved_yaml != recorded_sweep)
-    throw ConfigError(o.sweep_path + ": this sweep file is not the one the shards ran (its resolved sweep differs)");
-  for (const auto& it : plan.items)
-    if (!results.count(it.id())) throw ConfigError("merge: missing result for run " + it.id() + " (a shard is missing)");
-  app::OutputFolder folder(o.out_dir, "runs.json");
-  log << fmt::format("merge: {} runs from {} folders\n", results.size(), dirs.size());
-  const bool faults = any_fault(results, log);
-  write_outputs(plan, results, o, folder, log);
-  return faults ? 1 : 0;
+std::vector<std::string> item_ids(const SweepPlan& plan) {
+  std::vector<std::string> ids;
+  for (const auto& it : plan.items) ids.push_back(it.id());
+  return ids;
 }
 
 }  // namespace ipbench::sweep

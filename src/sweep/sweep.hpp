@@ -6,12 +6,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "engine/process_pool.hpp"
+#include "outputs/output_folder.hpp"
+#include "sim/scenario.hpp"
+#include "study/study.hpp"
 
 namespace ipbench::sweep {
 
@@ -91,16 +95,23 @@ struct SweepOptions {
   bool figures = true;
 };
 
-/// `ipbench sweep`: runs the items (or one shard of them) and writes runs.csv, runs.json, summary.csv, the
-/// resolved sweep and the plots (or DIR/shard-K-of-N.json). Exit code 0, or 1 when a run failed.
-int command_sweep(const SweepOptions& options, std::ostream& log);
-
-/// True when dir holds shard files written by `ipbench sweep --shard`.
-bool holds_sweep_shards(const std::string& dir);
-
-/// `ipbench merge` of sweep shards: the outputs of a single run. `sweep_path` overrides the sweep file the
-/// shards recorded. Exit code as command_sweep.
-int command_merge_sweep(const std::vector<std::string>& dirs, const std::string& sweep_path, const SweepOptions& options,
-                        std::ostream& log);
+/// The overrides of one item (preset, the item's --set list).
+sim::ScenarioOverrides item_overrides(const SweepPlan& plan, const SweepPlan::Item& item);
+/// One item: the scenario with the item's overrides, its controller run, the metrics as metrics.json writes them.
+nlohmann::json run_item(const SweepPlan& plan, const SweepPlan::Item& item, const std::vector<std::string>& plugins);
+/// Checks every key, value and controller before anything runs (ConfigError "FILE:LINE: KEY: ..."); controllers are
+/// configured in workers, so a plugin that crashes in configure() costs its runs, not the caller.
+void check_plan(const SweepPlan& plan, const std::vector<std::string>& plugins, engine::Isolation isolation);
+/// Writes runs.csv, runs.json, summary.csv, the resolved sweep and the plots into folder and commits it.
+void write_outputs(const SweepPlan& plan, const std::map<std::string, nlohmann::json>& results, const SweepOptions& options,
+                   outputs::OutputFolder& folder, std::ostream& log);
+/// results/sweeps/<sweep file stem> unless options.out_dir says otherwise.
+std::string default_out(const SweepOptions& options);
+/// One log line about the runs their controller failed; true when there were any.
+bool any_fault(const std::map<std::string, nlohmann::json>& results, std::ostream& log);
+/// What decides a sweep's results (the resolved sweep, the plugins) and where its file is.
+study::StudyKey study_key(const SweepPlan& plan, const SweepOptions& options);
+/// The item ids in plan order.
+std::vector<std::string> item_ids(const SweepPlan& plan);
 
 }  // namespace ipbench::sweep

@@ -16,11 +16,13 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "app/catalog.hpp"
-#include "app/output_folder.hpp"
-#include "app/writers.hpp"
+#include "host/catalog.hpp"
+#include "outputs/output_folder.hpp"
+#include "outputs/writers.hpp"
 #include "engine/controller_runs.hpp"
 #include "engine/plant_samples.hpp"
+#include "study/record.hpp"
+#include "study/study.hpp"
 #include "tune/tune_report.hpp"
 #include "tune_default_yaml.hpp"
 
@@ -382,10 +384,6 @@ json test_block(const engine::Experiment& ex, const TuneTarget& target, const Tu
   return out;
 }
 
-std::string worker_failure_json(std::size_t, const engine::WorkerFailure& f) {
-  return json{{"worker_failure", sim::failure_reason_name(f.reason)}, {"detail", f.detail}}.dump();
-}
-
 }  // namespace
 
 TuneTarget make_target(const engine::Experiment& ex, const sim::ControllerEntry& e) {
@@ -405,62 +403,67 @@ TuneTarget make_target(const engine::Experiment& ex, const sim::ControllerEntry&
   return t;
 }
 
-int command_tune(const TuneOptions& o, std::ostream& log) {
-  const engine::Experiment ex = app::load_experiment(o.scenario_path, o.overrides, o.plugins, engine::ConfigureWhen::later);
+TuneStudy prepare_study(const TuneOptions& o) {
+  engine::Experiment ex = host::load_experiment(o.scenario_path, o.overrides, o.plugins, engine::ConfigureWhen::later);
   const sim::Scenario& s = ex.scenario();
-  const TuningSpec spec = tuning_spec(s, o.spec);
-  const std::string out_dir = o.out_dir.empty() ? (fs::path("results") / "tuned" / s.name).string() : o.out_dir;
-
+  TuningSpec spec = tuning_spec(s, o.spec);
+  std::string out_dir = o.out_dir.empty() ? (fs::path("results") / "tuned" / s.name).string() : o.out_dir;
   // Every controller's tunables are checked against its block before anything runs: bad input is exit 2.
   std::vector<TuneTarget> targets;
   for (const sim::ControllerEntry& e : s.controllers) targets.push_back(make_target(ex, e));
-
   // Monte Carlo plants are loaded here, before any worker starts: a bad perturbed plant is bad input.
-  const EpisodeSet episodes = make_episodes(ex, spec, [&](const std::vector<std::string>& sets) {
+  EpisodeSet episodes = make_episodes(ex, spec, [&](const std::vector<std::string>& sets) {
     sim::ScenarioOverrides v = o.overrides;
     v.set.insert(v.set.end(), sets.begin(), sets.end());
     return sim::load_scenario(o.scenario_path, v);
   });
-  app::OutputFolder out(out_dir, "tuning.json");
-  const engine::IsolationOptions iso = engine::isolation_for(s, o.isolation);
-  const std::vector<bool> modes = spec.front.enabled ? std::vector<bool>{false, true} : std::vector<bool>{false};
-  struct Item {
-    std::size_t target;
-    int restart;
-    bool front;
-  };
-  std::vector<Item> items;
-  for (bool front : modes)
+  std::vector<OptimizerItem> items;
+  std::vector<std::string> ids;
+  for (bool front : spec.front.enabled ? std::vector<bool>{false, true} : std::vector<bool>{false})
     for (std::size_t c = 0; c < targets.size(); ++c)
-      for (int r = 0; r < spec.restarts; ++r) items.push_back({c, r, front});
-  engine::IsolationOptions opt_iso = iso;
-  opt_iso.label = [&](std::size_t i) {
-    return fmt::format("tune/{}/{}{}", targets[items[i].target].entry.name, items[i].front ? "front/" : "", items[i].restart);
-  };
-  log << fmt::format("tuning {} controller(s) of {} ({}): {} episodes each ({} per candidate x {} candidates x {} restarts){}\n",
-                     targets.size(), s.name, s.preset, spec.episodes_used(), spec.episodes_per_candidate(),
-                     spec.candidates_per_restart(), spec.restarts, spec.front.enabled ? ", and as much again for the front" : "");
-  const std::vector<std::string> runs = engine::map_contained<std::string>(
-      items.size(),
-      [&](std::size_t i) {
-        const Item& it = items[i];
-        return optimize(ex, targets[it.target], spec, episodes.tuning, it.restart, it.front);
-      },
-      engine::text_codec(worker_failure_json), {.jobs = o.jobs, .unit = "optimizer runs", .progress = o.progress}, opt_iso);
+      for (int r = 0; r < spec.restarts; ++r) {
+        items.push_back({c, r, front});
+        ids.push_back(fmt::format("tune/{}/{}{}", targets[c].entry.name, front ? "front/" : "", r));
+      }
+  study::StudyKey key;
+  key.kind = "tune";
+  key.spec = {{"scenario", outputs::yaml_text(ex.resolved_with({}))}, {"tuning", outputs::yaml_text(spec.resolved)}};
+  key.overrides = {{"preset", o.overrides.preset ? json(*o.overrides.preset) : json(nullptr)},
+                   {"sets", o.overrides.set},
+                   {"controllers", o.overrides.controllers},
+                   {"plugins", o.plugins},
+                   {"budget", o.spec.budget_episodes ? json(*o.spec.budget_episodes) : json(nullptr)},
+                   {"seed", o.spec.seed ? json(*o.spec.seed) : json(nullptr)},
+                   {"front", o.spec.front}};
+  key.source = {{"scenario_file", fs::absolute(o.scenario_path).lexically_normal().string()}};
+  return {std::move(ex), std::move(spec), std::move(out_dir), std::move(targets), std::move(episodes),
+          std::move(items), std::move(ids), std::move(key)};
+}
 
+json run_optimizer_item(const TuneStudy& p, std::size_t i) {
+  const OptimizerItem& it = p.items[i];
+  return json::parse(optimize(p.ex, p.targets[it.target], p.spec, p.episodes.tuning, it.restart, it.front));
+}
+
+int finish_study(const TuneOptions& o, const TuneStudy& p, const study::Records& runs, outputs::OutputFolder& out,
+                 std::ostream& log) {
+  const sim::Scenario& s = p.ex.scenario();
+  const TuningSpec& spec = p.spec;
+  const std::vector<TuneTarget>& targets = p.targets;
+  const engine::IsolationOptions iso = engine::isolation_for(s, o.isolation);
   // Per controller: the candidates of every restart in order, the best of the scalar runs and the front archive.
   std::vector<ControllerTuning> results(targets.size());
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const Item& it = items[i];
+  for (std::size_t i = 0; i < p.items.size(); ++i) {
+    const OptimizerItem& it = p.items[i];
     ControllerTuning& r = results[it.target];
     r.name = targets[it.target].entry.name;
     r.type = targets[it.target].entry.type;
     r.tunables = targets[it.target].tunables;
     r.default_values = targets[it.target].default_values;
-    const json j = json::parse(runs[i]);
-    if (j.is_object() && j.contains("worker_failure")) {
+    const json& j = runs.at(p.ids[i]);
+    if (study::is_worker_failure(j)) {
       r.failures.push_back(fmt::format("{} restart {}: {}: {}", it.front ? "front" : "tuning", it.restart,
-                                       j["worker_failure"].get<std::string>(), j["detail"].get<std::string>()));
+                                       j["failure_reason"].get<std::string>(), j["failure_detail"].get<std::string>()));
       continue;
     }
     (it.front ? r.front_candidates : r.candidates).push_back(j);
@@ -481,9 +484,9 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
       test_index[c].push_back(tests.size());
       tests.push_back({c, results[c].best->values});
     }
-    for (const FrontPoint& p : results[c].front) {
+    for (const FrontPoint& fp : results[c].front) {
       test_index[c].push_back(tests.size());
-      tests.push_back({c, p.values});
+      tests.push_back({c, fp.values});
     }
     for (const LevelPicks& l : results[c].levels)
       for (const auto* pick : {&l.best_peak, &l.best_settling})
@@ -500,15 +503,16 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
         const TestItem& t = tests[i];
         const TuneTarget& target = targets[t.target];
         const YAML::Node block = t.values.empty() ? target.entry.block : with_values(target.base_block, target.tunables, t.values);
-        return test_block(ex, target, spec, episodes.test, block).dump();
+        return test_block(p.ex, target, spec, p.episodes.test, block).dump();
       },
-      engine::text_codec(worker_failure_json), {.jobs = o.jobs, .unit = "test evaluations", .progress = o.progress}, test_iso);
+      engine::text_codec([](std::size_t, const engine::WorkerFailure& f) { return study::failure_record(f).dump(); }),
+      {.jobs = o.jobs, .unit = "test evaluations", .progress = o.progress}, test_iso);
   for (std::size_t c = 0; c < targets.size(); ++c) {
     ControllerTuning& r = results[c];
     std::size_t k = 0;
     r.default_test = test_summary(json::parse(test_runs[test_index[c][k++]]));
     if (r.best) r.best->test = test_summary(json::parse(test_runs[test_index[c][k++]]));
-    for (FrontPoint& p : r.front) p.test = test_summary(json::parse(test_runs[test_index[c][k++]]));
+    for (FrontPoint& fp : r.front) fp.test = test_summary(json::parse(test_runs[test_index[c][k++]]));
     for (LevelPicks& l : r.levels)
       for (auto* pick : {&l.best_peak, &l.best_settling})
         if (*pick) (*pick)->test = test_summary(json::parse(test_runs[test_index[c][k++]]));
@@ -517,15 +521,15 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
   for (std::size_t c = 0; c < targets.size(); ++c)
     if (results[c].best)
       results[c].tuned_block = with_values(targets[c].base_block, targets[c].tunables, results[c].best->values);
-  json provenance = app::provenance_json();
+  json provenance = outputs::provenance_json();
   std::vector<std::string> words{"ipbench", "tune", o.scenario_path};
-  const auto overrides = app::override_words(o.overrides, o.plugins);
+  const auto overrides = outputs::override_words(o.overrides, o.plugins);
   words.insert(words.end(), overrides.begin(), overrides.end());
   if (o.spec.budget_episodes) words.insert(words.end(), {"--budget", std::to_string(*o.spec.budget_episodes)});
   if (o.spec.seed) words.insert(words.end(), {"--seed", std::to_string(*o.spec.seed)});
   if (o.spec.front) words.emplace_back("--front");
-  provenance["command"] = app::shell_line(words);
-  const TuneReportInputs in{s, spec, ex.resolved_with({}), results, provenance, &out};
+  provenance["command"] = outputs::shell_line(words);
+  const TuneReportInputs in{s, spec, p.ex.resolved_with({}), results, provenance, &out};
   write_tune_report(in);
   out.commit();
   bool any_failed = false;
@@ -533,7 +537,7 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
     log << tuned_summary_line(r) << "\n";
     any_failed = any_failed || !r.failures.empty() || !r.best;
   }
-  log << "wrote " << out_dir << "/tuning.json\n";
+  log << "wrote " << p.out_dir << "/tuning.json\n";
   return any_failed ? 1 : 0;
 }
 

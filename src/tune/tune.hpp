@@ -2,6 +2,8 @@
 // `ipbench tune`: every controller tuned by the same optimizer (pagmo's CMA-ES; NSGA-II for fronts), with the same
 // budget of simulated episodes, on the same cost and the same tuning episodes, and reported on held-out test seeds.
 // docs/tuning.md explains the objective, the budget accounting and what is deterministic.
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -13,6 +15,8 @@
 #include "engine/experiment.hpp"
 #include "engine/process_pool.hpp"
 #include "sim/simulation.hpp"
+#include "outputs/output_folder.hpp"
+#include "study/study.hpp"
 #include "tune/tunables.hpp"
 
 namespace ipbench::tune {
@@ -123,9 +127,38 @@ struct TuneOptions {
   int jobs = 0;
   engine::Isolation isolation = engine::Isolation::process;
   std::ostream* progress = nullptr;
+  int shard_index = 0;  ///< 1-based K of --shard K/N: only those optimizer runs, into DIR/shard-K-of-N.json
+  int shard_count = 0;  ///< 0 = not sharded
+  bool resume = false;  ///< keep the optimizer runs an interrupted tuning of the same study finished
 };
 
-/// `ipbench tune`: returns the exit code (0; 1 when a controller's tuning failed in its worker).
-int command_tune(const TuneOptions& options, std::ostream& log);
+/// One optimizer run of a tuning study: restart r of one controller, scalar or front.
+struct OptimizerItem {
+  std::size_t target;
+  int restart;
+  bool front;
+};
+
+/// A tuning prepared before any optimizer runs (bad input fails while preparing it, exit 2): the experiment, the
+/// resolved tuning block, the controllers' targets, the episodes, the optimizer runs with their ids and the study
+/// key (the resolved scenario and tuning block, every override).
+struct TuneStudy {
+  engine::Experiment ex;
+  TuningSpec spec;
+  std::string out_dir;
+  std::vector<TuneTarget> targets;
+  EpisodeSet episodes;
+  std::vector<OptimizerItem> items;
+  std::vector<std::string> ids;
+  study::StudyKey key;
+};
+/// Loads the scenario and checks everything a tuning needs. Throws ConfigError on bad input.
+TuneStudy prepare_study(const TuneOptions& options);
+/// Runs optimizer run i of the study: the candidate log (JSON array) it records.
+nlohmann::json run_optimizer_item(const TuneStudy& study, std::size_t i);
+/// From the records of every optimizer run: the test-seed evaluations, then tuning.json, the tables and figures
+/// into out (committed). Returns the exit code (1 when a controller's tuning failed in its worker).
+int finish_study(const TuneOptions& options, const TuneStudy& study, const study::Records& runs,
+                 outputs::OutputFolder& out, std::ostream& log);
 
 }  // namespace ipbench::tune

@@ -10,9 +10,8 @@
 #include <limits>
 #include <set>
 
-#include "app/writers.hpp"
-#include "report/figures.hpp"
-#include "report/plot.hpp"
+#include "outputs/writers.hpp"
+#include "plot/plot.hpp"
 
 namespace ipbench::tune {
 using nlohmann::json;
@@ -196,13 +195,13 @@ std::string how_made(const TuneReportInputs& in) {
       spec.plants > 0 ? fmt::format(" on {} other plants (seed {})", spec.plants, spec.plant_seed + 1) : "");
 }
 
-std::string png(mglGraph& gr) { return report::png_from_rgb(gr.GetRGB(), gr.GetWidth(), gr.GetHeight()); }
+std::string png(mglGraph& gr) { return plot::png_from_rgb(gr.GetRGB(), gr.GetWidth(), gr.GetHeight()); }
 
 void write_convergence(const TuneReportInputs& in) {
   mglGraph gr(0, 1200, 700);
-  std::vector<report::Series> series;
+  std::vector<plot::Series> series;
   for (const ControllerTuning& r : in.results) {
-    report::Series s;
+    plot::Series s;
     s.label = r.name;
     for (std::size_t e = 0; e < r.history.size(); ++e) {
       s.x.push_back(static_cast<double>(e + 1));
@@ -210,7 +209,7 @@ void write_convergence(const TuneReportInputs& in) {
     }
     series.push_back(std::move(s));
   }
-  report::panel(gr, series, fmt::format("Tuning, preset {}", in.scenario.preset), "episodes (tuning seeds)",
+  plot::panel(gr, series, fmt::format("Tuning, preset {}", in.scenario.preset), "episodes (tuning seeds)",
                 "best J so far", true, false, "", -1.4, true);
   in.out->write("convergence.png", png(gr));
 }
@@ -219,13 +218,13 @@ void write_front_figure(const TuneReportInputs& in) {
   mglGraph gr(0, 1400, 650);
   const char* ylabels[2] = {"peak abs(theta) [rad]", "settling [s]"};
   for (int panel = 0; panel < 2; ++panel) {
-    std::vector<report::Series> series;
+    std::vector<plot::Series> series;
     for (std::size_t c = 0; c < in.results.size(); ++c) {
       const ControllerTuning& r = in.results[c];
-      const std::string color = report::plot_color(c);
+      const std::string color = plot::plot_color(c);
       auto effort = [&](const TestSummary& t) { return in.spec.front.effort_is_energy ? t.control_energy_N2s : t.max_abs_u_N; };
       auto metric = [&](const TestSummary& t) { return panel == 0 ? t.max_abs_theta_rad : t.settling_time_s; };
-      report::Series line;
+      plot::Series line;
       line.label = r.name;
       line.style = color + "-o";
       for (const FrontPoint& p : r.front) {
@@ -234,14 +233,14 @@ void write_front_figure(const TuneReportInputs& in) {
         line.y.push_back(metric(p.test));
       }
       series.push_back(std::move(line));
-      report::Series marker;  // the default, as a large marker of the same colour
+      plot::Series marker;  // the default, as a large marker of the same colour
       marker.style = color + " x";
       marker.x.push_back(effort(r.default_test));
       marker.y.push_back(metric(r.default_test));
       series.push_back(std::move(marker));
     }
     gr.SubPlot(2, 1, panel);
-    report::panel(gr, series, fmt::format("Fronts, {}", in.scenario.preset), effort_name(in.spec) + ", x: default",
+    plot::panel(gr, series, fmt::format("Fronts, {}", in.scenario.preset), effort_name(in.spec) + ", x: default",
                   ylabels[panel], panel == 0, true, "", -1.2, true);
   }
   in.out->write("front.png", png(gr));
@@ -381,14 +380,14 @@ void write_tune_report(const TuneReportInputs& in) {
                     fmt::format("# Tuned block of controller {} ({}) for {} (preset {}): `ipbench run|table4|render ... "
                                 "--tuned DIR` reads it.\n# {}\n",
                                 r.name, r.type, in.scenario.file, in.scenario.preset, how_made(in)) +
-                        app::yaml_text(block));
+                        outputs::yaml_text(block));
     }
     if (spec.front.enabled) in.out->write("front/" + r.name + ".csv", front_csv(r));
   }
   json j = {{"scenario", in.scenario.name},
             {"scenario_file", in.scenario.file},
             {"preset", in.scenario.preset},
-            {"objective", app::yaml_json(spec.resolved)},
+            {"objective", outputs::yaml_json(spec.resolved)},
             {"budget_episodes", spec.budget_episodes},
             {"episodes_used_per_controller", spec.episodes_used()},
             {"tuning_seeds", spec.seeds},
@@ -415,7 +414,7 @@ void write_tune_report(const TuneReportInputs& in) {
   YAML::Node resolved = YAML::Clone(in.resolved_scenario);
   resolved["tuning"] = YAML::Clone(spec.resolved);
   in.out->write("resolved_scenario.yaml",
-                "# Resolved from " + in.scenario.file + " by ipbench tune: every default filled in.\n" + app::yaml_text(resolved));
+                "# Resolved from " + in.scenario.file + " by ipbench tune: every default filled in.\n" + outputs::yaml_text(resolved));
 }
 
 }  // namespace ipbench::tune

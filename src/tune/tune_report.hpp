@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/output_folder.hpp"
+#include "outputs/output_folder.hpp"
 #include "sim/scenario.hpp"
 #include "tune/tune.hpp"
 #include "tune/tunables.hpp"
@@ -86,7 +86,7 @@ struct TuneReportInputs {
   YAML::Node resolved_scenario;
   std::vector<ControllerTuning> results;
   nlohmann::json provenance;
-  const app::OutputFolder* out;
+  const outputs::OutputFolder* out;
 };
 
 /// Writes every output file into in.out (not committed).

@@ -35,7 +35,7 @@ Result run(const std::string& args) { return ipbench::test::run_command(std::str
 
 std::string scenario(const std::string& name) { return std::string(IPBENCH_SOURCE_DIR) + "/scenarios/" + name; }
 
-const std::string kSmallSpec = std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/small_spec.yaml";
+const std::string kSmallSpec = std::string(IPBENCH_SOURCE_DIR) + "/tests/table4/data/small_spec.yaml";
 // Eight controllers, shortened: a run of every built-in in well under a second of computing.
 const std::string kEight = scenario("render_example.yaml") + " --set duration_s=1";
 

@@ -19,7 +19,7 @@ namespace {
 
 const std::string kBin = IPBENCH_BIN;
 const std::string kFaulty = FAULTY_PLUGIN;
-const std::string kSpec = std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/small_spec.yaml";
+const std::string kSpec = std::string(IPBENCH_SOURCE_DIR) + "/tests/table4/data/small_spec.yaml";
 // Deadlines short enough for a test, long enough for any honest controller. Under the sanitizers a crashing
 // worker spends seconds symbolizing its report, which must not turn the crash into a timeout.
 #ifdef IPBENCH_SANITIZED

@@ -76,6 +76,23 @@ TEST(TuneCli, ByteIdenticalForAnyJobsAndIsolation) {
   EXPECT_GE(ta.size(), 9u);
   EXPECT_TRUE(ta == tb) << "--jobs 1 and --jobs 2 differ";
   EXPECT_TRUE(ta == tc) << "process and thread isolation differ";
+  // Three shards of the optimizer runs, merged (the merge runs the test seeds): the same bytes again.
+  const fs::path shards = tmp_dir("tune_det_shards"), d = tmp_dir("tune_det_d");
+  for (int k = 1; k <= 3; ++k)
+    ASSERT_EQ(run_ipbench(tune_args(shards.string(), what + " --shard " + std::to_string(k) + "/3")).code, 0);
+  const auto m = run_ipbench("merge " + shards.string() + " --out " + d.string());
+  ASSERT_EQ(m.code, 0) << m.out;
+  EXPECT_TRUE(ta == file_tree(d)) << "merged tune shards differ from one run";
+  // A shard of another --set is refused: exit 2, one line, nothing written.
+  const fs::path other = tmp_dir("tune_det_other"), none = tmp_dir("tune_det_none");
+  fs::remove_all(none);
+  ASSERT_EQ(run_ipbench(tune_args(other.string(), what + " --set control.u_max_N=40 --shard 3/3")).code, 0);
+  fs::copy_file(other / "shard-3-of-3.json", shards / "shard-3-of-3.json", fs::copy_options::overwrite_existing);
+  const auto mixed = run_ipbench("merge " + shards.string() + " --out " + none.string());
+  EXPECT_EQ(mixed.code, 2) << mixed.out;
+  EXPECT_EQ(std::count(mixed.out.begin(), mixed.out.end(), '\n'), 1) << mixed.out;
+  EXPECT_NE(mixed.out.find("another study"), std::string::npos) << mixed.out;
+  EXPECT_FALSE(fs::exists(none));
 }
 #endif
 

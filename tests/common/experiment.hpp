@@ -1,13 +1,13 @@
 #pragma once
-// Preparing experiments in tests through the one engine path (app::prepare_experiment): a scenario from YAML
+// Preparing experiments in tests through the one engine path (host::prepare_experiment): a scenario from YAML
 // text or a file, its plant and its controllers configured, kept alive by shared ownership.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "api/config.hpp"
-#include "app/catalog.hpp"
-#include "app/writers.hpp"
+#include "host/catalog.hpp"
+#include "outputs/writers.hpp"
 #include "engine/experiment.hpp"
 
 namespace ipbench::test {
@@ -28,12 +28,12 @@ inline std::shared_ptr<engine::Experiment> prepare_yaml(const std::string& yaml,
   auto src = std::make_shared<ConfigSource>();
   src->file = file;
   return std::make_shared<engine::Experiment>(
-      app::prepare_experiment(sim::parse_scenario(load_yaml_string(yaml, file), src, overrides)));
+      host::prepare_experiment(sim::parse_scenario(load_yaml_string(yaml, file), src, overrides)));
 }
 
 /// The scenario file `path` with the overrides, prepared.
 inline std::shared_ptr<engine::Experiment> prepare_file(const std::string& path, const sim::ScenarioOverrides& overrides = {}) {
-  return std::make_shared<engine::Experiment>(app::load_experiment(path, overrides));
+  return std::make_shared<engine::Experiment>(host::load_experiment(path, overrides));
 }
 
 /// The experiment's first controller with everything a test reads about it.
@@ -44,7 +44,7 @@ inline TestController first_controller(std::shared_ptr<engine::Experiment> ex) {
 
 /// `ipbench design --json` of the controller, as a JSON object.
 inline nlohmann::json design_json(const TestController& c) {
-  return app::design_json(*c.experiment, c.experiment->controller(0));
+  return outputs::design_json(*c.experiment, c.experiment->controller(0));
 }
 
 /// A shipped scenario (scenarios/<file>) run once with only `controller` on `preset` (plus --set overrides).

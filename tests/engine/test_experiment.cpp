@@ -22,7 +22,7 @@ void expect_same_run(const sim::RunResult& a, const sim::RunResult& b, const std
 TEST(Experiment, ConfiguresEveryControllerOfTheScenarioInOrder) {
   sim::ScenarioOverrides o;
   o.controllers = {"pid", "lqr", "kfmpc"};
-  const engine::Experiment ex = app::load_experiment(kImpulse, o);
+  const engine::Experiment ex = host::load_experiment(kImpulse, o);
   ASSERT_EQ(ex.size(), 3u);
   EXPECT_EQ(ex.controller(0).entry.name, "pid");
   EXPECT_EQ(ex.controller(1).entry.name, "lqr");
@@ -41,7 +41,7 @@ TEST(Experiment, OutlivesMovesAndRunsInParallelAsInSequence) {
   sim::ScenarioOverrides o;
   o.preset = "ctms";
   o.controllers = {"lqr", "fsmc", "kfmpc", "fuzzy"};
-  engine::Experiment moved = app::load_experiment(kImpulse, o);
+  engine::Experiment moved = host::load_experiment(kImpulse, o);
   const plant::CartPoleModel* model_before = &moved.model();
   engine::Experiment ex = std::move(moved);  // references handed out before the move stay valid
   EXPECT_EQ(&ex.model(), model_before);
@@ -62,7 +62,7 @@ TEST(Experiment, ABadBlockOrTypeFailsAtPreparationNamingTheKey) {
   o.controllers = {"lqr"};
   o.set = {"controllers.lqr.no_such_key=1"};
   try {
-    (void)app::load_experiment(kImpulse, o);
+    (void)host::load_experiment(kImpulse, o);
     ADD_FAILURE() << "accepted an unknown controller key";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
@@ -71,7 +71,7 @@ TEST(Experiment, ABadBlockOrTypeFailsAtPreparationNamingTheKey) {
   o.set = {};
   o.controllers = {"no_such_controller"};
   try {
-    (void)app::load_experiment(kImpulse, o);
+    (void)host::load_experiment(kImpulse, o);
     ADD_FAILURE() << "accepted an unknown controller type";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("registered: lqr, pid"), std::string::npos) << e.what();
@@ -89,4 +89,40 @@ TEST(Experiment, PlantOnlyConfiguresNothingAndRunsAnyController) {
   // The uncontrolled pole falls: the run ends at the theta limit, and says so with the values.
   EXPECT_EQ(r.failure, sim::FailureReason::theta_limit);
   EXPECT_NE(r.failure_detail.find("failure.max_abs_theta_rad"), std::string::npos) << r.failure_detail;
+}
+
+// --set KEY.N=VALUE (the dotted form `tunables:` uses) sets element N of a list, whether the scenario spells the list
+// out or leaves it to the controller's defaults; a bad element is blamed on that --set.
+TEST(Experiment, DottedSetOfAListElementEqualsSettingTheWholeList) {
+  sim::ScenarioOverrides dotted, whole;
+  dotted.controllers = whole.controllers = {"lqr"};
+  dotted.set = {"controllers.lqr.Q.diag.2=500"};
+  whole.set = {"controllers.lqr.Q={diag: [1000.0, 0.0, 500, 0.0]}"};
+  engine::Experiment a = host::load_experiment(kImpulse, dotted), b = host::load_experiment(kImpulse, whole);
+  // The resolved block echoes Q as the 4x4 matrix that was read.
+  const YAML::Node qa = a.resolved_with_controllers()["controllers"]["lqr"]["Q"];
+  ASSERT_TRUE(qa.IsSequence());
+  ASSERT_EQ(qa.size(), 4u);
+  EXPECT_EQ(qa[2][2].as<double>(), 500.0);
+  EXPECT_EQ(qa[0][0].as<double>(), 1000.0);  // the other elements keep their defaults
+  expect_same_run(a.run(0), b.run(0), "dotted --set against the whole list");
+  // Where the list is spelled out by an earlier --set, the index descends into it.
+  whole.set.push_back("controllers.lqr.Q.diag.3=7");
+  const engine::Experiment c = host::load_experiment(kImpulse, whole);
+  EXPECT_EQ(c.resolved_with_controllers()["controllers"]["lqr"]["Q"][3][3].as<double>(), 7.0);
+  whole.set.back() = "controllers.lqr.Q.diag.9=7";
+  try {
+    (void)host::load_experiment(kImpulse, whole);
+    ADD_FAILURE() << "accepted element 9 of a list of 4";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set controllers.lqr.Q.diag.9: element 9 of a list of 4"), std::string::npos)
+        << e.what();
+  }
+  dotted.set = {"controllers.lqr.Q.diag.1=-5"};
+  try {
+    (void)host::load_experiment(kImpulse, dotted);
+    ADD_FAILURE() << "accepted a negative weight";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set controllers.lqr.Q.diag.1", 0), 0u) << e.what();
+  }
 }

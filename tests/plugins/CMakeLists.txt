@@ -87,7 +87,7 @@ gtest_discover_tests(test_plugins PROPERTIES FIXTURES_REQUIRED example_plugin_al
 
 # compute() through the adapter allocates nothing (its own binary: it replaces operator new and malloc & co.).
 add_executable(test_plugins_alloc test_plugin_no_allocation.cpp)
-target_link_libraries(test_plugins_alloc PRIVATE ipbench_app GTest::gtest_main ipbench_test_alloc_counter)
+target_link_libraries(test_plugins_alloc PRIVATE ipbench_host GTest::gtest_main ipbench_test_alloc_counter)
 add_dependencies(test_plugins_alloc c_pole_placement_plugin)
 target_compile_definitions(test_plugins_alloc PRIVATE ${plugin_definitions})
 gtest_discover_tests(test_plugins_alloc PROPERTIES FIXTURES_REQUIRED example_plugin)

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "alloc_counter.hpp"
-#include "app/catalog.hpp"
+#include "host/catalog.hpp"
 #include "sim/simulation.hpp"
 
 using namespace ipbench;
@@ -18,7 +18,7 @@ long allocations_while_stepping(const std::string& plugin, const std::string& co
   o.controllers = {controller};
   o.set = {"control.reference_preview_s=0.5"};  // the preview pointer crosses too
   const engine::Experiment ex =
-      app::load_experiment(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o, {plugin});
+      host::load_experiment(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o, {plugin});
   sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
   loop.reset();
   test::start_counting_allocations();

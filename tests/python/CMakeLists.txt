@@ -18,7 +18,7 @@ endforeach()
 # compute() through the Python adapter allocates nothing on the C++ side: an embedded interpreter steps whole runs
 # of a Python controller while tests/common/alloc_counter counts operator new and malloc.
 add_executable(test_python_alloc test_python_no_allocation.cpp ${PROJECT_SOURCE_DIR}/src/python/py_controller.cpp)
-target_link_libraries(test_python_alloc PRIVATE ipbench_app pybind11::embed GTest::gtest_main ipbench_test_alloc_counter)
+target_link_libraries(test_python_alloc PRIVATE ipbench_host pybind11::embed GTest::gtest_main ipbench_test_alloc_counter)
 target_compile_definitions(test_python_alloc PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_python_alloc ipbench_python)
 gtest_discover_tests(test_python_alloc PROPERTIES ENVIRONMENT "PYTHONPATH=${IPBENCH_PYTHON_DIR}")

@@ -95,6 +95,9 @@ def test_a_faulty_python_controller_fails_only_its_own_run(name, reason, detail,
     assert detail in r.metrics[name]["failure_detail"]
     assert r.metrics[name]["failure_time_s"] == pytest.approx(0.5)
     assert r.metrics["lqr"] == alone.metrics["lqr"]
+    if name == "py_raises":  # the user's file, line and function, not only the message
+        assert "test_python_controllers.py:" in r.metrics[name]["failure_detail"]
+        assert " in compute)" in r.metrics[name]["failure_detail"]
 
 
 @pytest.mark.parametrize("name,reason", [("py_crash", "controller_crashed"), ("py_hang", "controller_timeout")])
@@ -173,7 +176,7 @@ def test_the_context_carries_the_design_model_outputs_and_period():
 
 
 def test_a_python_controller_gets_a_table4_column_and_the_same_numbers_as_run(tmp_path):
-    spec = os.path.join(os.environ["IPBENCH_SOURCE_DIR"], "tests", "report", "data", "small_spec.yaml")
+    spec = os.path.join(os.environ["IPBENCH_SOURCE_DIR"], "tests", "table4", "data", "small_spec.yaml")
     r = ipbench.table4(out=tmp_path / "t4", preset="ctms", controllers=["lqr", "numpy_lqr"], figures=False, spec=spec)
     assert r.code == 0, r.log
     table = read_json(tmp_path / "t4" / "ctms" / "table4.json")

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "alloc_counter.hpp"
-#include "app/catalog.hpp"
+#include "host/catalog.hpp"
 #include "python/py_controller.hpp"
 #include "sim/simulation.hpp"
 
@@ -46,12 +46,12 @@ TEST(PythonNoAllocation, ClosedLoopStepWithAPythonControllerAllocatesNothing) {
   lqr.controllers = {"lqr"};
   lqr.preset = "ctms";
   const std::string scenario = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml";
-  const engine::Experiment design = app::load_experiment(scenario, lqr);
+  const engine::Experiment design = host::load_experiment(scenario, lqr);
   const DesignReport report = design.controller(0).controller->design_report();
   const Eigen::MatrixXd K = report.gains.at(0).second;
   ASSERT_EQ(report.gains.at(0).first, "K");
 
-  app::register_session_controller(
+  host::register_session_controller(
       python::python_factory("py_state_feedback", scope["StateFeedback"], "K: [0, 0, 0, 0]\n", "test", "test"));
   sim::ScenarioOverrides o;
   o.controllers = {"py_state_feedback"};
@@ -63,7 +63,7 @@ TEST(PythonNoAllocation, ClosedLoopStepWithAPythonControllerAllocatesNothing) {
   bool failed = true;
   std::size_t steps = 0;
   {
-    const engine::Experiment ex = app::load_experiment(scenario, o);
+    const engine::Experiment ex = host::load_experiment(scenario, o);
     sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
     py::gil_scoped_release release;
     loop.reset();
@@ -76,7 +76,7 @@ TEST(PythonNoAllocation, ClosedLoopStepWithAPythonControllerAllocatesNothing) {
     failed = loop.failed();
     steps = loop.steps_done();
   }
-  app::unregister_session_controller("py_state_feedback");
+  host::unregister_session_controller("py_state_feedback");
   EXPECT_FALSE(failed);
   EXPECT_GT(steps, 5000u);
   EXPECT_EQ(allocations, 0);

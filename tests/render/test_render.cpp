@@ -17,7 +17,7 @@
 
 #include "render/render.hpp"
 #include "run_binary.hpp"
-#include "app/catalog.hpp"
+#include "host/catalog.hpp"
 
 namespace fs = std::filesystem;
 using namespace ipbench;
@@ -101,7 +101,7 @@ struct FirstRun {
 };
 
 FirstRun run_first_controller(const std::string& name) {
-  const auto ex = std::make_shared<engine::Experiment>(app::load_experiment(data(name), {}));
+  const auto ex = std::make_shared<engine::Experiment>(host::load_experiment(data(name), {}));
   return FirstRun{ex, ex->scenario(), &ex->model(), ex->run(0)};
 }
 

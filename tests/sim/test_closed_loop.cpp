@@ -24,7 +24,7 @@ engine::Experiment prepare_named(const sim::Scenario& s, const std::string& name
     if (c.name == name) e = c;
   sim::Scenario one = s;
   one.controllers = {e};
-  return app::prepare_experiment(std::move(one));
+  return host::prepare_experiment(std::move(one));
 }
 
 sim::RunResult run_named(const sim::Scenario& s, const std::string& name = "lqr") { return prepare_named(s, name).run(0); }

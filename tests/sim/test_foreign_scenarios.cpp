@@ -67,7 +67,7 @@ TEST(ActuatorKey, ShippedScenariosUseTheirMotorsAndTheSmallerBoundWins) {
   EXPECT_NEAR(design["plant"]["upright_hinge_qpos_rad"].get<double>(), -std::atan2(0.0005, 0.3), 1e-12);
   EXPECT_EQ(design["plant"]["actuator"], "slide");
   EXPECT_EQ(design["plant"]["u_max_N"].get<double>(), 300.0);
-  const nlohmann::json builtin = app::plant_json(test::scenario_from(test::kImpulseYaml),
+  const nlohmann::json builtin = outputs::plant_json(test::scenario_from(test::kImpulseYaml),
                                                  engine::Experiment::plant_only(test::scenario_from(test::kImpulseYaml)).model());
   EXPECT_EQ(builtin["upright_hinge_qpos_rad"].get<double>(), 0.0);
   EXPECT_TRUE(builtin["actuator"].is_null());

@@ -18,7 +18,7 @@ long allocations_while_stepping(const sim::Scenario& s, const std::string& type,
                                 bool* failed) {
   sim::Scenario with_controller = s;
   with_controller.controllers = {sim::ControllerEntry{type, type, sets.empty() ? YAML::Node() : YAML::Load(sets.front())}};
-  const engine::Experiment ex = app::prepare_experiment(std::move(with_controller));
+  const engine::Experiment ex = host::prepare_experiment(std::move(with_controller));
   sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
   loop.reset();
   test::start_counting_allocations();
@@ -64,7 +64,7 @@ TEST(NoAllocation, ClosedLoopStepWithLqrAndKalmanAllocatesNothing) {
   const sim::Scenario s = ipbench::test::scenario_from(ipbench::test::kImpulseYaml, o);
   sim::Scenario with_lqr = s;
   with_lqr.controllers = {sim::ControllerEntry{"lqr", "lqr", YAML::Node()}};
-  const engine::Experiment ex = app::prepare_experiment(std::move(with_lqr));
+  const engine::Experiment ex = host::prepare_experiment(std::move(with_lqr));
   sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
   loop.reset();
   test::start_counting_allocations();

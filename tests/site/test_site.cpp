@@ -24,7 +24,7 @@ using ipbench::test::write_file;
 
 namespace {
 
-const std::string kData = std::string(IPBENCH_SOURCE_DIR) + "/tests/report/data/";
+const std::string kData = std::string(IPBENCH_SOURCE_DIR) + "/tests/table4/data/";
 
 // The results folder every test reads. `test_site --make-results` (the ctest fixture site.results) makes it once
 // with the real commands, so tests running in parallel share it and never write into it.

@@ -43,7 +43,9 @@ has "$a" "#SBATCH --time=7"
 has "$a" "#SBATCH --cpus-per-task=2"
 has "$a" "'$(realpath "$ipbench")' 'table4' '--preset' 'ctms' '--spec' 's.yaml' '--set' 'a=[1, 2]' '--no-figures' '--isolation' 'none' '--plugin' './p.so' --jobs \"\$cpus\" --shard \"\$k/3\" --out '$d/shards'"
 has "$m" "#SBATCH --output=$d/slurm/logs/%j_merge.out"
-has "$m" "merge '$d/shards' --out '$d' '--spec' 's.yaml' '--set' 'a=[1, 2]' '--no-figures' '--isolation' 'none' '--plugin' './p.so'"
+# The shards record their study (spec, --set, --plugin, ...): the merge needs only where controller code runs.
+has "$m" "merge '$d/shards' --out '$d' '--isolation' 'none'"
+grep "merge '" "$m" | grep -qF -- "--set" && fail "the merge repeats options the shards record"
 grep "merge '" "$m" | grep -qF -- "--preset" && fail "the merge got the tasks' --preset"
 has "$FAKE_SLURM_LOG" "--parsable $a"
 has "$FAKE_SLURM_LOG" "--parsable --dependency=afterok:42 --kill-on-invalid-dep=yes $m"
@@ -54,10 +56,15 @@ got="$(SLURM_ARRAY_TASK_ID=2 SLURM_JOB_CPUS_PER_NODE='1(x2)' bash "$work/echo.sb
 [[ "$got" == *"--jobs 1 --shard 2/3 --out $d/shards" ]] || fail "array.sbatch ran: $got"
 [ "$(cat "$d/slurm/status/task-2.rc")" = "0" ] || fail "task 2 wrote no exit status 0"
 
-# sweep: the merge gets --sweep FILE, FILE being the first positional.
+# sweep: the shards record the sweep file's path, so the merge needs no --sweep.
 "$ipbench" slurm sweep --tasks 2 --out sw --no-wait -- --preset ctms my_sweep.yaml >/dev/null 2>&1 || fail "sweep --no-wait: exit $?"
 has "$work/sw.slurm/slurm/array.sbatch" "'sweep' '--preset' 'ctms' 'my_sweep.yaml' --jobs"
-has "$work/sw.slurm/slurm/merge.sbatch" "merge '$work/sw.slurm/shards' --out '$work/sw' '--sweep' 'my_sweep.yaml'"
+has "$work/sw.slurm/slurm/merge.sbatch" "merge '$work/sw.slurm/shards' --out '$work/sw'"
+grep -qF -- "--sweep" "$work/sw.slurm/slurm/merge.sbatch" && fail "the sweep merge got --sweep"
+# tune: shards of optimizer runs beside DIR; the merge runs the test seeds.
+"$ipbench" slurm tune --tasks 2 --out tu --no-wait -- my_scenario.yaml --front >/dev/null 2>&1 || fail "tune --no-wait: exit $?"
+has "$work/tu.slurm/slurm/array.sbatch" "'tune' 'my_scenario.yaml' '--front' --jobs"
+has "$work/tu.slurm/slurm/merge.sbatch" "merge '$work/tu.slurm/shards' --out '$work/tu'"
 
 # Bad input: exit 2, one line, nothing written.
 bad() {
@@ -75,7 +82,7 @@ bad "unknown subcommand" "$ipbench" slurm run --tasks 2 --out bad
 bad "no tasks" "$ipbench" slurm table4 --tasks 0 --out bad
 bad "--out in ARGS" "$ipbench" slurm table4 --tasks 2 --out bad -- --out elsewhere
 bad "--shard= in ARGS" "$ipbench" slurm table4 --tasks 2 --out bad -- --shard=1/2
-bad "--controller" "$ipbench" slurm table4 --tasks 2 --out bad -- --controller lqr
+bad "tune without a file" "$ipbench" slurm tune --tasks 2 --out bad -- --front
 bad "sweep without a file" "$ipbench" slurm sweep --tasks 2 --out bad -- --preset ctms
 bad "space in --out" "$ipbench" slurm table4 --tasks 2 --out "bad/a b"
 bad "no sbatch" env PATH=/nonexistent "$(realpath "$ipbench")" slurm table4 --tasks 2 --out bad

@@ -8,7 +8,7 @@
 same_as_local table4-ctms table4 --preset ctms
 # A controller that throws fails its own items: every task exits 1 with a whole shard, the merge still writes the
 # tables (exit 1, as locally) and ipbench slurm names a task.
-EXPECT_RC=1 same_as_local table4-faulty table4 --preset ctms --spec "$src/tests/report/data/small_spec.yaml" \
+EXPECT_RC=1 same_as_local table4-faulty table4 --preset ctms --spec "$src/tests/table4/data/small_spec.yaml" \
   --no-figures --plugin "$faulty_plugin" --set controllers.faulty.fault=throw
 failing_task table4-failing table4 --preset ctms --spec "$work/no-such-spec.yaml"
 finish

@@ -9,7 +9,7 @@
 #include <map>
 #include <sstream>
 
-#include "report/stats.hpp"
+#include "stats/stats.hpp"
 #include "run_binary.hpp"
 
 namespace fs = std::filesystem;
@@ -48,27 +48,27 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
 
 TEST(SweepStats, WilsonIntervalMatchesPublishedValues) {
   // Brown, Cai & DasGupta (2001) / any statistics table: 95 % Wilson intervals.
-  auto [lo, hi] = ipbench::report::wilson_interval(5, 10);
+  auto [lo, hi] = ipbench::stats::wilson_interval(5, 10);
   EXPECT_NEAR(lo, 0.2366, 5e-5);
   EXPECT_NEAR(hi, 0.7634, 5e-5);
-  std::tie(lo, hi) = ipbench::report::wilson_interval(0, 10);
+  std::tie(lo, hi) = ipbench::stats::wilson_interval(0, 10);
   EXPECT_DOUBLE_EQ(lo, 0.0);
   EXPECT_NEAR(hi, 0.2775, 5e-5);
-  std::tie(lo, hi) = ipbench::report::wilson_interval(200, 200);
+  std::tie(lo, hi) = ipbench::stats::wilson_interval(200, 200);
   EXPECT_NEAR(lo, 0.9812, 5e-5);
   EXPECT_DOUBLE_EQ(hi, 1.0);
-  std::tie(lo, hi) = ipbench::report::wilson_interval(0, 0);
+  std::tie(lo, hi) = ipbench::stats::wilson_interval(0, 0);
   EXPECT_EQ(lo, 0.0);
   EXPECT_EQ(hi, 1.0);
 }
 
 TEST(SweepStats, QuantilesInterpolateLikeNumPy) {
   const std::vector<double> v{1, 2, 3, 4, 10};
-  EXPECT_DOUBLE_EQ(ipbench::report::quantile(v, 0.5), 3.0);
-  EXPECT_DOUBLE_EQ(ipbench::report::quantile(v, 0.05), 1.2);   // numpy.quantile([1,2,3,4,10], 0.05)
-  EXPECT_DOUBLE_EQ(ipbench::report::quantile(v, 0.95), 8.8);   // numpy.quantile(..., 0.95)
-  EXPECT_DOUBLE_EQ(ipbench::report::quantile(v, 1.0), 10.0);
-  EXPECT_TRUE(std::isnan(ipbench::report::quantile({}, 0.5)));
+  EXPECT_DOUBLE_EQ(ipbench::stats::quantile(v, 0.5), 3.0);
+  EXPECT_DOUBLE_EQ(ipbench::stats::quantile(v, 0.05), 1.2);   // numpy.quantile([1,2,3,4,10], 0.05)
+  EXPECT_DOUBLE_EQ(ipbench::stats::quantile(v, 0.95), 8.8);   // numpy.quantile(..., 0.95)
+  EXPECT_DOUBLE_EQ(ipbench::stats::quantile(v, 1.0), 10.0);
+  EXPECT_TRUE(std::isnan(ipbench::stats::quantile({}, 0.5)));
 }
 
 TEST(SweepCli, PoleMassSweepRowsEqualIpbenchRunWithTheSameSetValues) {
@@ -132,6 +132,34 @@ TEST(SweepCli, SameBytesForAnyJobsIsolationAndMergedShards) {
   const auto missing = run_ipbench("merge " + (dir / "shards").string() + " --out " + (dir / "d").string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.out.find("a shard is missing"), std::string::npos) << missing.out;
+}
+
+// The shards record the resolved sweep, which does not depend on how the sweep file's path was written, and where
+// the file is: `merge DIR` needs no --sweep, from any folder. Shards of another sweep are refused.
+TEST(SweepCli, ShardsRunFromARelativePathMergeWithoutSweepAndOtherSweepsAreRefused) {
+  const fs::path dir = tmp_dir("sweep_relative");
+  fs::create_directories(dir);
+  fs::copy_file(kScenario, dir / "base.yaml", fs::copy_options::overwrite_existing);
+  const std::string body = "base_scenario: base.yaml\npreset: ctms\ncontrollers: [lqr]\nseeds: [3]\n"
+                           "axes:\n  sensors.noise_percent: [0, 2]\n";
+  write_file(dir / "s.yaml", body);
+  write_file(dir / "other.yaml", body + "  plant.pole_mass_kg: [0.2]\n");
+  const std::string bin = IPBENCH_BIN;
+  ASSERT_EQ(run_ipbench("sweep " + (dir / "s.yaml").string() + " --out " + (dir / "whole").string()).code, 0);
+  for (int k = 1; k <= 2; ++k) {
+    const auto r = ipbench::test::run_command("cd " + dir.string() + " && " + bin + " sweep s.yaml --shard " +
+                                              std::to_string(k) + "/2 --out shards");
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  const auto m = run_ipbench("merge " + (dir / "shards").string() + " --out " + (dir / "merged").string());
+  ASSERT_EQ(m.code, 0) << m.out;
+  EXPECT_TRUE(file_tree(dir / "whole") == file_tree(dir / "merged")) << "merged shards differ from one run";
+  ASSERT_EQ(run_ipbench("sweep " + (dir / "other.yaml").string() + " --shard 2/2 --out " + (dir / "other").string()).code, 0);
+  fs::copy_file(dir / "other" / "shard-2-of-2.json", dir / "shards" / "shard-2-of-2.json", fs::copy_options::overwrite_existing);
+  const auto mixed = run_ipbench("merge " + (dir / "shards").string() + " --out " + (dir / "mixed").string());
+  EXPECT_EQ(mixed.code, 2) << mixed.out;
+  EXPECT_NE(mixed.out.find("another study"), std::string::npos) << mixed.out;
+  EXPECT_FALSE(fs::exists(dir / "mixed"));
 }
 
 TEST(SweepCli, LatinHypercubeSamplesFillEveryStratumAndAreSeeded) {

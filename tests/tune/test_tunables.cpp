@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "app/catalog.hpp"
+#include "host/catalog.hpp"
 #include "engine/experiment.hpp"
 #include "sim/scenario.hpp"
 #include "tune/tunables.hpp"
@@ -118,7 +118,7 @@ tunables:
 // Every built-in declares tunables that exist in its defaults on both presets, inside or (for weights that default
 // to 0 on a log scale) below their range, and a block written back at the default values designs the same controller.
 TEST(Tunables, EveryBuiltInDeclaresASpaceThatFitsItsDefaults) {
-  const engine::Catalog catalog = app::controller_catalog({});
+  const engine::Catalog catalog = host::controller_catalog({});
   for (const ControllerFactory& f : catalog) {
     const auto tunables = controller_tunables(f);
     EXPECT_GE(tunables.size(), 4u) << f.name;
@@ -135,7 +135,7 @@ TEST(Tunables, EveryBuiltInDeclaresASpaceThatFitsItsDefaults) {
       sim::ScenarioOverrides o;
       o.preset = preset;
       o.controllers = {f.name};
-      const engine::Experiment ex = app::prepare_experiment(
+      const engine::Experiment ex = host::prepare_experiment(
           sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o), {},
           engine::ConfigureWhen::later);
       const engine::ConfiguredController a = ex.configure({f.name, f.name, YAML::Node()});

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.hpp"
+#include "commands/commands.hpp"
 #include "experiment.hpp"
 
 namespace ipbench::test {
@@ -73,7 +73,7 @@ inline nlohmann::json linearize_json(const std::string& preset) {
   sim::ScenarioOverrides o;
   o.preset = preset;
   std::ostringstream out;
-  EXPECT_EQ(app::command_linearize("", o, true, out), 0);
+  EXPECT_EQ(commands::command_linearize("", o, true, out), 0);
   return nlohmann::json::parse(out.str());
 }
 

@@ -9,7 +9,7 @@
 #include "control/lti.hpp"
 #include "controllers/kfmpc/kfmpc.hpp"
 #include "experiment.hpp"
-#include "app/commands.hpp"
+#include "commands/commands.hpp"
 
 using namespace ipbench;
 

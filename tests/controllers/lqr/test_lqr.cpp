@@ -5,7 +5,7 @@
 #include "control/lti.hpp"
 #include "control/riccati.hpp"
 #include "experiment.hpp"
-#include "app/commands.hpp"
+#include "commands/commands.hpp"
 
 using namespace ipbench;
 

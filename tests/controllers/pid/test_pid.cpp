@@ -8,7 +8,7 @@
 #include <sys/wait.h>
 
 #include "../baselines1_test_util.hpp"
-#include "app/commands.hpp"
+#include "commands/commands.hpp"
 #include "control/lti.hpp"
 #include "controllers/pid/pid.hpp"
 
@@ -109,13 +109,13 @@ TEST(PidController, ClosedLoopOfLinearizeAndDesignJsonIsStable) {
     std::ostringstream lin;
     sim::ScenarioOverrides o;
     o.preset = preset;
-    ASSERT_EQ(app::command_linearize("", o, true, lin), 0);
+    ASSERT_EQ(commands::command_linearize("", o, true, lin), 0);
     const nlohmann::json L = nlohmann::json::parse(lin.str());
     std::ostringstream des;
-    app::RunOptions ro;
+    commands::RunOptions ro;
     ro.scenario_path = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml";
     ro.overrides.preset = preset;
-    ASSERT_EQ(app::command_design(ro, "pid", true, des), 0);
+    ASSERT_EQ(commands::command_design(ro, "pid", true, des), 0);
     const nlohmann::json D = nlohmann::json::parse(des.str());
     ASSERT_FALSE(D["state_space"].is_null());
     auto mat = [](const nlohmann::json& j) {

@@ -1,0 +1,253 @@
+#include "table4/rows.hpp"
+
+#include "study/record.hpp"
+
+#include "stats/stats.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "api/config.hpp"
+
+namespace ipbench::table4 {
+using ipbench::stats::wilson_interval;
+using nlohmann::json;
+
+namespace {
+
+const std::vector<std::pair<std::string, std::string>> kPaperColumns = {
+    {"pid", "PID [5]"},   {"fuzzy", "Fuzzy [7]"}, {"lqr", "LQR [9]"},           {"hinf", "Hinf [15]"},
+    {"fsmc", "FSM [18]"}, {"blqg", "BLQG [19]"},  {"kfmpc", "KFMPC (proposed)"}};
+
+// The force the base scenario applies: the largest pulse, step or sine amplitude [N]; null when it has none.
+json applied_force(const sim::Scenario& base) {
+  double peak = 0.0;
+  bool any = false;
+  for (const auto& d : base.disturbances.items())
+    if (d.type == sim::DisturbanceType::pulse || d.type == sim::DisturbanceType::step ||
+        d.type == sim::DisturbanceType::sine) {
+      peak = std::max(peak, std::abs(d.amplitude_N));
+      any = true;
+    }
+  return any ? json(peak) : json(nullptr);
+}
+
+const char* state_unit(const std::string& state) {
+  if (state == "theta") return "rad";
+  if (state == "theta_dot") return "rad/s";
+  if (state == "x_dot") return "m/s";
+  return "m";
+}
+
+}  // namespace
+
+const char* better_name(Better b) {
+  switch (b) {
+    case Better::lower: return "lower";
+    case Better::higher: return "higher";
+    case Better::none: break;
+  }
+  return "";
+}
+
+std::string paper_column(const std::string& controller) {
+  for (const auto& [name, col] : kPaperColumns)
+    if (name == controller) return col;
+  return "";
+}
+
+std::string paper_value(const PaperValues& paper, const Row& row, const std::string& controller) {
+  const std::string col = paper_column(controller);
+  if (row.paper_key.empty() || col.empty()) return "";
+  const auto r = paper.find(row.paper_key);
+  if (r == paper.end()) return "";
+  const auto c = r->second.find(col);
+  return c == r->second.end() ? "" : c->second;
+}
+
+PaperValues load_paper_values(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the paper's Table 4 values");
+  PaperValues out;
+  std::string line;
+  std::vector<std::string> header;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    return cells;
+  };
+  if (std::getline(in, line)) header = split(line);
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    if (cells.empty()) continue;
+    for (size_t i = 1; i < cells.size() && i < header.size(); ++i) out[cells[0]][header[i]] = cells[i];
+  }
+  return out;
+}
+
+std::string table_caption(const sim::Scenario& base, const std::string& preset) {
+  std::string scales;
+  for (size_t i = 0; i < base.sensors.outputs.size() && i < base.sensors.full_scale.size(); ++i)
+    scales += fmt::format("{}{} {:g} {}", scales.empty() ? "" : ", ", base.sensors.outputs[i],
+                          base.sensors.full_scale[i], state_unit(base.sensors.outputs[i]));
+  return fmt::format(
+      "Plant: MuJoCo cart-pole, preset `{}`. Disturbance: {}. Sensor noise: {} (std = level/100 x full scale: {}), "
+      "seed {}. Metrics on the true state: settling band max({:g} % of peak, {:g} rad); overshoot = largest "
+      "abs(theta) on the side of the first excursion, undershoot = the other side; steady-state error = mean "
+      "abs(theta) over the last {:g} s. Cells read paper / ours; '-' = not given or did not settle.",
+      preset, base.disturbances.describe(),
+      base.sensors.noise_percent ? fmt::format("{:g} %", *base.sensors.noise_percent) : std::string("absolute"), scales,
+      base.seed, 100.0 * base.metrics.band_fraction, base.metrics.band_floor_rad, base.metrics.steady_window_s);
+}
+
+std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, const std::string& preset,
+                            const std::vector<std::string>& controllers, const std::map<std::string, json>& results) {
+  auto get = [&](const std::string& c, Task t, int i) -> const json& {
+    return results.at(Item{preset, c, t, i}.id());
+  };
+  std::vector<Row> rows;
+  auto add = [&](std::string key, std::string label, std::string unit, std::string paper_key, auto fn) {
+    Row r{std::move(key), std::move(label), std::move(unit), std::move(paper_key), {}, {}, Better::none};
+    for (const auto& c : controllers) r.values[c] = fn(c);
+    rows.push_back(std::move(r));
+  };
+  // The last row added gets its one-line definition and which way is better.
+  auto define = [&](Better better, std::string definition) {
+    rows.back().better = better;
+    rows.back().definition = std::move(definition);
+  };
+  const std::string band = fmt::format("max({:g} % of the peak, {:g} rad)", 100.0 * base.metrics.band_fraction,
+                                       base.metrics.band_floor_rad);
+  auto metric = [&](Task t, int i, const char* k) { return [&, t, i, k](const std::string& c) { return get(c, t, i)[k]; }; };
+  const std::string range = fmt::format("{:g} rad", spec.stable_range_rad);
+  const json force = applied_force(base);
+  add("applied_force_N", "applied force", "N", "applied_force_N", [&](const std::string&) { return force; });
+  define(Better::none, "the largest pulse, step or sine amplitude among the base scenario's disturbances");
+  add("settling_time_s", "settling time", "s", "settling_time_s", metric(Task::nominal, 0, "settling_time_s"));
+  define(Better::lower, "base scenario: first time after which abs(theta) of the true state stays within " + band + " to the end; '-': never");
+  add("overshoot_peak_rad", "overshoot peak", "rad", "overshoot_peak_rad", metric(Task::nominal, 0, "overshoot_rad"));
+  define(Better::lower, "base scenario: largest abs(theta) on the side of the first excursion");
+  add("undershoot_peak_rad", "undershoot peak", "rad", "undershoot_peak_rad", metric(Task::nominal, 0, "undershoot_rad"));
+  define(Better::lower, "base scenario: largest abs(theta) on the other side");
+  add("steady_state_error_rad",
+      fmt::format("steady-state error, mean abs(theta) over the last {:g} s", base.metrics.steady_window_s), "rad",
+      "steady_state_error_percent", metric(Task::nominal, 0, "steady_state_error_rad"));
+  define(Better::lower, fmt::format("base scenario: mean abs(theta) over the last {:g} s (the paper gives a percentage, "
+                                    "undefined for a zero final value)", base.metrics.steady_window_s));
+  add("failed", "failed", "", "", metric(Task::nominal, 0, "failed"));
+  define(Better::none, "the base scenario's run failed: theta limit, rail end, or a fault of the controller");
+  // Why: the nominal run's reason, else the first fault of the controller's own (NaN, throw, crash, deadline,
+  // memory) in any item; the count says how many of its items the controller itself failed.
+  auto items_of = [&](const std::string& c) {
+    std::vector<std::string> ids;
+    ids.push_back(Item{preset, c, Task::nominal, 0}.id());
+    for (size_t i = 0; i < spec.noise_levels.size(); ++i) ids.push_back(Item{preset, c, Task::noise, int(i)}.id());
+    ids.push_back(Item{preset, c, Task::pulse, 0}.id());
+    ids.push_back(Item{preset, c, Task::angle, 0}.id());
+    ids.push_back(Item{preset, c, Task::linear, 0}.id());
+    for (int k = 0; k < spec.mc_plants; ++k) ids.push_back(Item{preset, c, Task::monte_carlo, k}.id());
+    return ids;
+  };
+  add("failure_reason", "why it failed: the nominal run's reason, else the controller's first fault in any item", "", "",
+      [&](const std::string& c) {
+        const json& nominal = get(c, Task::nominal, 0);
+        if (nominal.value("failed", false)) return nominal["failure_reason"];
+        for (const auto& id : items_of(c))
+          if (study::is_fault(results.at(id))) return results.at(id)["failure_reason"];
+        return json(nullptr);
+      });
+  define(Better::none, "the failure reason of the nominal run, else the first fault of the controller itself in any item of the table");
+  add("faulty_items", "items the controller itself failed (NaN, throw, crash, deadline, memory)", "", "",
+      [&](const std::string& c) {
+        int n = 0;
+        for (const auto& id : items_of(c)) n += study::is_fault(results.at(id));
+        return json(n);
+      });
+  define(Better::lower, "how many of the table's runs the controller itself failed: NaN, exception, crash, deadline or memory");
+  std::string levels;
+  for (double l : spec.noise_levels) levels += fmt::format("{}{:g}", levels.empty() ? "" : " ", l);
+  add("noise_percent", "sensor noise (paper: what its source used; ours: the sweep below)", "%", "noise_percent",
+      [&](const std::string&) { return json(levels); });
+  define(Better::none, "the paper's column: the noise each source paper used; ours: the levels of the sweep in the next rows");
+  for (size_t i = 0; i < spec.noise_levels.size(); ++i) {
+    const std::string lvl = fmt::format("{:g}", spec.noise_levels[i]);
+    add("peak_rad_noise_" + lvl, "peak abs(theta) at " + lvl + " % noise", "rad", "",
+        metric(Task::noise, static_cast<int>(i), "max_abs_theta_rad"));
+    define(Better::lower, "the base scenario with " + lvl + " % sensor noise (std = level/100 x full scale): peak abs(theta)");
+    add("settling_time_s_noise_" + lvl, "settling time at " + lvl + " % noise", "s", "",
+        metric(Task::noise, static_cast<int>(i), "settling_time_s"));
+    define(Better::lower, "the base scenario with " + lvl + " % sensor noise: settling time, as in the settling row");
+  }
+  add("max_pulse_N", fmt::format("largest {:g} s pulse keeping abs(theta) <= {}", spec.pulse_duration_s, range), "N",
+      "robustness", [&](const std::string& c) { return get(c, Task::pulse, 0)["largest_passing"]; });
+  define(Better::higher, fmt::format("bisection on the amplitude of a {:g} s pulse, noise-free: the largest for which the run does not fail and abs(theta) stays within {}", spec.pulse_duration_s, range));
+  add("mc_share_within",
+      fmt::format("Monte Carlo: share of {} plants (+/-{:g} %) within {}", spec.mc_plants, 100 * spec.mc_uncertainty, range),
+      "", "", [&](const std::string& c) {
+        int ok = 0;
+        for (int k = 0; k < spec.mc_plants; ++k) ok += get(c, Task::monte_carlo, k).value("within_stable_range", false);
+        return json(static_cast<double>(ok) / spec.mc_plants);
+      });
+  define(Better::higher, fmt::format("{} plants with M, m, I, l, b each uniform in +/-{:g} %, the controller designed on the nominal plant: the share whose base-scenario run stays within {} without failing", spec.mc_plants, 100 * spec.mc_uncertainty, range));
+  // How far the share of the sampled plants can be from the share of all plants: Wilson's 95 % score interval.
+  auto mc_interval = [&](bool upper) {
+    return [&, upper](const std::string& c) {
+      int ok = 0;
+      for (int k = 0; k < spec.mc_plants; ++k) ok += get(c, Task::monte_carlo, k).value("within_stable_range", false);
+      const auto [lo, hi] = wilson_interval(ok, spec.mc_plants);
+      return json(upper ? hi : lo);
+    };
+  };
+  add("mc_share_within_wilson95_low", "Monte Carlo: share within, Wilson 95 % interval, lower end", "", "", mc_interval(false));
+  define(Better::none, "lower end of the Wilson 95 % score interval of the share: how far the sampled share can be from the share of all plants");
+  add("mc_share_within_wilson95_high", "Monte Carlo: share within, Wilson 95 % interval, upper end", "", "", mc_interval(true));
+  define(Better::none, "upper end of the Wilson 95 % score interval of the share");
+  add("mc_worst_peak_rad", "Monte Carlo: worst peak abs(theta)", "rad", "", [&](const std::string& c) {
+    double worst = 0.0;
+    bool any = false;
+    for (int k = 0; k < spec.mc_plants; ++k) {
+      const json& v = get(c, Task::monte_carlo, k)["max_abs_theta_rad"];
+      if (!v.is_number()) continue;  // a sample whose worker failed has no peak
+      worst = std::max(worst, v.get<double>());
+      any = true;
+    }
+    return any ? json(worst) : json(nullptr);
+  });
+  define(Better::lower, "the largest peak abs(theta) over the Monte Carlo plants");
+  auto lin = [&](const char* k) {
+    return [&, k](const std::string& c) {
+      const json& j = get(c, Task::linear, 0);
+      if (j.value("failed", false)) return json("failed");
+      return j["linear"].get<bool>() ? j[k] : json("n/a");
+    };
+  };
+  add("max_real_pole", "largest real part of the linearized closed-loop poles", "1/s", "stability", lin("max_real_pole"));
+  define(Better::lower, "largest real part of the closed-loop poles of the design model with the controller's LTI form; n/a for nonlinear controllers");
+  add("gain_margin_dB", "gain margin at the plant input", "dB", "", lin("gain_margin_dB"));
+  define(Better::none, "loop broken at the plant input, crossing nearest 0 dB; can be negative for this open-loop unstable plant, so no order is marked");
+  add("phase_margin_deg", "phase margin at the plant input", "deg", "", lin("phase_margin_deg"));
+  define(Better::higher, "loop broken at the plant input: the smallest distance of the phase from -180 deg at any gain crossover");
+  add("max_initial_angle_rad", "largest initial angle brought back (nonlinear plant)", "rad", "",
+      [&](const std::string& c) { return get(c, Task::angle, 0)["largest_passing"]; });
+  define(Better::higher, "bisection on theta(0), no disturbance, no noise: the largest the nonlinear plant is brought back from (settled, within the rail)");
+  add("control_energy_N2s", "control effort, integral of u^2", "N^2 s", "", metric(Task::nominal, 0, "control_energy_N2s"));
+  define(Better::lower, "base scenario: integral of u^2 over the run");
+  add("max_abs_u_N", "peak abs(u)", "N", "", metric(Task::nominal, 0, "max_abs_u_N"));
+  define(Better::lower, "base scenario: the largest abs(u) the controller commanded");
+  return rows;
+}
+
+std::string cell(const json& v, int digits) {
+  if (v.is_null()) return "-";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return v.get<std::string>();
+  return fmt::format("{:.{}g}", v.get<double>(), digits);
+}
+
+}  // namespace ipbench::table4
