@@ -124,7 +124,8 @@ add_library(ipbench_sim STATIC
   src/sim/disturbance.cpp
   src/sim/simulation.cpp
   src/sim/run_watch.cpp
-  src/sim/metrics.cpp)
+  src/sim/metrics.cpp
+  src/sim/metric_descriptors.cpp)
 target_link_libraries(ipbench_sim PUBLIC ipbench_plant ipbench_api fmt::fmt)
 ipbench_embed_text(ipbench_sim scenario_defaults_yaml ${PROJECT_SOURCE_DIR}/src/sim/scenario_defaults.yaml)
 

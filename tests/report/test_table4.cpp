@@ -10,7 +10,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "report/table4_rows.hpp"
 #include "run_binary.hpp"
+#include "sim/metric_descriptors.hpp"
+#include "../sim/test_helpers.hpp"
 
 namespace fs = std::filesystem;
 
@@ -228,4 +231,57 @@ TEST(Table4, SetAndControllerConfigurePluginsAndBuiltinsAndBadValuesAreBadInput)
   EXPECT_NE(out.find("--set controllers.pole_placement.poles"), std::string::npos) << out;
   EXPECT_EQ(run("table4" + kCommon + " --controller nosuch --out " + fresh("bad-controller").string(), &out), 2) << out;
   EXPECT_NE(out.find("--controller nosuch"), std::string::npos) << out;
+}
+
+TEST(Table4, RowsOfOneMetricTakeItsLabelUnitDirectionAndMeaning) {
+  // build_rows on made-up results: a row that is one metric of one item reads that metric's key and takes its
+  // descriptor's label, unit and direction (src/sim/metric_descriptors.hpp), its meaning where it has no own words.
+  using ipbench::report::Item;
+  using ipbench::report::Task;
+  using ipbench::sim::MetricId;
+  ipbench::report::Table4Spec spec;
+  spec.stable_range_rad = 0.05;
+  spec.noise_levels = {1.0};
+  spec.mc_plants = 1;
+  const ipbench::sim::Scenario base = ipbench::test::scenario_from(ipbench::test::kImpulseYaml);
+  nlohmann::json run = {{"within_stable_range", true}, {"largest_passing", 1.0}, {"linear", false}};
+  double v = 1.0;
+  for (const auto& d : ipbench::sim::metric_descriptors()) run[std::string(d.name)] = v++;
+  run["failed"] = false;
+  run["failure_reason"] = "";
+  std::map<std::string, nlohmann::json> results;
+  for (const auto& [task, n] : std::vector<std::pair<Task, int>>{
+           {Task::nominal, 1}, {Task::noise, 1}, {Task::pulse, 1}, {Task::angle, 1}, {Task::linear, 1}, {Task::monte_carlo, 1}})
+    for (int i = 0; i < n; ++i) results[Item{"ctms", "lqr", task, i}.id()] = run;
+  const auto rows = ipbench::report::build_rows(spec, base, "ctms", {"lqr"}, results);
+  auto row = [&](const std::string& key) -> const ipbench::report::Row& {
+    const auto it = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.key == key; });
+    EXPECT_NE(it, rows.end()) << key;
+    return *it;
+  };
+  const std::vector<std::pair<std::string, MetricId>> one_metric{
+      {"settling_time_s", MetricId::settling_time_s},       {"overshoot_peak_rad", MetricId::overshoot_rad},
+      {"undershoot_peak_rad", MetricId::undershoot_rad},    {"steady_state_error_rad", MetricId::steady_state_error_rad},
+      {"failed", MetricId::failed},                         {"peak_rad_noise_1", MetricId::max_abs_theta_rad},
+      {"settling_time_s_noise_1", MetricId::settling_time_s}, {"control_energy_N2s", MetricId::control_energy_N2s},
+      {"max_abs_u_N", MetricId::max_abs_u_N}};
+  for (const auto& [key, id] : one_metric) {
+    const auto& d = ipbench::sim::metric(id);
+    const auto& r = row(key);
+    EXPECT_EQ(r.values.at("lqr"), run[std::string(d.name)]) << key;
+    EXPECT_EQ(r.unit, d.unit) << key;
+    EXPECT_EQ(r.label.rfind(std::string(d.label), 0), 0u) << key << ": " << r.label;
+    EXPECT_EQ(static_cast<int>(r.better), static_cast<int>(d.better)) << key;
+  }
+  for (const auto& [key, id] : {std::pair<std::string, MetricId>{"overshoot_peak_rad", MetricId::overshoot_rad},
+                                {"undershoot_peak_rad", MetricId::undershoot_rad},
+                                {"control_energy_N2s", MetricId::control_energy_N2s}})
+    EXPECT_EQ(row(key).definition, "base scenario: " + std::string(ipbench::sim::metric(id).meaning)) << key;
+  // The words as Table 4 has always printed them.
+  EXPECT_EQ(row("overshoot_peak_rad").label, "overshoot peak");
+  EXPECT_EQ(row("control_energy_N2s").label, "control effort, integral of u^2");
+  EXPECT_EQ(row("control_energy_N2s").unit, "N^2 s");
+  EXPECT_EQ(row("control_energy_N2s").definition, "base scenario: integral of u^2 over the run");
+  EXPECT_EQ(row("peak_rad_noise_1").label, "peak abs(theta) at 1 % noise");
+  EXPECT_EQ(row("steady_state_error_rad").label, "steady-state error, mean abs(theta) over the last 1 s");
 }

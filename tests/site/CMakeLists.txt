@@ -1,5 +1,5 @@
 add_executable(test_site test_site.cpp)
-target_link_libraries(test_site PRIVATE GTest::gtest ipbench_test_common)
+target_link_libraries(test_site PRIVATE GTest::gtest ipbench_test_common ipbench_sim)
 target_compile_definitions(test_site PRIVATE IPBENCH_BIN="$<TARGET_FILE:ipbench>"
   IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IPBENCH_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(test_site ipbench)

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "run_binary.hpp"
+#include "sim/metric_descriptors.hpp"
 
 namespace fs = std::filesystem;
 using ipbench::test::file_tree;
@@ -295,4 +296,36 @@ int main(int argc, char** argv) {
   if (argc == 2 && std::string(argv[1]) == "--make-results") return make_results();
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+TEST(Report, ARunsMetricColumnsAreTheDescriptorsHeadingsAndValues) {
+  // A run's metrics table: one column per metric, headed by its descriptor's heading and unit
+  // (src/sim/metric_descriptors.hpp), each cell the controller's value in metrics.json.
+  using ipbench::sim::MetricId;
+  const fs::path dir = tmp_dir("site_run_columns");
+  nlohmann::json c = {{"type", "lqr"}};
+  int v = 1;  // whole numbers, which the page prints as they are ("{:.4g}")
+  for (const auto& d : ipbench::sim::metric_descriptors()) c[std::string(d.name)] = static_cast<double>(v++);
+  c["failed"] = true;
+  c["failure_reason"] = "rail_end";
+  write_file(dir / "results" / "one" / "metrics.json",
+             nlohmann::json{{"scenario", "one"}, {"preset", "ctms"}, {"controllers", {{"lqr", c}}}}.dump());
+  write_file(dir / "results" / "one" / "resolved_scenario.yaml", "name: one\n");
+  const auto r = run_ipbench("report " + (dir / "results").string() + " --out " + (dir / "site").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string html = slurp(dir / "site" / "index.html");
+  std::string head = "<th>controller</th><th>type</th>", row = "<tr><th>lqr</th><td>lqr</td>";
+  for (MetricId id : {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy_N2s,
+                      MetricId::max_abs_u_N}) {
+    const auto& d = ipbench::sim::metric(id);
+    head += "<th>" + ipbench::sim::metric_heading(d) + "</th>";
+    row += "<td>" + std::to_string(static_cast<int>(c[std::string(d.name)].get<double>())) + "</td>";
+  }
+  head += "<th>failed</th><th>reason</th>";
+  row += "<td class=\"bad\">yes</td><td>rail_end</td></tr>";
+  EXPECT_NE(html.find(head), std::string::npos) << head;
+  EXPECT_NE(html.find(row), std::string::npos) << row;
+  // The headings as the page has always printed them.
+  EXPECT_NE(html.find("<th>peak abs(theta) [rad]</th><th>settling [s]</th><th>energy [N^2 s]</th><th>max abs(u) [N]</th>"),
+            std::string::npos);
 }

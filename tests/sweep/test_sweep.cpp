@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "report/stats.hpp"
+#include "sim/metric_descriptors.hpp"
 #include "run_binary.hpp"
 
 namespace fs = std::filesystem;
@@ -208,4 +209,32 @@ TEST(SweepCli, ResumeAfterKillsFinishesWithTheSameBytesAsAnUninterruptedRun) {
   EXPECT_EQ(r.out.find("(0 done before"), std::string::npos) << r.out;
   EXPECT_TRUE(file_tree(dir / "whole") == file_tree(killed));
   EXPECT_FALSE(fs::exists(journal));  // a finished run leaves no journal
+}
+
+TEST(SweepCli, RunsCsvHasTheTabularMetricsInTheDescriptorsOrder) {
+  // runs.csv's metric columns and runs.json's metrics come from src/sim/metric_descriptors.hpp: every tabular
+  // metric a column, in the table's order; runs.json every metric (and the controller's type).
+  const fs::path dir = tmp_dir("sweep_columns");
+  const std::string sweep = write_file(dir / "s.yaml", "base_scenario: " + kScenario +
+                                                           "\npreset: ctms\ncontrollers: [lqr]\nseeds: [1]\n"
+                                                           "axes:\n  plant.pole_mass_kg: [0.1, 0.3]\n");
+  const auto r = run_ipbench("sweep " + sweep + " --no-figures --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = csv_rows(slurp(dir / "out" / "runs.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  std::vector<std::string> expected{"point", "plant.pole_mass_kg", "controller", "seed"}, names{"type"};
+  for (const auto& d : ipbench::sim::metric_descriptors()) {
+    if (d.tabular) expected.emplace_back(d.name);
+    names.emplace_back(d.name);
+  }
+  EXPECT_EQ(rows[0], expected);
+  // The columns as runs.csv has always had them.
+  EXPECT_EQ(std::vector<std::string>(rows[0].begin() + 4, rows[0].begin() + 7),
+            (std::vector<std::string>{"max_abs_theta_rad", "settling_time_s", "settled"}));
+  EXPECT_EQ(rows[0].back(), "failure_time_s");
+  const nlohmann::json j = read_json(dir / "out" / "runs.json");
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j["runs"][0]["metrics"].items()) keys.push_back(k);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(keys, names);  // nlohmann's objects keep their keys sorted
 }
