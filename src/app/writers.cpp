@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "api/config.hpp"
+#include "app/metric_json.hpp"
 #include "app/output_folder.hpp"
 #include "control/hinf.hpp"
 #include "control/lti.hpp"
@@ -111,27 +112,15 @@ std::string trace_csv(const sim::RunResult& r, std::size_t every) {
 }
 
 nlohmann::json metrics_json(const sim::RunResult& r) {
-  const sim::Metrics& m = r.metrics;
-  // A run whose worker died before it returned has no trace: no metric value stands for it, not even 0.
+  // A run whose worker died before it returned has no trace: no metric number stands for it, not even 0.
   const bool traced = r.rows > 0;
-  auto num = [traced](double v) { return traced && std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return {{"settling_time_s", num(m.settling_time_s)},
-          {"settled", m.settled},
-          {"settling_band_rad", num(m.settling_band_rad)},
-          {"overshoot_rad", num(m.overshoot_rad)},
-          {"undershoot_rad", num(m.undershoot_rad)},
-          {"steady_state_error_rad", num(m.steady_state_error_rad)},
-          {"steady_state_error_x_m", num(m.steady_state_error_x_m)},
-          {"max_abs_theta_rad", num(m.max_abs_theta_rad)},
-          {"max_abs_x_m", num(m.max_abs_x_m)},
-          {"max_abs_u_N", num(m.max_abs_u_N)},
-          {"control_energy_N2s", num(m.control_energy_N2s)},
-          {"total_variation_u_N", num(m.total_variation_u_N)},
-          {"failed", r.failure != sim::FailureReason::none},
-          {"failure_reason", sim::failure_reason_name(r.failure)},
-          {"failure_time_s", r.failure != sim::FailureReason::none && std::isfinite(r.failure_time_s)
-                                 ? nlohmann::json(r.failure_time_s) : nlohmann::json(nullptr)},
-          {"failure_detail", r.failure != sim::FailureReason::none ? nlohmann::json(r.failure_detail) : nlohmann::json(nullptr)}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const sim::MetricDescriptor& d : sim::metric_descriptors()) {
+    const sim::MetricValue v = d.value(r);
+    j[std::string(d.name)] = !traced && d.from_trace && std::holds_alternative<double>(v) ? nlohmann::json(nullptr)
+                                                                                          : metric_json(v);
+  }
+  return j;
 }
 
 std::string run_summary_line(const std::string& name, const sim::RunResult& r) {

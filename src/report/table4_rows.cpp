@@ -10,11 +10,24 @@
 #include <sstream>
 
 #include "api/config.hpp"
+#include "sim/metric_descriptors.hpp"
 
 namespace ipbench::report {
 using nlohmann::json;
+using sim::MetricId;
 
 namespace {
+
+Better better_of(sim::Better b) {
+  switch (b) {
+    case sim::Better::lower: return Better::lower;
+    case sim::Better::higher: return Better::higher;
+    case sim::Better::none: break;
+  }
+  return Better::none;
+}
+
+std::string name_of(MetricId id) { return std::string(sim::metric(id).name); }
 
 const std::vector<std::pair<std::string, std::string>> kPaperColumns = {
     {"pid", "PID [5]"},   {"fuzzy", "Fuzzy [7]"}, {"lqr", "LQR [9]"},           {"hinf", "Hinf [15]"},
@@ -121,24 +134,35 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
   };
   const std::string band = fmt::format("max({:g} % of the peak, {:g} rad)", 100.0 * base.metrics.band_fraction,
                                        base.metrics.band_floor_rad);
-  auto metric = [&](Task t, int i, const char* k) { return [&, t, i, k](const std::string& c) { return get(c, t, i)[k]; }; };
+  auto metric = [&](Task t, int i, MetricId id) {
+    return [&, t, i, id](const std::string& c) { return get(c, t, i)[name_of(id)]; };
+  };
+  // A row that is one metric of one item: the metric's unit and direction, its label unless `label` is given and
+  // "base scenario: <its meaning>" as the definition unless `definition` is.
+  auto add_metric = [&](std::string key, MetricId id, std::string paper_key, Task t, int i, std::string label = "",
+                        std::string definition = "") {
+    const sim::MetricDescriptor& d = sim::metric(id);
+    add(std::move(key), label.empty() ? std::string(d.label) : std::move(label), std::string(d.unit), std::move(paper_key),
+        metric(t, i, id));
+    define(better_of(d.better), definition.empty() ? "base scenario: " + std::string(d.meaning) : std::move(definition));
+  };
   const std::string range = fmt::format("{:g} rad", spec.stable_range_rad);
   const json force = applied_force(base);
   add("applied_force_N", "applied force", "N", "applied_force_N", [&](const std::string&) { return force; });
   define(Better::none, "the largest pulse, step or sine amplitude among the base scenario's disturbances");
-  add("settling_time_s", "settling time", "s", "settling_time_s", metric(Task::nominal, 0, "settling_time_s"));
-  define(Better::lower, "base scenario: first time after which abs(theta) of the true state stays within " + band + " to the end; '-': never");
-  add("overshoot_peak_rad", "overshoot peak", "rad", "overshoot_peak_rad", metric(Task::nominal, 0, "overshoot_rad"));
-  define(Better::lower, "base scenario: largest abs(theta) on the side of the first excursion");
-  add("undershoot_peak_rad", "undershoot peak", "rad", "undershoot_peak_rad", metric(Task::nominal, 0, "undershoot_rad"));
-  define(Better::lower, "base scenario: largest abs(theta) on the other side");
-  add("steady_state_error_rad",
-      fmt::format("steady-state error, mean abs(theta) over the last {:g} s", base.metrics.steady_window_s), "rad",
-      "steady_state_error_percent", metric(Task::nominal, 0, "steady_state_error_rad"));
-  define(Better::lower, fmt::format("base scenario: mean abs(theta) over the last {:g} s (the paper gives a percentage, "
-                                    "undefined for a zero final value)", base.metrics.steady_window_s));
-  add("failed", "failed", "", "", metric(Task::nominal, 0, "failed"));
-  define(Better::none, "the base scenario's run failed: theta limit, rail end, or a fault of the controller");
+  add_metric(name_of(MetricId::settling_time_s), MetricId::settling_time_s, name_of(MetricId::settling_time_s),
+             Task::nominal, 0, "",
+             "base scenario: first time after which abs(theta) of the true state stays within " + band + " to the end; '-': never");
+  add_metric("overshoot_peak_rad", MetricId::overshoot_rad, "overshoot_peak_rad", Task::nominal, 0);
+  add_metric("undershoot_peak_rad", MetricId::undershoot_rad, "undershoot_peak_rad", Task::nominal, 0);
+  add_metric(name_of(MetricId::steady_state_error_rad), MetricId::steady_state_error_rad, "steady_state_error_percent",
+             Task::nominal, 0,
+             fmt::format("{}, mean abs(theta) over the last {:g} s", sim::metric(MetricId::steady_state_error_rad).label,
+                         base.metrics.steady_window_s),
+             fmt::format("base scenario: mean abs(theta) over the last {:g} s (the paper gives a percentage, "
+                         "undefined for a zero final value)", base.metrics.steady_window_s));
+  add_metric(name_of(MetricId::failed), MetricId::failed, "", Task::nominal, 0, "",
+             "the base scenario's run failed: theta limit, rail end, or a fault of the controller");
   // Why: the nominal run's reason, else the first fault of the controller's own (NaN, throw, crash, deadline,
   // memory) in any item; the count says how many of its items the controller itself failed.
   auto items_of = [&](const std::string& c) {
@@ -151,12 +175,12 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
     for (int k = 0; k < spec.mc_plants; ++k) ids.push_back(Item{preset, c, Task::monte_carlo, k}.id());
     return ids;
   };
-  add("failure_reason", "why it failed: the nominal run's reason, else the controller's first fault in any item", "", "",
+  add(name_of(MetricId::failure_reason), "why it failed: the nominal run's reason, else the controller's first fault in any item", "", "",
       [&](const std::string& c) {
         const json& nominal = get(c, Task::nominal, 0);
-        if (nominal.value("failed", false)) return nominal["failure_reason"];
+        if (nominal.value(name_of(MetricId::failed), false)) return nominal[name_of(MetricId::failure_reason)];
         for (const auto& id : items_of(c))
-          if (is_fault(results.at(id))) return results.at(id)["failure_reason"];
+          if (is_fault(results.at(id))) return results.at(id)[name_of(MetricId::failure_reason)];
         return json(nullptr);
       });
   define(Better::none, "the failure reason of the nominal run, else the first fault of the controller itself in any item of the table");
@@ -174,12 +198,13 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
   define(Better::none, "the paper's column: the noise each source paper used; ours: the levels of the sweep in the next rows");
   for (size_t i = 0; i < spec.noise_levels.size(); ++i) {
     const std::string lvl = fmt::format("{:g}", spec.noise_levels[i]);
-    add("peak_rad_noise_" + lvl, "peak abs(theta) at " + lvl + " % noise", "rad", "",
-        metric(Task::noise, static_cast<int>(i), "max_abs_theta_rad"));
-    define(Better::lower, "the base scenario with " + lvl + " % sensor noise (std = level/100 x full scale): peak abs(theta)");
-    add("settling_time_s_noise_" + lvl, "settling time at " + lvl + " % noise", "s", "",
-        metric(Task::noise, static_cast<int>(i), "settling_time_s"));
-    define(Better::lower, "the base scenario with " + lvl + " % sensor noise: settling time, as in the settling row");
+    const sim::MetricDescriptor &peak = sim::metric(MetricId::max_abs_theta_rad), &settling = sim::metric(MetricId::settling_time_s);
+    add_metric("peak_rad_noise_" + lvl, peak.id, "", Task::noise, static_cast<int>(i),
+               std::string(peak.label) + " at " + lvl + " % noise",
+               "the base scenario with " + lvl + " % sensor noise (std = level/100 x full scale): " + std::string(peak.label));
+    add_metric(std::string(settling.name) + "_noise_" + lvl, settling.id, "", Task::noise, static_cast<int>(i),
+               std::string(settling.label) + " at " + lvl + " % noise",
+               "the base scenario with " + lvl + " % sensor noise: " + std::string(settling.label) + ", as in the settling row");
   }
   add("max_pulse_N", fmt::format("largest {:g} s pulse keeping abs(theta) <= {}", spec.pulse_duration_s, range), "N",
       "robustness", [&](const std::string& c) { return get(c, Task::pulse, 0)["largest_passing"]; });
@@ -205,22 +230,23 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
   define(Better::none, "lower end of the Wilson 95 % score interval of the share: how far the sampled share can be from the share of all plants");
   add("mc_share_within_wilson95_high", "Monte Carlo: share within, Wilson 95 % interval, upper end", "", "", mc_interval(true));
   define(Better::none, "upper end of the Wilson 95 % score interval of the share");
-  add("mc_worst_peak_rad", "Monte Carlo: worst peak abs(theta)", "rad", "", [&](const std::string& c) {
+  const sim::MetricDescriptor& peak = sim::metric(MetricId::max_abs_theta_rad);
+  add("mc_worst_peak_rad", "Monte Carlo: worst " + std::string(peak.label), std::string(peak.unit), "", [&](const std::string& c) {
     double worst = 0.0;
     bool any = false;
     for (int k = 0; k < spec.mc_plants; ++k) {
-      const json& v = get(c, Task::monte_carlo, k)["max_abs_theta_rad"];
+      const json& v = get(c, Task::monte_carlo, k)[name_of(MetricId::max_abs_theta_rad)];
       if (!v.is_number()) continue;  // a sample whose worker failed has no peak
       worst = std::max(worst, v.get<double>());
       any = true;
     }
     return any ? json(worst) : json(nullptr);
   });
-  define(Better::lower, "the largest peak abs(theta) over the Monte Carlo plants");
+  define(better_of(peak.better), "the largest " + std::string(peak.label) + " over the Monte Carlo plants");
   auto lin = [&](const char* k) {
     return [&, k](const std::string& c) {
       const json& j = get(c, Task::linear, 0);
-      if (j.value("failed", false)) return json("failed");
+      if (j.value(name_of(MetricId::failed), false)) return json("failed");
       return j["linear"].get<bool>() ? j[k] : json("n/a");
     };
   };
@@ -233,10 +259,9 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
   add("max_initial_angle_rad", "largest initial angle brought back (nonlinear plant)", "rad", "",
       [&](const std::string& c) { return get(c, Task::angle, 0)["largest_passing"]; });
   define(Better::higher, "bisection on theta(0), no disturbance, no noise: the largest the nonlinear plant is brought back from (settled, within the rail)");
-  add("control_energy_N2s", "control effort, integral of u^2", "N^2 s", "", metric(Task::nominal, 0, "control_energy_N2s"));
-  define(Better::lower, "base scenario: integral of u^2 over the run");
-  add("max_abs_u_N", "peak abs(u)", "N", "", metric(Task::nominal, 0, "max_abs_u_N"));
-  define(Better::lower, "base scenario: the largest abs(u) the controller commanded");
+  add_metric(name_of(MetricId::control_energy_N2s), MetricId::control_energy_N2s, "", Task::nominal, 0);
+  add_metric(name_of(MetricId::max_abs_u_N), MetricId::max_abs_u_N, "", Task::nominal, 0, "",
+             "base scenario: the largest abs(u) the controller commanded");
   return rows;
 }
 
@@ -249,7 +274,7 @@ bool is_fault(const json& result) {
       names.push_back(sim::failure_reason_name(r));
     return names;
   }();
-  const auto it = result.find("failure_reason");
+  const auto it = result.find(name_of(MetricId::failure_reason));
   return it != result.end() && it->is_string() &&
          std::find(faults.begin(), faults.end(), it->get<std::string>()) != faults.end();
 }

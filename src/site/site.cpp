@@ -18,12 +18,14 @@
 #include "app/data_files.hpp"
 #include "app/output_folder.hpp"
 #include "app/writers.hpp"
+#include "sim/metric_descriptors.hpp"
 #include "report_css.hpp"
 #include "report_js.hpp"
 
 namespace ipbench::site {
 namespace fs = std::filesystem;
 using nlohmann::json;
+using sim::MetricId;
 
 namespace {
 
@@ -93,6 +95,9 @@ const json& at(const json& j, std::initializer_list<const char*> keys) {
 }
 
 std::string text_of(const json& j, const std::string& fallback = "") { return j.is_string() ? j.get<std::string>() : fallback; }
+
+// A metric's key in the outputs' JSON (the descriptors' names are string literals, so data() ends in '\0').
+const char* key(MetricId id) { return sim::metric(id).name.data(); }
 
 // A number as a table shows it: 4 significant digits; '-' for null; yes/no; text as is.
 std::string cell_text(const json& v) {
@@ -334,7 +339,7 @@ std::string table_html(Site& site, const fs::path& dir, const json& t, const std
   for (const auto& c : at(t, {"controllers"})) controllers.push_back(c.get<std::string>());
   std::set<std::string> failed;
   for (const auto& row : at(t, {"rows"}))
-    if (text_of(at(row, {"metric"})) == "failed")
+    if (text_of(at(row, {"metric"})) == key(MetricId::failed))
       for (const auto& c : controllers)
         if (at(at(row, {"values"}), {c.c_str(), "ours"}) == json(true)) failed.insert(c);
   std::string h = "<div class=\"table-wrap\"><table class=\"table4\">\n<thead><tr><th rowspan=\"2\">row</th>"
@@ -362,7 +367,8 @@ std::string table_html(Site& site, const fs::path& dir, const json& t, const std
       std::string paper_class = "paper", ours_class = "ours";
       if (ranked.paper.count(c)) paper_class += " paper-best";
       if (ranked.ours.count(c)) ours_class += " best";
-      if (ours == json(true) || (text_of(at(row, {"metric"})) == "failure_reason" && ours.is_string())) ours_class += " bad";
+      if (ours == json(true) || (text_of(at(row, {"metric"})) == key(MetricId::failure_reason) && ours.is_string()))
+        ours_class += " bad";
       const std::string title = ours.is_number() ? fmt::format(" title=\"{:.9g}\"", ours.get<double>()) : "";
       h += fmt::format("<td class=\"{}\">{}</td><td class=\"{}\"{}>{}{}</td>", paper_class, esc(cell_text(paper)), ours_class,
                        title, ranked.ours.count(c) ? "&#9733; " : "", esc(cell_text(ours)));
@@ -514,6 +520,10 @@ std::string trace_js(const fs::path& csv) {
   return js + "}";
 }
 
+// The number columns of a run's metrics table, one per controller row, before its failed and reason columns.
+constexpr MetricId kRunColumns[] = {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy_N2s,
+                                    MetricId::max_abs_u_N};
+
 void run_section(Site& site, const std::vector<fs::path>& runs) {
   if (runs.empty()) return;
   site.toc.emplace_back("traces", "Responses, interactive");
@@ -535,12 +545,11 @@ void run_section(Site& site, const std::vector<fs::path>& runs) {
         data += fmt::format("{}\"{}\":{}", first ? "" : ",", name, trace_js(trace));
         first = false;
       }
-      const bool failed = at(c, {"failed"}) == json(true);
-      rows += fmt::format(
-          "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td></tr>\n",
-          esc(name), esc(text_of(at(c, {"type"}))), esc(cell_text(at(c, {"max_abs_theta_rad"}))), esc(cell_text(at(c, {"settling_time_s"}))),
-          esc(cell_text(c["control_energy_N2s"])), esc(cell_text(c["max_abs_u_N"])), failed ? "bad" : "", failed ? "yes" : "no",
-          esc(text_of(at(c, {"failure_reason"})))) ;
+      const bool failed = at(c, {key(MetricId::failed)}) == json(true);
+      rows += fmt::format("<tr><th>{}</th><td>{}</td>", esc(name), esc(text_of(at(c, {"type"}))));
+      for (const MetricId column : kRunColumns) rows += "<td>" + esc(cell_text(at(c, {key(column)}))) + "</td>";
+      rows += fmt::format("<td class=\"{}\">{}</td><td>{}</td></tr>\n", failed ? "bad" : "", failed ? "yes" : "no",
+                          esc(text_of(at(c, {key(MetricId::failure_reason)}))));
     }
     data += "}}";
     const std::string id = fmt::format("run-{}", index++);
@@ -553,10 +562,12 @@ void run_section(Site& site, const std::vector<fs::path>& runs) {
                  site.file_links(dir, {"metrics.json", "resolved_scenario.yaml"}) + "</p>\n";
     site.html += fmt::format("<p class=\"caption\">{} Disturbance: {}.</p>\n", esc(text_of(at(m, {"description"}))),
                              esc(text_of(at(m, {"disturbance"}))));
-    site.html += "<details><summary>Metrics</summary><div class=\"table-wrap\"><table class=\"metrics\"><thead><tr>"
-                 "<th>controller</th><th>type</th><th>peak abs(theta) [rad]</th><th>settling [s]</th><th>energy [N^2 s]</th>"
-                 "<th>max abs(u) [N]</th><th>failed</th><th>reason</th></tr></thead>\n<tbody>\n" +
-                 rows + "</tbody></table></div></details>\n";
+    std::string head = "<th>controller</th><th>type</th>";
+    for (const MetricId column : kRunColumns) head += "<th>" + esc(sim::metric_heading(sim::metric(column))) + "</th>";
+    for (const MetricId column : {MetricId::failed, MetricId::failure_reason})
+      head += "<th>" + esc(sim::metric_heading(sim::metric(column))) + "</th>";
+    site.html += "<details><summary>Metrics</summary><div class=\"table-wrap\"><table class=\"metrics\"><thead><tr>" + head +
+                 "</tr></thead>\n<tbody>\n" + rows + "</tbody></table></div></details>\n";
     site.html += "<div class=\"charts\">\n";
     for (const auto& [signal, axis] : std::vector<std::pair<std::string, std::string>>{
              {"theta", "theta [rad]"}, {"x", "x [m]"}, {"u", "u [N]"}}) {
@@ -594,8 +605,10 @@ int video_section(Site& site, const std::vector<fs::path>& videos) {
     std::string peaks;
     for (const auto& [name, c] : at(j, {"controllers"}).items())
       peaks += fmt::format("{}{}: {}", peaks.empty() ? "" : "; ", name,
-                           at(c, {"failed"}) == json(true) ? "FAILED (" + text_of(at(c, {"failure_reason"})) + ")"
-                                                    : "peak " + cell_text(at(c, {"max_abs_theta_rad"})) + " rad");
+                           at(c, {key(MetricId::failed)}) == json(true)
+                               ? "FAILED (" + text_of(at(c, {key(MetricId::failure_reason)})) + ")"
+                               : "peak " + cell_text(at(c, {key(MetricId::max_abs_theta_rad)})) + " " +
+                                     std::string(sim::metric(MetricId::max_abs_theta_rad).unit));
     site.html += fmt::format("<p class=\"caption\">Disturbance: {}. Codec {}. {}.</p>\n</div>\n", esc(text_of(at(j, {"disturbance"}))),
                              esc(codec), esc(peaks));
   }
@@ -605,6 +618,9 @@ int video_section(Site& site, const std::vector<fs::path>& videos) {
 
 // ---------------------------------------------------------------------------------------------------------------
 // Tuning.
+
+// The metric columns of the tuning table, each with its default and its tuned value (test-seed means).
+constexpr MetricId kTuningColumns[] = {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy_N2s};
 
 void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figure_count) {
   if (tunings.empty()) return;
@@ -620,37 +636,43 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
     site.html += "<p class=\"made\">" + made + " " +
                  site.file_links(dir, {"tuned.md", "front.md", "tuning.json", "tuned.csv", "resolved_scenario.yaml"}) + "</p>\n";
     site.html += "<p class=\"caption\">" + esc(text_of(at(t, {"how_made"}))) + "</p>\n";
-    site.html += "<div class=\"table-wrap\"><table class=\"metrics\"><thead><tr><th>controller</th><th>J default</th>"
-                 "<th>J tuned</th><th>peak default [rad]</th><th>peak tuned [rad]</th><th>settling default [s]</th>"
-                 "<th>settling tuned [s]</th><th>energy default [N^2 s]</th><th>energy tuned [N^2 s]</th>"
-                 "<th>failed default</th><th>failed tuned</th></tr></thead>\n<tbody>\n";
+    std::string head = "<th>controller</th><th>J default</th><th>J tuned</th>";
+    for (const MetricId column : kTuningColumns) {
+      const sim::MetricDescriptor& d = sim::metric(column);
+      // The peak is "peak" here: the table is wide.
+      const std::string word = column == MetricId::max_abs_theta_rad ? std::string("peak") : std::string(d.heading);
+      for (const char* which : {"default", "tuned"})
+        head += "<th>" + esc(word + " " + which + (d.unit.empty() ? "" : " [" + std::string(d.unit) + "]")) + "</th>";
+    }
+    for (const char* which : {"default", "tuned"})
+      head += "<th>" + esc(std::string(sim::metric(MetricId::failed).heading) + " " + which) + "</th>";
+    site.html += "<div class=\"table-wrap\"><table class=\"metrics\"><thead><tr>" + head + "</tr></thead>\n<tbody>\n";
     std::string data = "{\"controllers\":{";
     bool first = true;
     for (const auto& [name, c] : at(t, {"controllers"}).items()) {
       const json& d = at(c, {"default", "test"});
       const json& u = at(c, {"tuned", "test"});
       auto failed = [](const json& s) {
-        return s.is_object() ? fmt::format("{}/{}", s.value("failed", 0), s.value("episodes", 0)) : std::string("-");
+        return s.is_object() ? fmt::format("{}/{}", s.value(key(MetricId::failed), 0), s.value("episodes", 0)) : std::string("-");
       };
-      site.html += fmt::format(
-          "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-          "<td>{}</td></tr>\n",
-          esc(name), cell_text(at(d, {"cost"})), cell_text(at(u, {"cost"})), cell_text(at(d, {"max_abs_theta_rad"})),
-          cell_text(at(u, {"max_abs_theta_rad"})), cell_text(at(d, {"settling_time_s"})), cell_text(at(u, {"settling_time_s"})),
-          cell_text(at(d, {"control_energy_N2s"})), cell_text(at(u, {"control_energy_N2s"})), failed(d), failed(u));
+      site.html += fmt::format("<tr><th>{}</th><td>{}</td><td>{}</td>", esc(name), cell_text(at(d, {"cost"})),
+                               cell_text(at(u, {"cost"})));
+      for (const MetricId column : kTuningColumns)
+        site.html += "<td>" + cell_text(at(d, {key(column)})) + "</td><td>" + cell_text(at(u, {key(column)})) + "</td>";
+      site.html += fmt::format("<td>{}</td><td>{}</td></tr>\n", failed(d), failed(u));
       // The front: test-seed effort against test-seed peak, one point per front candidate.
       std::string points;
       if (c.contains("front") && at(c, {"front"}).is_array())
         for (const auto& p : at(c, {"front"})) {
-          const json& e = at(p, {"test", "control_energy_N2s"});
-          const json& pk = at(p, {"test", "max_abs_theta_rad"});
+          const json& e = at(p, {"test", key(MetricId::control_energy_N2s)});
+          const json& pk = at(p, {"test", key(MetricId::max_abs_theta_rad)});
           if (e.is_number() && pk.is_number())
             points += fmt::format("{}[{},{}]", points.empty() ? "" : ",", num(e.get<double>()), num(pk.get<double>()));
         }
       std::string defaults;
-      if (at(d, {"control_energy_N2s"}).is_number() && at(d, {"max_abs_theta_rad"}).is_number())
-        defaults = fmt::format("[{},{}]", num(at(d, {"control_energy_N2s"}).get<double>()),
-                               num(at(d, {"max_abs_theta_rad"}).get<double>()));
+      const json& de = at(d, {key(MetricId::control_energy_N2s)});
+      const json& dpk = at(d, {key(MetricId::max_abs_theta_rad)});
+      if (de.is_number() && dpk.is_number()) defaults = fmt::format("[{},{}]", num(de.get<double>()), num(dpk.get<double>()));
       data += fmt::format("{}\"{}\":{{\"front\":[{}],\"default\":{}}}", first ? "" : ",", name, points,
                           defaults.empty() ? "null" : defaults);
       first = false;
@@ -709,7 +731,7 @@ void sweep_section(Site& site, const std::vector<fs::path>& sweeps, int& figure_
     }
     site.html += "</tbody></table></div>\n";
     // One axis: the plot metric's median (and outer quantiles) against the axis, per controller.
-    const std::string metric = text_of(at(runs, {"sweep", "plot", "metric"}), "max_abs_theta_rad");
+    const std::string metric = text_of(at(runs, {"sweep", "plot", "metric"}), key(MetricId::max_abs_theta_rad));
     const auto col = [&](const std::string& name) -> int {
       const auto it = std::find(header.begin(), header.end(), name);
       return it == header.end() ? -1 : static_cast<int>(it - header.begin());

@@ -24,11 +24,13 @@
 #include "report/plot.hpp"
 #include "report/stats.hpp"
 #include "report/table4_rows.hpp"
+#include "sim/metric_descriptors.hpp"
 #include "sweep_default_yaml.hpp"
 
 namespace ipbench::sweep {
 namespace fs = std::filesystem;
 using nlohmann::json;
+using sim::MetricId;
 
 namespace {
 
@@ -333,6 +335,9 @@ sim::ScenarioOverrides item_overrides(const SweepPlan& plan, const SweepPlan::It
   return o;
 }
 
+// A metric's key in metrics.json and runs.json.
+std::string key(MetricId id) { return std::string(sim::metric(id).name); }
+
 // One run: the controller configured and run on the item's scenario. Bad values met only here (a sampled mass
 // below 0, a design that fails at this point) are this run's failure, not bad input: the sweep goes on.
 json run_item(const SweepPlan& plan, const SweepPlan::Item& item, const std::vector<std::string>& plugins) {
@@ -343,13 +348,13 @@ json run_item(const SweepPlan& plan, const SweepPlan::Item& item, const std::vec
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
-    return {{"failed", true}, {"failure_reason", "invalid_point"}, {"failure_detail", e.what()}};
+    return {{key(MetricId::failed), true}, {key(MetricId::failure_reason), "invalid_point"}, {key(MetricId::failure_detail), e.what()}};
   }
 }
 
 json worker_failure_json(const engine::WorkerFailure& f) {
-  return {{"failed", true}, {"failure_reason", sim::failure_reason_name(f.reason)}, {"failure_detail", f.detail},
-          {"failure_time_s", std::isfinite(f.t_s) ? json(f.t_s) : json(nullptr)}};
+  return {{key(MetricId::failed), true}, {key(MetricId::failure_reason), sim::failure_reason_name(f.reason)},
+          {key(MetricId::failure_detail), f.detail}, {key(MetricId::failure_time_s), std::isfinite(f.t_s) ? json(f.t_s) : json(nullptr)}};
 }
 
 // Every key, value and controller is checked before anything runs or is written, so a typo is exit 2 naming the
@@ -410,12 +415,14 @@ std::string csv_cell(const json& v) {
   return q + "\"";
 }
 
+// runs.csv's metric columns: the tabular metrics, in the descriptors' order.
 const std::vector<std::string>& metric_columns() {
-  static const std::vector<std::string> cols{"max_abs_theta_rad",   "settling_time_s",   "settled",
-                                             "settling_band_rad",   "overshoot_rad",     "undershoot_rad",
-                                             "steady_state_error_rad", "steady_state_error_x_m", "max_abs_x_m",
-                                             "max_abs_u_N",         "control_energy_N2s", "total_variation_u_N",
-                                             "failed",              "failure_reason",    "failure_time_s"};
+  static const std::vector<std::string> cols = [] {
+    std::vector<std::string> c;
+    for (const sim::MetricDescriptor& d : sim::metric_descriptors())
+      if (d.tabular) c.emplace_back(d.name);
+    return c;
+  }();
   return cols;
 }
 
@@ -443,7 +450,7 @@ struct Summary {
 
 void add_to(Summary& s, const json& m, const std::vector<std::string>& metrics) {
   ++s.runs;
-  if (m.value("failed", false)) return;
+  if (m.value(key(MetricId::failed), false)) return;
   ++s.passed;
   for (const auto& k : metrics) {
     const auto it = m.find(k);
@@ -653,7 +660,8 @@ bool any_fault(const std::map<std::string, json>& results, std::ostream& log) {
   std::string first;
   for (const auto& [id, m] : results)
     if (report::is_fault(m) && faults++ == 0)
-      first = id + ": " + m.value("failure_reason", std::string()) + ": " + m.value("failure_detail", std::string());
+      first = id + ": " + m.value(key(MetricId::failure_reason), std::string()) + ": " +
+              m.value(key(MetricId::failure_detail), std::string());
   if (faults) log << "sweep: " << faults << " runs failed by their controller's own fault, first " << first << "\n";
   return faults > 0;
 }

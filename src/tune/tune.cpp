@@ -17,6 +17,7 @@
 #include <random>
 
 #include "app/catalog.hpp"
+#include "app/metric_json.hpp"
 #include "app/output_folder.hpp"
 #include "app/writers.hpp"
 #include "engine/controller_runs.hpp"
@@ -349,6 +350,12 @@ std::string optimize(const engine::Experiment& ex, const TuneTarget& target, con
 
 namespace {
 
+// The metrics of a test episode's row, as metrics.json has them (test_summary() reads them back).
+constexpr sim::MetricId kTestMetrics[] = {sim::MetricId::failed,          sim::MetricId::max_abs_theta_rad,
+                                          sim::MetricId::settled,         sim::MetricId::settling_time_s,
+                                          sim::MetricId::control_energy_N2s, sim::MetricId::max_abs_u_N,
+                                          sim::MetricId::max_abs_x_m};
+
 // Test-episode metrics of one block, per episode.
 json test_block(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec,
                 const std::vector<Episode>& episodes, const YAML::Node& block) {
@@ -358,25 +365,19 @@ json test_block(const engine::Experiment& ex, const TuneTarget& target, const Tu
     cc = ex.configure({target.entry.name, target.entry.type, block});
   } catch (const ConfigError& e) {
     for (const Episode& ep : episodes)
-      out.push_back({{"seed", ep.scenario.seed}, {"plant", ep.plant}, {"failed", true}, {"reason", std::string("design failed: ") + e.what()}});
+      out.push_back({{"seed", ep.scenario.seed}, {"plant", ep.plant}, {std::string(sim::metric(sim::MetricId::failed).name), true},
+                     {"reason", std::string("design failed: ") + e.what()}});
     return out;
   }
   for (const Episode& ep : episodes) {
     const sim::Scenario& s = ep.scenario;
     const sim::RunResult r = engine::Experiment::run(*cc.controller, s, *ep.model);
     const EpisodeScore e = score_episode(r, s, spec.cost);
-    const sim::Metrics& m = r.metrics;
     json j = {{"seed", s.seed},
               {"plant", ep.plant},
-              {"failed", r.failure != sim::FailureReason::none},
               {"reason", sim::failure_reason_name(r.failure)},
-              {"cost", e.state_cost + e.input_cost + e.penalty},
-              {"max_abs_theta_rad", m.max_abs_theta_rad},
-              {"settled", m.settled},
-              {"settling_time_s", m.settled ? json(m.settling_time_s) : json(nullptr)},
-              {"control_energy_N2s", m.control_energy_N2s},
-              {"max_abs_u_N", m.max_abs_u_N},
-              {"max_abs_x_m", m.max_abs_x_m}};
+              {"cost", e.state_cost + e.input_cost + e.penalty}};
+    for (const sim::MetricId id : kTestMetrics) j[std::string(sim::metric(id).name)] = app::metric_json(r, id);
     out.push_back(std::move(j));
   }
   return out;

@@ -13,9 +13,11 @@
 #include "app/writers.hpp"
 #include "report/figures.hpp"
 #include "report/plot.hpp"
+#include "sim/metric_descriptors.hpp"
 
 namespace ipbench::tune {
 using nlohmann::json;
+using sim::MetricId;
 
 namespace {
 
@@ -25,15 +27,19 @@ std::string num(double v, const char* f = "{:.4g}") { return std::isfinite(v) ? 
 
 // per_seed: also the raw row of every test episode (for the default and the tuned block; front points and level
 // picks give their means only, their rows would be most of the file).
+// A metric's key: in a test episode's row (tune.cpp's test_block) and in the summary of those rows, which holds
+// the count (failed, settled) or the mean (the numbers) of that metric over the episodes.
+std::string key(sim::MetricId id) { return std::string(sim::metric(id).name); }
+
 json test_json(const TestSummary& t, bool per_seed = true) {
   return {{"episodes", t.episodes},
-          {"failed", t.failed},
-          {"settled", t.settled},
+          {key(MetricId::failed), t.failed},
+          {key(MetricId::settled), t.settled},
           {"cost", t.cost},
-          {"max_abs_theta_rad", t.max_abs_theta_rad},
-          {"settling_time_s", std::isfinite(t.settling_time_s) ? json(t.settling_time_s) : json(nullptr)},
-          {"control_energy_N2s", t.control_energy_N2s},
-          {"max_abs_u_N", t.max_abs_u_N},
+          {key(MetricId::max_abs_theta_rad), t.max_abs_theta_rad},
+          {key(MetricId::settling_time_s), std::isfinite(t.settling_time_s) ? json(t.settling_time_s) : json(nullptr)},
+          {key(MetricId::control_energy_N2s), t.control_energy_N2s},
+          {key(MetricId::max_abs_u_N), t.max_abs_u_N},
           {"first_failure", t.first_failure},
           {"per_seed", per_seed ? t.per_seed : json(nullptr)}};
 }
@@ -44,7 +50,15 @@ json values_json(const std::vector<Tunable>& tunables, const std::vector<double>
   return j;
 }
 
-std::string effort_name(const TuningSpec& spec) { return spec.front.effort_is_energy ? "energy [N^2 s]" : "max abs(u) [N]"; }
+std::string effort_name(const TuningSpec& spec) {
+  return sim::metric_heading(sim::metric(spec.front.effort_is_energy ? MetricId::control_energy_N2s : MetricId::max_abs_u_N));
+}
+
+// "settling default [s]": the column of a metric's default-setting value, beside its "tuned" column.
+std::string default_heading(MetricId id) {
+  const sim::MetricDescriptor& d = sim::metric(id);
+  return std::string(d.heading) + " default" + (d.unit.empty() ? "" : " [" + std::string(d.unit) + "]");
+}
 
 }  // namespace
 
@@ -60,23 +74,24 @@ TestSummary test_summary(const json& rows) {
   double settling = 0.0;
   for (const json& r : rows) {
     ++t.episodes;
-    if (r.value("failed", false)) {
+    const bool failed = r.value(key(MetricId::failed), false);
+    if (failed) {
       if (t.failed++ == 0)
         t.first_failure = fmt::format("seed {}{}: {}", r["seed"].get<std::uint64_t>(),
                                       r.value("plant", -1) >= 0 ? fmt::format(", plant {}", r.value("plant", -1)) : "",
                                       r.value("reason", std::string()));
     }
-    if (!r.contains("max_abs_theta_rad")) {  // the design failed: no run
+    if (!r.contains(key(MetricId::max_abs_theta_rad))) {  // the design failed: no run
       t.cost = t.max_abs_theta_rad = t.control_energy_N2s = t.max_abs_u_N = kNaN;
       continue;
     }
     t.cost += r["cost"].get<double>();
-    t.max_abs_theta_rad += r["max_abs_theta_rad"].get<double>();
-    t.control_energy_N2s += r["control_energy_N2s"].get<double>();
-    t.max_abs_u_N += r["max_abs_u_N"].get<double>();
-    if (r.value("settled", false) && !r.value("failed", false)) {
+    t.max_abs_theta_rad += r[key(MetricId::max_abs_theta_rad)].get<double>();
+    t.control_energy_N2s += r[key(MetricId::control_energy_N2s)].get<double>();
+    t.max_abs_u_N += r[key(MetricId::max_abs_u_N)].get<double>();
+    if (r.value(key(MetricId::settled), false) && !failed) {
       ++t.settled;
-      settling += r["settling_time_s"].get<double>();
+      settling += r[key(MetricId::settling_time_s)].get<double>();
     }
   }
   const double n = std::max(1, t.episodes);
@@ -217,7 +232,8 @@ void write_convergence(const TuneReportInputs& in) {
 
 void write_front_figure(const TuneReportInputs& in) {
   mglGraph gr(0, 1400, 650);
-  const char* ylabels[2] = {"peak abs(theta) [rad]", "settling [s]"};
+  const std::string ylabels[2] = {sim::metric_heading(sim::metric(MetricId::max_abs_theta_rad)),
+                                  sim::metric_heading(sim::metric(MetricId::settling_time_s))};
   for (int panel = 0; panel < 2; ++panel) {
     std::vector<report::Series> series;
     for (std::size_t c = 0; c < in.results.size(); ++c) {
@@ -250,8 +266,11 @@ void write_front_figure(const TuneReportInputs& in) {
 std::string tuned_table_md(const TuneReportInputs& in) {
   std::string md = fmt::format("# Tuned beside default: {} (preset {})\n\n{}\n\n", in.scenario.name, in.scenario.preset, how_made(in));
   md += "Test-seed means; settling over the settled seeds. `-`: not reached.\n\n";
-  md += "| controller | J default | J tuned | peak abs(theta) default [rad] | tuned | settling default [s] | tuned | "
-        "energy default [N^2 s] | tuned | max abs(u) default [N] | tuned | failed default | tuned |\n";
+  md += "| controller | J default | J tuned |";
+  for (MetricId id : {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy_N2s,
+                      MetricId::max_abs_u_N, MetricId::failed})
+    md += " " + default_heading(id) + " | tuned |";
+  md += "\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ControllerTuning& r : in.results) {
     const TestSummary& d = r.default_test;
