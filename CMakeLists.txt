@@ -226,7 +226,8 @@ add_library(ipbench_commands STATIC
   src/commands/sweep.cpp
   src/commands/tune.cpp
   src/commands/render.cpp
-  src/commands/report.cpp)
+  src/commands/report.cpp
+  src/commands/merge.cpp)
 target_link_libraries(ipbench_commands PUBLIC ipbench_table4 ipbench_render ipbench_tuner ipbench_sweep ipbench_site)
 
 # Layer 9: the ipbench program (the command line over the commands).

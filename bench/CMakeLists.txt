@@ -36,3 +36,9 @@ if(IPBENCH_BUILD_PYTHON)
   target_compile_definitions(bench_python PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(bench_python ipbench_python)
 endif()
+
+# A study's work item (a sweep item through the study engine, process isolation, 1 worker) against raw mj_step for
+# the same simulated time.
+add_executable(bench_study bench_study.cpp)
+target_link_libraries(bench_study PRIVATE ipbench_sweep benchmark::benchmark)
+target_compile_definitions(bench_study PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

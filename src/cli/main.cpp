@@ -9,6 +9,7 @@
 #include "control/riccati.hpp"
 #include "plant/cartpole_plant.hpp"
 #include "commands/render.hpp"
+#include "commands/merge.hpp"
 #include "commands/table4.hpp"
 #include "commands/tuned_inputs.hpp"
 #include "study/study.hpp"
@@ -156,9 +157,11 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("dirs", merge_dirs, "folders holding shard-K-of-N.json files")->required();
   merge_cmd->add_option("--out", table.out_dir, "output folder (default results/table4, for a sweep results/sweeps/<name>)");
   merge_cmd->add_option("--spec", table.spec_path, "for table4 shards: the spec file, where it is not at the path they recorded");
-  merge_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
   merge_cmd->add_option("--plugin", plugins, "the plugins the shards ran with (they are recorded; given, they must match); repeatable");
   merge_cmd->add_option("--set", table.sets, "the --set options the shards ran with (they are recorded; given, they must match); repeatable");
+  bool merge_no_figures = false;
+  merge_cmd->add_flag("--no-figures", merge_no_figures,
+                      "the shards' --no-figures (recorded by them; given, it must match what they recorded)");
   merge_cmd->add_option("--sweep", merge_sweep, "for sweep shards: the sweep file, where it is not at the path they recorded");
   add_isolation(merge_cmd, isolation);
 
@@ -269,29 +272,17 @@ int main(int argc, char** argv) {
       return ipbench::commands::command_table4(table, std::cerr);
     }
     if (*merge_cmd) {
-      // The kind the shard files recorded decides which study merges them.
-      const ipbench::study::MergedShards shards = ipbench::study::read_shards(merge_dirs);
-      const bool out_given = merge_cmd->get_option("--out")->count() > 0;
-      if (shards.kind == "sweep") {
-        sweep.plugins = plugins;
-        sweep.isolation = iso;
-        sweep.out_dir = out_given ? table.out_dir : std::string();
-        sweep.figures = table.figures;
-        return ipbench::commands::merge_sweep(shards, merge_sweep, sweep, std::cerr);
-      }
-      if (shards.kind == "tune") {
-        tune.plugins = plugins;
-        tune.isolation = iso;
-        tune.out_dir = out_given ? table.out_dir : std::string();
-        tune.progress = &std::cerr;
-        return ipbench::commands::merge_tune(shards, tune, std::cerr);
-      }
-      if (shards.kind == "table4") {
-        table.plugins = plugins;
-        return ipbench::commands::merge_table4(shards, table, std::cerr);
-      }
-      throw ipbench::ConfigError(shards.files.front().string() + ": a shard of kind '" + shards.kind +
-                                 "', which this ipbench cannot merge (expected table4, sweep or tune)");
+      ipbench::commands::MergeOptions m;
+      m.dirs = merge_dirs;
+      m.out_dir = merge_cmd->get_option("--out")->count() > 0 ? table.out_dir : std::string();
+      m.spec_path = table.spec_path;
+      m.sweep_path = merge_sweep;
+      m.sets = table.sets;
+      m.plugins = plugins;
+      m.isolation = iso;
+      m.progress = &std::cerr;
+      if (merge_no_figures) m.figures = false;
+      return ipbench::commands::command_merge(m, std::cerr);
     }
   } catch (const ipbench::IoError& e) {
     std::cerr << "ipbench: error: " << e.what() << "\n";

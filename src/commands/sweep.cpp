@@ -72,6 +72,7 @@ int merge_sweep(const study::MergedShards& shards, const std::string& sweep_path
   if (!o.plugins.empty() && o.plugins != plugins)
     throw ConfigError("merge: --plugin " + json(o.plugins).dump() + " differs from the shards' " + json(plugins).dump());
   o.plugins = plugins;
+  o.figures = shards.overrides.at("figures").get<bool>();
   o.out_dir = default_out(o);
   const SweepPlan plan = make_plan(load_sweep(o.sweep_path));
   if (plan.spec.resolved_yaml != shards.spec.get<std::string>())

@@ -16,6 +16,7 @@
 #include "python/py_controller.hpp"
 #include "commands/render.hpp"
 #include "commands/report.hpp"
+#include "commands/merge.hpp"
 #include "commands/table4.hpp"
 #include "commands/tuned_inputs.hpp"
 #include "study/study.hpp"
@@ -189,10 +190,21 @@ PYBIND11_MODULE(_ipbench, m) {
   });
   m.def("unregister", [](const std::string& name) { return host::unregister_session_controller(name); });
 
-  m.def("table4", [](const commands::Table4Options& options, bool merge, const std::vector<std::string>& merge_dirs) {
-    return released_command([&](std::ostream& log) {
-      return merge ? commands::merge_table4(study::read_shards(merge_dirs), options, log) : commands::command_table4(options, log);
-    });
+  m.def("table4", [](const commands::Table4Options& options) {
+    return released_command([&](std::ostream& log) { return commands::command_table4(options, log); });
+  });
+  m.def("merge", [](const std::vector<std::string>& dirs, const std::string& out, const std::string& spec,
+                    const std::string& sweep_file, const std::vector<std::string>& sets,
+                    const std::vector<std::string>& plugins, const std::string& isolation) {
+    commands::MergeOptions o;
+    o.dirs = dirs;
+    o.out_dir = out;
+    o.spec_path = spec;
+    o.sweep_path = sweep_file;
+    o.sets = sets;
+    o.plugins = plugins;
+    o.isolation = isolation_of(isolation);
+    return released_command([&](std::ostream& log) { return commands::command_merge(o, log); });
   });
   py::class_<commands::Table4Options>(m, "Table4Options")
       .def(py::init<>())
@@ -236,8 +248,7 @@ PYBIND11_MODULE(_ipbench, m) {
   });
 
   m.def("sweep", [](const std::string& sweep_file, const std::string& out, int jobs, int shard_index, int shard_count,
-                    bool resume, const std::vector<std::string>& plugins, const std::string& isolation, bool figures,
-                    bool merge, const std::vector<std::string>& merge_dirs) {
+                    bool resume, const std::vector<std::string>& plugins, const std::string& isolation, bool figures) {
     sweep::SweepOptions o;
     o.sweep_path = sweep_file;
     o.out_dir = out;
@@ -249,7 +260,7 @@ PYBIND11_MODULE(_ipbench, m) {
     o.isolation = isolation_of(isolation);
     o.figures = figures;
     return released_command([&](std::ostream& log) {
-      return merge ? commands::merge_sweep(study::read_shards(merge_dirs), sweep_file, o, log) : commands::command_sweep(o, log);
+      return commands::command_sweep(o, log);
     });
   });
 

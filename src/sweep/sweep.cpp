@@ -337,10 +337,36 @@ std::string key(MetricId id) { return std::string(sim::metric(id).name); }
 
 // One run: the controller configured and run on the item's scenario. Bad values met only here (a sampled mass
 // below 0, a design that fails at this point) are this run's failure, not bad input: the sweep goes on.
+namespace {
+
+// The experiment a worker prepared for its last item: items of the same point and controller (the seeds) differ
+// only in the scenario's seed, so they share its MuJoCo model and configured controller (reset by each run)
+// instead of loading and designing again. One per thread: workers are processes or threads.
+struct PreparedPoint {
+  std::vector<std::string> key;  ///< base scenario, preset, controller, plugins and the item's --set list but its seed
+  std::unique_ptr<engine::Experiment> experiment;
+};
+thread_local PreparedPoint t_prepared;
+
+}  // namespace
+
 json run_item(const SweepPlan& plan, const SweepPlan::Item& item, const std::vector<std::string>& plugins) {
   try {
-    engine::Experiment ex = host::load_experiment(plan.spec.base_scenario, item_overrides(plan, item), plugins);
-    const sim::RunResult r = ex.run(0);
+    PreparedPoint& p = t_prepared;
+    const sim::ScenarioOverrides overrides = item_overrides(plan, item);
+    std::vector<std::string> key{plan.spec.base_scenario, plan.spec.preset.value_or(""), item.controller};
+    key.insert(key.end(), plugins.begin(), plugins.end());
+    key.emplace_back("--set");
+    key.insert(key.end(), overrides.set.begin(), overrides.set.end() - 1);  // the last one is seed=
+    if (!p.experiment || p.key != key) {
+      p.experiment.reset();  // a failed load below leaves nothing behind
+      p.key.clear();
+      p.experiment = std::make_unique<engine::Experiment>(host::load_experiment(plan.spec.base_scenario, overrides, plugins));
+      p.key = std::move(key);
+    }
+    engine::Experiment& ex = *p.experiment;
+    const sim::Scenario scenario = sim::load_scenario(plan.spec.base_scenario, overrides);  // this item's seed
+    const sim::RunResult r = engine::Experiment::run(*ex.controller(0).controller, scenario, ex.model());
     return outputs::controller_metrics_json(r, ex.controller(0).entry.type);
   } catch (const std::bad_alloc&) {
     throw;
@@ -666,7 +692,7 @@ study::StudyKey study_key(const SweepPlan& plan, const SweepOptions& o) {
   study::StudyKey key;
   key.kind = "sweep";
   key.spec = plan.spec.resolved_yaml;
-  key.overrides = {{"plugins", o.plugins}};
+  key.overrides = {{"plugins", o.plugins}, {"figures", o.figures}};
   key.source = {{"sweep_file", fs::absolute(o.sweep_path).lexically_normal().string()}};
   return key;
 }

@@ -185,23 +185,28 @@ sim::RunResult Table4Runner::simulate(const std::string& preset, const std::stri
   return engine::Experiment::run(*cc.controller, s, model ? *model : ex.model());
 }
 
-bool Table4Runner::pulse_ok(const std::string& preset, const std::string& name, double amplitude, json* fault) const {
+bool Table4Runner::pulse_ok(const std::string& preset, Controller& controller, double amplitude, json* fault) const {
+  // A run whose abs(theta) leaves the stable range has its answer (not ok): it stops there, as a failure at that
+  // limit, instead of simulating the rest of the episode. The verdict is the same, since ok needs both no failure
+  // and max abs(theta) <= the range. (A controller fault that would have come later in such a run is not seen.)
+  const double stop_rad = std::min(spec_.stable_range_rad, presets_.at(preset).scenario().failure.max_abs_theta_rad);
   const sim::Scenario s = variant(preset, {fmt::format("disturbances=[{{type: pulse, start_s: {}, duration_s: {}, "
                                                        "amplitude_N: {}}}]",
                                                        num(spec_.pulse_start_s), num(spec_.pulse_duration_s),
                                                        num(amplitude)),
-                                           "sensors.noise_percent=" + num(spec_.pulse_noise_percent)});
-  const sim::RunResult r = simulate(preset, name, s);
+                                           "sensors.noise_percent=" + num(spec_.pulse_noise_percent),
+                                           "failure.max_abs_theta_rad=" + num(stop_rad)});
+  const sim::RunResult r = engine::Experiment::run(controller, s, presets_.at(preset).model());
   note_fault(r, fault);
   return r.failure == sim::FailureReason::none && r.metrics.max_abs_theta_rad <= spec_.stable_range_rad;
 }
 
-bool Table4Runner::angle_ok(const std::string& preset, const std::string& name, double theta0, json* fault) const {
+bool Table4Runner::angle_ok(const std::string& preset, Controller& controller, double theta0, json* fault) const {
   const sim::Scenario s = variant(preset, {"disturbances=[]", "sensors.noise_percent=0",
                                            "plant.initial_state.theta=" + num(theta0),
                                            "duration_s=" + num(spec_.angle_duration_s),
                                            "failure.max_abs_theta_rad=" + num(std::max(1.5, 1.25 * spec_.angle_max_rad))});
-  const sim::RunResult r = simulate(preset, name, s);
+  const sim::RunResult r = engine::Experiment::run(controller, s, presets_.at(preset).model());
   note_fault(r, fault);
   return r.failure == sim::FailureReason::none && r.metrics.settled;
 }
@@ -242,12 +247,16 @@ json Table4Runner::run(const Item& it, double* step_cost_ns) const {
       const double level = spec_.noise_levels.at(static_cast<size_t>(it.index));
       return outputs::metrics_json(simulate(it.preset, it.controller, variant(it.preset, {"sensors.noise_percent=" + num(level)})));
     }
-    case Task::pulse:
-      return bisect([&](double a, json* fault) { return pulse_ok(it.preset, it.controller, a, fault); }, 1.0, spec_.pulse_max_N,
-                    spec_.pulse_tolerance);
-    case Task::angle:
-      return bisect([&](double a, json* fault) { return angle_ok(it.preset, it.controller, a, fault); }, 0.05, spec_.angle_max_rad,
-                    spec_.angle_tolerance);
+    case Task::pulse: {
+      engine::ConfiguredController cc = presets_.at(it.preset).configure(entry(it.preset, it.controller));
+      return bisect([&](double a, json* fault) { return pulse_ok(it.preset, *cc.controller, a, fault); }, 1.0,
+                    spec_.pulse_max_N, spec_.pulse_tolerance);
+    }
+    case Task::angle: {
+      engine::ConfiguredController cc = presets_.at(it.preset).configure(entry(it.preset, it.controller));
+      return bisect([&](double a, json* fault) { return angle_ok(it.preset, *cc.controller, a, fault); }, 0.05,
+                    spec_.angle_max_rad, spec_.angle_tolerance);
+    }
     case Task::monte_carlo: {
       const sim::Scenario s = variant(it.preset, monte_carlo_sets(it.preset, it.index));
       const plant::CartPoleModel perturbed = sim::load_plant(s);

@@ -87,8 +87,9 @@ class Table4Runner {
                           const plant::CartPoleModel* model = nullptr) const;
 
  private:
-  bool pulse_ok(const std::string& preset, const std::string& name, double amplitude_N, nlohmann::json* fault) const;
-  bool angle_ok(const std::string& preset, const std::string& name, double theta0_rad, nlohmann::json* fault) const;
+  // One bisection step with the item's controller, configured once per item (each run resets it).
+  bool pulse_ok(const std::string& preset, Controller& controller, double amplitude_N, nlohmann::json* fault) const;
+  bool angle_ok(const std::string& preset, Controller& controller, double theta0_rad, nlohmann::json* fault) const;
   nlohmann::json linear_json(const std::string& preset, const std::string& name) const;
   std::vector<std::string> monte_carlo_sets(const std::string& preset, int k) const;
 

@@ -194,13 +194,54 @@ def linearize(model=None, preset=None, set=None):
     return _to_arrays(_json.loads(_ipbench.linearize(_os.fspath(model) if model else "", _common(preset, set))))
 
 
+def _failures(out):
+    """{what: failure_reason} of what a command wrote to ``out``, as Result.failed is for run(): Table 4's
+    controllers that failed their own items ("preset/controller"), a sweep's failed runs ("point/controller/seed"),
+    a tuning's controllers whose tuning failed, a video's failed runs. {} when out holds none of these."""
+    import json as _json
+    failed = {}
+    if not out or not _os.path.exists(out):
+        return failed
+    def load(path):
+        try:
+            with open(path) as f:
+                return _json.load(f)
+        except (OSError, ValueError):
+            return None
+    if _os.path.isfile(out) and out.endswith(".mp4"):
+        side = load(_os.path.splitext(out)[0] + ".json") or {}
+        return {c: m["failure_reason"] for c, m in side.get("controllers", {}).items() if m.get("failure_reason")}
+    if not _os.path.isdir(out):
+        return failed
+    runs = load(_os.path.join(out, "runs.json"))
+    if runs and "runs" in runs:
+        for r in runs["runs"]:
+            if r["metrics"].get("failure_reason"):
+                failed[f"{r['point']}/{r['controller']}/{r['seed']}"] = r["metrics"]["failure_reason"]
+    tuning = load(_os.path.join(out, "tuning.json"))
+    if tuning and "controllers" in tuning:
+        for c, t in tuning["controllers"].items():
+            if t.get("failures") or not t.get("tuned"):
+                failed[c] = (t.get("failures") or ["not tuned"])[0]
+    for preset in sorted(_os.listdir(out)):
+        table = load(_os.path.join(out, preset, "table4.json"))
+        if table and "rows" in table:
+            for c, f in table.get("controller_faults", {}).items():
+                failed[f"{preset}/{c}"] = f["first"]["reason"]
+    return failed
+
+
 class CommandResult:
-    """What table4(), merge(), render() and tune() return: ``out`` (the folder or file written), ``code`` (the
-    CLI's exit code: 0, or 1 when a run failed; bad input raises instead), ``failed`` (code == 1) and ``log``."""
+    """What table4(), merge(), sweep(), render() and tune() return: ``out`` (the folder or file written), ``code``
+    (the CLI's exit code: 0, or 1 when a run failed; bad input raises instead), ``failed`` ({what: failure_reason}
+    of the runs that failed, read from what the command wrote, as Result.failed is; empty when none did) and
+    ``log``."""
 
     def __init__(self, out, code, log):
         self.out, self.code, self.log = out, code, log
-        self.failed = code == 1
+        self.failed = _failures(_os.fspath(out)) if out else {}
+        if code == 1 and not self.failed:
+            self.failed = {"?": "failed (see log)"}
 
     def __repr__(self):
         return f"CommandResult(out={self.out!r}, code={self.code})"
@@ -245,13 +286,21 @@ def table4(out="results/table4", preset="all", spec=None, controllers=None, set=
     like built-ins when listed in ``controllers`` (default: every registered controller)."""
     o = _table4_options(out, preset, spec, controllers, set, plugins, jobs, shard, resume, figures, tuned,
                         tuning_tables, isolation)
-    return _command(o.out_dir, _ipbench.table4(o, False, []))
+    return _command(o.out_dir, _ipbench.table4(o))
 
 
-def merge(dirs, out="results/table4", spec=None, set=None, plugins=None, figures=True, isolation="process"):
-    """``ipbench merge``: combines table4(shard=...) outputs into the tables of a single run."""
-    o = _table4_options(out, None, spec, None, set, plugins, 0, None, False, figures, None, None, isolation)
-    return _command(o.out_dir, _ipbench.table4(o, True, [_os.fspath(d) for d in _list(dirs)]))
+def merge(dirs, out=None, spec=None, sweep=None, set=None, plugins=None, isolation="process"):
+    """``ipbench merge``: combines the shard files of table4(shard=...), sweep(shard=...) or tune(shard=...) into the
+    outputs of a single run. The shards record their study (spec, options, plugins); ``spec`` / ``sweep`` point at
+    the file where it moved, ``set`` and ``plugins`` may only repeat what the shards recorded."""
+    code_log = _ipbench.merge([_os.fspath(d) for d in _list(dirs)], _os.fspath(out) if out else "",
+                              _os.fspath(spec) if spec else "", _os.fspath(sweep) if sweep else "", _list(set),
+                              _list(plugins), isolation)
+    written = out
+    for line in code_log[1].splitlines():  # the study's default folder when out is None
+        if line.startswith("wrote "):
+            written = written or _os.path.dirname(line[len("wrote "):].split(" ")[0])
+    return _command(_os.fspath(written) if written else None, code_log)
 
 
 def render(scenario, out=None, gif=None, fps=None, size=None, layout=None, preset=None, controllers=None, set=None,
@@ -288,7 +337,7 @@ def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, plugins=None, 
             raise ScenarioError(f"--shard {k}/{n}: expected K/N with 1 <= K <= N, e.g. --shard 2/4", key="shard")
     out_dir = _os.fspath(out) if out else ""
     code_log = _ipbench.sweep(_os.fspath(sweep_file), out_dir, int(jobs), k, n, bool(resume), _list(plugins), isolation,
-                              bool(figures), False, [])
+                              bool(figures))
     if not out_dir:
         out_dir = _os.path.join("results", "sweeps", _os.path.splitext(_os.path.basename(_os.fspath(sweep_file)))[0])
     return _command(out_dir, code_log)
