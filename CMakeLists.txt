@@ -258,6 +258,7 @@ install(DIRECTORY models/third_party DESTINATION ${CMAKE_INSTALL_DATADIR}/ipbenc
 # include nothing but each other, Eigen and the standard library.
 set(IPBENCH_PLUGIN_HEADERS
   api/ipbench_plugin.h
+  api/controller_types.hpp
   api/plugin.hpp)
 set(IPBENCH_PUBLIC_HEADERS
   ${IPBENCH_PLUGIN_HEADERS}

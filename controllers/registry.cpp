@@ -23,7 +23,8 @@ std::vector<ControllerFactory> builtin_controllers() {
   return {
       {"lqr", "LQR state feedback (CARE via SLICOT) on a steady-state Kalman estimate [Kumar & Jerome 2013]",
        lqr_default_yaml, "controllers/lqr/default.yaml",
-       [] { return ControllerPtr(new controllers::LqrController()); }},
+       [] { return ControllerPtr(new controllers::LqrController()); },
+       {/*reads_true_state=*/true}},  // with ideal_full_state: true
       {"pid", "PID on theta with a cart-position cascade, filtered derivatives, anti-windup [Ghosh et al. 2012]",
        pid_default_yaml, "controllers/pid/default.yaml",
        [] { return ControllerPtr(new controllers::PidController()); }},
@@ -48,7 +49,8 @@ std::vector<ControllerFactory> builtin_controllers() {
        "Kalman-filter continuous-time Laguerre MPC of the seed paper [Patra 2020; Wang 2009 ch. 6-8], with "
        "exponential weighting, Hildreth-QP constraints and cart tracking",
        kfmpc_default_yaml, "controllers/kfmpc/default.yaml",
-       [] { return ControllerPtr(new controllers::KfmpcController()); }},
+       [] { return ControllerPtr(new controllers::KfmpcController()); },
+       {/*reads_true_state=*/true}},  // with ideal_full_state: true
   };
 }
 

@@ -18,6 +18,7 @@ std::string num(double v) {
 }  // namespace
 
 void BlqgController::configure(ConfigBlock& block, const ControllerContext& context) {
+  require_cartpole_states(block, context);
   plant_ = context.plant;
   C_ = context.output_matrix;
   u_max_N_ = context.u_max_N;

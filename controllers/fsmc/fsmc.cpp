@@ -17,6 +17,7 @@ double fsmc_adapt_gain(double alpha, double s, const FsmcSwitching& sw, double p
 }
 
 void FsmcController::configure(ConfigBlock& block, const ControllerContext& context) {
+  require_cartpole_states(block, context);
   poles_ri_ = block.get_matrix("sliding_poles", 3, 2);
   eta_ = block.get_double("reaching_rate_per_s", Range::positive());
   ConfigBlock sw = block.child("switching");

@@ -39,6 +39,7 @@ Eigen::RowVector4d fuzzy_small_signal_gain(const Eigen::Matrix<double, 2, 4>& J,
 }
 
 void FuzzyController::configure(ConfigBlock& block, const ControllerContext& context) {
+  require_cartpole_states(block, context);
   const std::string rule_base = block.get_string("rule_base");
   FuzzyScaling s;
   ConfigBlock uni = block.child("universes");

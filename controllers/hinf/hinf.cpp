@@ -31,6 +31,7 @@ control::GeneralizedPlant HinfController::generalized_plant(const control::State
 }
 
 void HinfController::configure(ConfigBlock& block, const ControllerContext& context) {
+  require_cartpole_states(block, context);
   plant_ = context.plant;
   C_ = context.output_matrix;
   num_outputs_ = static_cast<int>(C_.rows());

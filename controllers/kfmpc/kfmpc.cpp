@@ -57,6 +57,7 @@ std::string list_text(const std::vector<std::string>& v) {
 }  // namespace
 
 void KfmpcController::configure(ConfigBlock& block, const ControllerContext& context) {
+  require_cartpole_states(block, context);
   const std::vector<std::string>& measured = context.output_names;
   num_measured_ = static_cast<int>(measured.size());
   period_s_ = context.control_period_s;

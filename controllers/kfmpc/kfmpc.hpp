@@ -38,6 +38,7 @@ class KfmpcController final : public Controller {
   void configure(ConfigBlock& block, const ControllerContext& context) override;
   void reset() override;
   StepStatus compute(const StepInput& input, double& u_N) override;
+  bool reads_true_state() const override { return ideal_full_state_; }
   DesignReport design_report() const override;
   RunStatistics run_statistics() const override;
 

@@ -9,6 +9,7 @@
 namespace ipbench::controllers {
 
 void LqrController::configure(ConfigBlock& block, const ControllerContext& context) {
+  require_cartpole_states(block, context);
   plant_ = context.plant;
   C_ = context.output_matrix;
   num_outputs_ = static_cast<int>(C_.rows());

@@ -23,6 +23,7 @@ std::string joined(const std::vector<std::string>& names) {
 }  // namespace
 
 void PidController::configure(ConfigBlock& block, const ControllerContext& context) {
+  require_cartpole_states(block, context);
   PidGains g;
   g.cascade = block.get_bool("cascade", true);
   ConfigBlock th = block.child("theta_loop");

@@ -10,6 +10,7 @@
 namespace ipbench::controllers {
 
 void SmcController::configure(ConfigBlock& block, const ControllerContext& context) {
+  require_cartpole_states(block, context);
   plant_ = context.plant;
   u_max_N_ = context.u_max_N;
   ConfigBlock surf = block.child("surface");

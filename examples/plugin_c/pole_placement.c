@@ -122,6 +122,12 @@ static ipbench_status configure(void* instance, const char* block_yaml, const ip
     snprintf(error, error_size, "pole_placement_c needs the config callbacks and context of plugin ABI 2.0");
     return IPBENCH_STATUS_CONFIG_ERROR;
   }
+  /* Written for the 4-state cart-pole (x, x_dot, theta, theta_dot): an ABI 2.1 host says how many states it has. */
+  if (IPBENCH_PLUGIN_HAS_FIELD(ctx, ipbench_controller_context, output_matrix_n) && ctx->num_states != 4) {
+    snprintf(error, error_size, "pole_placement_c needs the 4-state cart-pole design model, this one has %d states",
+             (int)ctx->num_states);
+    return IPBENCH_STATUS_DESIGN_ERROR;
+  }
   /* A failed read returns its status and the host keeps its own "FILE:LINE: KEY: ..." message: pass it on. */
   const ipbench_range positive = {0.0, INFINITY, 1, 1};
   double poles[4];
@@ -200,6 +206,7 @@ IPBENCH_PLUGIN_EXPORT const ipbench_plugin* ipbench_plugin_entry(void) {
       design_report,
       NULL, /* run_statistics: optional, this controller counts nothing */
       last_error,
+      0, /* capabilities (ABI 2.1): it never reads the true state */
   };
   return &table;
 }

@@ -21,6 +21,9 @@ tunables:                         # what `ipbench tune` may change (docs/tuning.
 class PolePlacement final : public ipbench::Controller {
  public:
   void configure(ipbench::ConfigBlock& block, const ipbench::ControllerContext& ctx) override {
+    if (ctx.plant.A.rows() != 4)  // written for the 4-state cart-pole (x, x_dot, theta, theta_dot)
+      throw std::runtime_error("pole_placement needs the 4-state cart-pole design model, this one has " +
+                               std::to_string(ctx.plant.A.rows()) + " states");
     const Eigen::MatrixXd poles = block.get_matrix("poles", 1, 4);
     tau_s_ = block.get_double("derivative_filter_s", ipbench::Range::positive());
     block.finish();

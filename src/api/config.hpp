@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "api/controller_types.hpp"
+
 namespace ipbench {
 
 /// Bad input. what() is one line: "FILE:LINE: KEY: expected ..., got ...". Maps to exit code 2.
@@ -38,26 +40,7 @@ struct ConfigSource {
   std::set<std::string> overridden_keys;  ///< dotted paths replaced on the command line
 };
 
-/// Inclusive numeric range for validation; names the unit in error messages. NaN is never accepted; +-infinity
-/// (YAML .inf) only where the range reaches it and allow_infinite is set (keys where .inf has a documented meaning,
-/// e.g. "unsaturated"); finite() turns that off.
-struct Range {
-  double min = -std::numeric_limits<double>::infinity();
-  double max = std::numeric_limits<double>::infinity();
-  bool min_exclusive = false;
-  bool allow_infinite = true;
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false}; }
-  static Range closed(double lo, double hi) { return {lo, hi, false}; }
-  /// Any finite number.
-  static Range any_finite() { return Range{}.finite(); }
-  /// This range without its infinite ends: .inf and -.inf are rejected.
-  Range finite() const {
-    Range r = *this;
-    r.allow_infinite = false;
-    return r;
-  }
-};
+// Range (the numeric range of a read) lives in api/controller_types.hpp, shared with the plugin SDK.
 
 /// One mapping in a scenario (or a controller's block), looked up first in the user's YAML and then in
 /// the component's defaults. finish() rejects keys that were never read. A null default (`key: ~`) marks a value

@@ -1,6 +1,8 @@
 #pragma once
 // The controller interface of the built-in controllers, configure, reset, compute; plugins are adapted to it from the
-// plain-C plugin ABI (api/ipbench_plugin.h) by app/plugins.cpp.
+// plain-C plugin ABI (api/ipbench_plugin.h) by app/plugins.cpp. The plain types (Range, StepInput, StepStatus,
+// TimeBase, ControllerCapabilities, saturate_force_N) are shared with the plugin SDK (api/controller_types.hpp);
+// ControllerContext, DesignReport and Controller are mirrored there (api/plugin.hpp) field by field.
 #include <Eigen/Dense>
 #include <cstdint>
 #include <functional>
@@ -12,16 +14,18 @@
 #include <vector>
 
 #include "api/config.hpp"
+#include "api/controller_types.hpp"
 #include "control/linear_model.hpp"
 
 namespace ipbench {
 
 /// What the runner hands a controller at configuration time.
 struct ControllerContext {
-  control::StateSpace plant;              ///< continuous linear design model: A 4x4, B 4x1 (force on cart), C = I4
+  control::StateSpace plant;              ///< continuous linear design model: A n x n, B n x 1 (force on cart), C = I, D = 0
+  std::vector<std::string> state_names;   ///< the n states in order (x, x_dot, theta, theta_dot for the cart-pole)
   std::string design_model;               ///< "analytic" or "mujoco": where `plant` came from
   std::vector<std::string> output_names;  ///< measured outputs, in the order of StepInput::y
-  Eigen::MatrixXd output_matrix;          ///< q x 4: y = output_matrix * state (+ noise)
+  Eigen::MatrixXd output_matrix;          ///< q x n: y = output_matrix * state (+ noise)
   std::vector<double> noise_std;          ///< per measured output, absolute std of the sensor noise
   double control_period_s = 0.01;         ///< compute() is called every control period, u held in between
   double u_max_N = std::numeric_limits<double>::infinity();  ///< actuator saturation (inf = none)
@@ -32,29 +36,20 @@ struct ControllerContext {
   int x_ref_preview_samples = 0;
 };
 
-/// One call of compute(): measured outputs and the reference, plus the true state for controllers
-/// explicitly configured as ideal full-state (never used by default).
-struct StepInput {
-  double t_s = 0.0;
-  const double* y = nullptr;           ///< measured outputs (noisy), ControllerContext::output_names order
-  int num_outputs = 0;
-  double x_ref_m = 0.0;                ///< cart position reference
-  const double* true_state = nullptr;  ///< x, x_dot, theta, theta_dot of the plant (for ideal full-state mode)
-  /// r(t + k T) [m] for k = 0 .. ControllerContext::x_ref_preview_samples - 1, T the control period; null without
-  /// preview. (Plugins see these fields as the C struct ipbench_step_input, api/ipbench_plugin.h.)
-  const double* x_ref_preview_m = nullptr;
-};
-
-/// Hot-loop status: never throw from compute().
-enum class StepStatus : int { ok = 0, failed = 1 };
+/// Throws ConfigError "PATH: this controller needs the 4-state cart-pole model (x, x_dot, theta, theta_dot); the
+/// design model has N states" unless the context's model is that one: for controllers written for it.
+void require_cartpole_states(const ConfigBlock& block, const ControllerContext& context);
 
 /// Everything `ipbench design` prints about a configured controller.
 struct DesignReport {
   std::vector<std::pair<std::string, Eigen::MatrixXd>> gains;  ///< named gain matrices and design weights
   std::vector<std::pair<std::string, double>> scalars;         ///< named scalar results (gamma, rcond, ...)
-  /// The controller as a continuous LTI system from its input (the measured outputs, or the true state when
-  /// reads_true_state) to u. Absent for nonlinear controllers.
+  /// The controller as an LTI system from its input (the measured outputs, or the true state when
+  /// reads_true_state) to u, in time_base. Absent for nonlinear controllers.
   std::optional<control::StateSpace> state_space;
+  /// state_space is continuous (the default) or discrete with a period (then the loop analysis closes it with
+  /// the plant discretized by a zero-order hold at that period and judges stability by |z| < 1).
+  TimeBase time_base;
   bool reads_true_state = false;
   std::vector<std::string> warnings;
   /// Structured, controller-specific report (e.g. `parameters`, a rank report), as YAML so the API stays free of
@@ -65,13 +60,9 @@ struct DesignReport {
 /// Named counters of the run since the last reset() (e.g. QP iterations), written into metrics.json.
 using RunStatistics = std::vector<std::pair<std::string, double>>;
 
-/// The force the actuator applies for a requested u [N]: u clipped to +/- u_max_N (inf = unsaturated). The
-/// runner applies it to what compute() returns; a controller that models its actuator (an estimator fed with
-/// the applied force, anti-windup) calls the same function, so saturation is defined in this one place.
-inline double saturate_force_N(double u_N, double u_max_N) { return u_N < -u_max_N ? -u_max_N : (u_N > u_max_N ? u_max_N : u_N); }
-
-/// A cart-pole controller. configure() may throw ConfigError (bad YAML) or control::DesignError;
+/// A cart-pole controller. configure() may throw ConfigError (bad YAML) or any other exception (design failed);
 /// reset() and compute() should not throw (a throw from compute() fails that run) and compute() must not allocate.
+/// A type that reads StepInput::true_state declares it in its factory (ControllerFactory::capabilities).
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -86,6 +77,10 @@ class Controller {
   virtual DesignReport design_report() const = 0;
   /// Counters of the run since the last reset(); cheap (read after every run). Empty by default.
   virtual RunStatistics run_statistics() const { return {}; }
+  /// Whether this configured instance reads StepInput::true_state (asked after configure(); false by default).
+  /// Only a type whose factory declares capabilities.reads_true_state may say yes; the runner hands the true
+  /// state to exactly these instances (every other one gets null). design_report().reads_true_state agrees.
+  virtual bool reads_true_state() const { return false; }
 };
 
 /// Deletes a controller through the function of the library that created it (plugins) or with delete.
@@ -105,6 +100,7 @@ struct ControllerFactory {
   std::string default_yaml;    ///< the one place the controller's defaults live
   std::string default_source;  ///< where default_yaml came from, for messages
   std::function<ControllerPtr()> create;
+  ControllerCapabilities capabilities{};  ///< declared up front: may its instances read the true state?
 };
 
 }  // namespace ipbench

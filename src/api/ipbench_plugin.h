@@ -22,7 +22,10 @@
 #include <stdint.h>
 
 #define IPBENCH_PLUGIN_ABI_MAJOR 2
-#define IPBENCH_PLUGIN_ABI_MINOR 0
+#define IPBENCH_PLUGIN_ABI_MINOR 1
+/* What each minor added (a field read only when the other side's struct_size covers it):
+ *   2.1: ipbench_plugin::capabilities (IPBENCH_CAPABILITY_*); ipbench_controller_context::num_states, state_names,
+ *        A_n, B_n, output_matrix_n (a design model of any size). */
 /** The entry symbol of ABI 2 and later (read its table's abi_major to tell which). */
 #define IPBENCH_PLUGIN_ENTRY_SYMBOL "ipbench_plugin_entry"
 /** The entry symbol of the retired C++ ABI 1 (a C++ Controller* crossed the boundary); ipbench refuses it. */
@@ -120,6 +123,13 @@ typedef struct ipbench_controller_context {
   const char* preset;               /**< plant preset ("paper", "ctms") or "" for a custom model */
   double reference_preview_s;       /**< scenario control.reference_preview_s (0 = no preview) */
   int32_t x_ref_preview_samples;    /**< length of ipbench_step_input::x_ref_preview_m (0 = none) */
+  /* ABI 2.1: the design model of any size. A, B and output_matrix above are filled only for a 4-state model (the
+   * cart-pole of today's plants, the only one a 2.0 plugin is configured with); these always are. */
+  int32_t num_states;               /**< n, the length of the state (4: x, x_dot, theta, theta_dot) */
+  const char* const* state_names;   /**< n names, the order of the state and of ipbench_step_input::true_state */
+  const double* A_n;                /**< n x n row-major: x' = A x + B u */
+  const double* B_n;                /**< n x 1 */
+  const double* output_matrix_n;    /**< q x n row-major: y = output_matrix_n * state (+ noise) */
 } ipbench_controller_context;
 
 /** One compute() call. Preallocated by the host; valid during the call only. */
@@ -129,7 +139,9 @@ typedef struct ipbench_step_input {
   const double* y;                /**< num_outputs measured outputs (noisy), output_names order */
   int32_t num_outputs;
   double x_ref_m;                 /**< cart position reference [m] */
-  const double* true_state;       /**< the plant's x, x_dot, theta, theta_dot: only for declared full-state controllers */
+  const double* true_state;       /**< the plant's state (state_names order), only for plugins that declare
+                                       IPBENCH_CAPABILITY_READS_TRUE_STATE; NULL otherwise (in an isolated worker a
+                                       guard page: reading it fails the run with a message naming the true state) */
   const double* x_ref_preview_m;  /**< r(t + k period) for k < x_ref_preview_samples, or NULL without preview */
 } ipbench_step_input;
 
@@ -138,6 +150,12 @@ typedef struct ipbench_statistic {
   const char* name;  /**< owned by the plugin; valid until the next call on the instance */
   double value;
 } ipbench_statistic;
+
+/** Bits of ipbench_plugin::capabilities: what a plugin declares up front (ABI 2.1). */
+enum {
+  /** compute() reads ipbench_step_input::true_state (ideal full-state feedback): only such plugins get it. */
+  IPBENCH_CAPABILITY_READS_TRUE_STATE = 1u << 0
+};
 
 /** The table a plugin's entry point returns; static, valid while the library is loaded. */
 typedef struct ipbench_plugin {
@@ -174,6 +192,9 @@ typedef struct ipbench_plugin {
   ipbench_status (*run_statistics)(void* instance, ipbench_statistic* out, size_t capacity, size_t* count);
   /** The message of the instance's last EXCEPTION status; never NULL. */
   const char* (*last_error)(void* instance);
+  /* ABI 2.1 */
+  /** IPBENCH_CAPABILITY_* bits (0: none; a 2.0 table without the field has none). */
+  uint32_t capabilities;
 } ipbench_plugin;
 
 /** The type of the entry point. */

@@ -3,7 +3,9 @@
 //
 // A plugin author writes a Controller with the same spelling as ipbench's built-ins (configure, reset, compute,
 // design_report, run_statistics; ConfigBlock, Range, ControllerContext, StepInput, DesignReport) and exports it with
-// IPBENCH_DEFINE_PLUGIN. Everything here lives in the plugin: what crosses into ipbench is only the C table, PODs
+// IPBENCH_DEFINE_PLUGIN. The plain types (Range, StepInput, StepStatus, TimeBase, ControllerCapabilities,
+// saturate_force_N) are the very definitions ipbench uses (api/controller_types.hpp); the rest mirrors
+// api/controller.hpp field by field, over Eigen and std::string instead of ipbench's internal types. Everything here lives in the plugin: what crosses into ipbench is only the C table, PODs
 // and strings, and every exception is caught at that boundary. So the plugin may be built with any compiler,
 // standard library mode (e.g. -D_GLIBCXX_DEBUG), optimization or sanitizer setting. The inline namespace keeps these
 // types' mangled names apart from ipbench's own ipbench::Controller & co. in the same process.
@@ -22,9 +24,11 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "api/controller_types.hpp"
 #include "api/ipbench_plugin.h"
 
 namespace ipbench {
@@ -37,27 +41,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Inclusive numeric range of a config read (as ipbench::Range): NaN never passes, +-infinity only where the range
-/// reaches it and allow_infinite is set; finite() turns that off.
-struct Range {
-  double min = -std::numeric_limits<double>::infinity();
-  double max = std::numeric_limits<double>::infinity();
-  bool min_exclusive = false;
-  bool allow_infinite = true;
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false}; }
-  static Range closed(double lo, double hi) { return {lo, hi, false}; }
-  /// Any finite number.
-  static Range any_finite() { return Range{}.finite(); }
-  /// This range without its infinite ends: .inf and -.inf are rejected.
-  Range finite() const {
-    Range r = *this;
-    r.allow_infinite = false;
-    return r;
-  }
-  /// The C form handed to the host.
-  ipbench_range to_c() const { return {min, max, min_exclusive ? 1 : 0, allow_infinite ? 1 : 0}; }
-};
+/// The C form of a Range, handed to the host.
+inline ipbench_range to_c(const Range& r) {
+  return {r.min, r.max, r.min_exclusive ? 1 : 0, r.allow_infinite ? 1 : 0};
+}
 
 /// The controller's YAML block, read through ipbench's own validation: the same defaults, checks and
 /// "FILE:LINE: controllers.NAME.KEY: ..." messages as the built-ins, and every value read is echoed into the run's
@@ -133,13 +120,13 @@ class ConfigBlock {
     return present != 0;
   }
   double read_double(const std::string& key, const double* fallback, const Range& range) {
-    const ipbench_range r = range.to_c();
+    const ipbench_range r = to_c(range);
     double v = 0.0;
     check(host_->get_double(block_, key.c_str(), fallback, &r, &v));
     return v;
   }
   int read_int(const std::string& key, const std::int32_t* fallback, const Range& range) {
-    const ipbench_range r = range.to_c();
+    const ipbench_range r = to_c(range);
     std::int32_t v = 0;
     check(host_->get_int(block_, key.c_str(), fallback, &r, &v));
     return v;
@@ -162,7 +149,7 @@ class ConfigBlock {
   ipbench_config_block* block_;
 };
 
-/// Continuous-time LTI system x' = A x + B u, y = C x + D u.
+/// LTI system x' = A x + B u, y = C x + D u (in a DesignReport: in its time_base, continuous by default).
 struct StateSpace {
   Eigen::MatrixXd A, B, C, D;
   int states() const { return static_cast<int>(A.rows()); }
@@ -172,54 +159,46 @@ struct StateSpace {
 
 /// What the runner hands a controller at configuration time.
 struct ControllerContext {
-  StateSpace plant;                       ///< continuous linear design model: A 4x4, B 4x1 (force on cart), C = I4, D = 0
+  StateSpace plant;                       ///< continuous linear design model: A n x n, B n x 1 (force on cart), C = I, D = 0
+  std::vector<std::string> state_names;   ///< the n states in order (x, x_dot, theta, theta_dot for the cart-pole)
   std::string design_model;               ///< "analytic" or "mujoco": where `plant` came from
   std::vector<std::string> output_names;  ///< measured outputs, in the order of StepInput::y
-  Eigen::MatrixXd output_matrix;          ///< q x 4: y = output_matrix * state (+ noise)
+  Eigen::MatrixXd output_matrix;          ///< q x n: y = output_matrix * state (+ noise)
   std::vector<double> noise_std;          ///< per measured output, absolute std of the sensor noise
   double control_period_s = 0.01;         ///< compute() is called every control period, u held in between
   double u_max_N = std::numeric_limits<double>::infinity();  ///< actuator saturation (inf = none)
   std::string preset;                     ///< plant preset ("paper", "ctms") or "" for a custom model
-  double reference_preview_s = 0.0;       ///< scenario control.reference_preview_s (0 = no preview)
-  int x_ref_preview_samples = 0;          ///< length of StepInput::x_ref_preview_m (0 = none)
+  /// How far ahead the runner shows the cart reference (scenario `control.reference_preview_s`, 0 = not at all):
+  /// StepInput::x_ref_preview_m then holds x_ref_preview_samples values, one per control period from t.
+  double reference_preview_s = 0.0;
+  int x_ref_preview_samples = 0;
 };
-
-/// One call of compute(): measured outputs and the reference, plus the true state for controllers explicitly
-/// configured as ideal full-state (never used by default).
-struct StepInput {
-  double t_s = 0.0;
-  const double* y = nullptr;           ///< measured outputs (noisy), ControllerContext::output_names order
-  int num_outputs = 0;
-  double x_ref_m = 0.0;                ///< cart position reference
-  const double* true_state = nullptr;  ///< x, x_dot, theta, theta_dot of the plant (for ideal full-state mode)
-  const double* x_ref_preview_m = nullptr;  ///< r(t + k T), k < ControllerContext::x_ref_preview_samples; null without
-};
-
-/// Hot-loop status: never throw from compute().
-enum class StepStatus : int { ok = 0, failed = 1 };
 
 /// Everything `ipbench design` prints about a configured controller.
 struct DesignReport {
   std::vector<std::pair<std::string, Eigen::MatrixXd>> gains;  ///< named gain matrices and design weights
   std::vector<std::pair<std::string, double>> scalars;         ///< named scalar results (gamma, rcond, ...)
-  /// The controller as a continuous LTI system from its input (the measured outputs, or the true state when
-  /// reads_true_state) to u. Absent for nonlinear controllers.
+  /// The controller as an LTI system from its input (the measured outputs, or the true state when
+  /// reads_true_state) to u, in time_base. Absent for nonlinear controllers.
   std::optional<StateSpace> state_space;
+  /// state_space is continuous (the default) or discrete with a period (then the loop analysis closes it with
+  /// the plant discretized by a zero-order hold at that period and judges stability by |z| < 1).
+  TimeBase time_base;
   bool reads_true_state = false;
   std::vector<std::string> warnings;
-  /// A YAML mapping as text (empty: none); each top-level key becomes a key of `ipbench design --json`.
+  /// Structured, controller-specific report (e.g. `parameters`, a rank report), as YAML text (a mapping; empty:
+  /// none); each top-level key becomes a key of `ipbench design --json`.
   std::string details_yaml;
 };
 
 /// Named counters of the run since the last reset() (e.g. QP iterations), written into metrics.json.
 using RunStatistics = std::vector<std::pair<std::string, double>>;
 
-/// The force the actuator applies for a requested u [N]: u clipped to +/- u_max_N (inf = unsaturated); the same
-/// definition the runner applies to what compute() returns.
-inline double saturate_force_N(double u_N, double u_max_N) { return u_N < -u_max_N ? -u_max_N : (u_N > u_max_N ? u_max_N : u_N); }
 
-/// A cart-pole controller. configure() may throw ConfigError (bad YAML) or any std::exception (design failed);
+/// A cart-pole controller. configure() may throw ConfigError (bad YAML) or any other exception (design failed);
 /// reset() and compute() should not throw (a throw from compute() fails that run) and compute() must not allocate.
+/// A controller that reads StepInput::true_state declares it in its class (the table's capabilities):
+///     static constexpr ipbench::ControllerCapabilities capabilities{/*reads_true_state=*/true};
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -227,7 +206,8 @@ class Controller {
   virtual void configure(ConfigBlock& block, const ControllerContext& context) = 0;
   /// Clears internal state for a new run (estimator, integrators).
   virtual void reset() = 0;
-  /// Writes the force on the cart [N] for this control period into u_N, saturated or not (the runner saturates).
+  /// Writes the force on the cart [N] for this control period into u_N, saturated or not: the runner applies
+  /// saturate_force_N to it either way, so a controller returns whichever keeps it simplest.
   virtual StepStatus compute(const StepInput& input, double& u_N) = 0;
   /// Gains, LTI form and notes of the configured design.
   virtual DesignReport design_report() const = 0;
@@ -311,6 +291,13 @@ inline std::string design_report_yaml(const DesignReport& r) {
       append_matrix(out, *m);
     }
   }
+  if (r.time_base.discrete) {
+    out += "\ntime_base: {type: discrete, period_s: ";
+    append_number(out, r.time_base.period_s);
+    out += "}";
+  } else {
+    out += "\ntime_base: {type: continuous}";
+  }
   out += "\nreads_true_state: ";
   out += r.reads_true_state ? "true" : "false";
   out += "\nwarnings: [";
@@ -340,18 +327,28 @@ inline ControllerContext to_context(const ipbench_controller_context& c) {
   ControllerContext ctx;
   if (!IPBENCH_PLUGIN_HAS_FIELD(&c, ipbench_controller_context, x_ref_preview_samples))
     throw ConfigError("ipbench handed a controller context older than plugin ABI 2.0");
-  using Mat4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
-  ctx.plant.A = Eigen::Map<const Mat4>(c.A);
-  ctx.plant.B = Eigen::Map<const Eigen::Vector4d>(c.B);
-  ctx.plant.C = Eigen::MatrixXd::Identity(4, 4);
-  ctx.plant.D = Eigen::MatrixXd::Zero(4, 1);
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  // ABI 2.1 hosts hand a model of any size; a 2.0 host only the 4-state one in A[16], B[4].
+  const bool sized = IPBENCH_PLUGIN_HAS_FIELD(&c, ipbench_controller_context, output_matrix_n) && c.num_states > 0 &&
+                     c.A_n && c.B_n;
+  const int n = sized ? c.num_states : 4;
+  ctx.plant.A = Eigen::Map<const RowMajor>(sized ? c.A_n : c.A, n, n);
+  ctx.plant.B = Eigen::Map<const Eigen::VectorXd>(sized ? c.B_n : c.B, n);
+  ctx.plant.C = Eigen::MatrixXd::Identity(n, n);
+  ctx.plant.D = Eigen::MatrixXd::Zero(n, 1);
+  static const char* const kCartPoleStates[] = {"x", "x_dot", "theta", "theta_dot"};
+  for (int i = 0; i < n; ++i)
+    ctx.state_names.emplace_back(sized && c.state_names && c.state_names[i] ? c.state_names[i]
+                                 : !sized                                 ? kCartPoleStates[i]
+                                                                          : "");
   ctx.design_model = c.design_model ? c.design_model : "";
   const int q = c.num_outputs > 0 ? c.num_outputs : 0;
-  ctx.output_matrix = Eigen::MatrixXd::Zero(q, 4);
+  const double* output_matrix = sized ? c.output_matrix_n : c.output_matrix;
+  ctx.output_matrix = Eigen::MatrixXd::Zero(q, n);
   for (int i = 0; i < q; ++i) {
     ctx.output_names.emplace_back(c.output_names && c.output_names[i] ? c.output_names[i] : "");
     ctx.noise_std.push_back(c.noise_std ? c.noise_std[i] : 0.0);
-    for (int j = 0; j < 4 && c.output_matrix; ++j) ctx.output_matrix(i, j) = c.output_matrix[i * 4 + j];
+    for (int j = 0; j < n && output_matrix; ++j) ctx.output_matrix(i, j) = output_matrix[i * n + j];
   }
   ctx.control_period_s = c.control_period_s;
   ctx.u_max_N = c.u_max_N;
@@ -359,6 +356,20 @@ inline ControllerContext to_context(const ipbench_controller_context& c) {
   ctx.reference_preview_s = c.reference_preview_s;
   ctx.x_ref_preview_samples = c.x_ref_preview_samples;
   return ctx;
+}
+
+// ControllerType::capabilities when the class declares it, else none.
+template <class T, class = void>
+struct declared_capabilities {
+  static constexpr ControllerCapabilities value{};
+};
+template <class T>
+struct declared_capabilities<T, std::void_t<decltype(T::capabilities)>> {
+  static constexpr ControllerCapabilities value = T::capabilities;
+};
+
+inline std::uint32_t capability_bits(const ControllerCapabilities& c) {
+  return c.reads_true_state ? static_cast<std::uint32_t>(IPBENCH_CAPABILITY_READS_TRUE_STATE) : 0u;
 }
 
 // One plugin instance: the author's controller and what the C functions hand out about it.
@@ -498,6 +509,7 @@ ipbench_plugin make_table(const char* name, const char* description, const char*
   t.design_report = &G::design_report;
   t.run_statistics = &G::run_statistics;
   t.last_error = &G::last_error;
+  t.capabilities = capability_bits(declared_capabilities<ControllerType>::value);
   return t;
 }
 

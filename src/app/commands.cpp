@@ -155,7 +155,11 @@ int command_design(const RunOptions& o, const std::string& controller, bool json
     out << "  plant: upright hinge qpos = " << j["plant"]["upright_hinge_qpos_rad"].dump() << " rad, actuator "
         << j["plant"]["actuator"].dump() << ", u_max_N = " << j["plant"]["u_max_N"].dump() << "\n";
     for (const auto& [k, v] : j["gains"].items()) out << "  " << k << " = " << v.dump() << "\n";
-    out << "  closed-loop poles: " << j["closed_loop_poles"].dump() << "\n";
+    if (j.value("closed_loop_poles_plane", "s") == "z")  // a discrete controller: z-plane poles, stable in |z| < 1
+      out << "  closed-loop poles (z, period " << j["state_space_time_base"]["period_s"].dump()
+          << " s): " << j["closed_loop_poles"].dump() << "\n";
+    else
+      out << "  closed-loop poles: " << j["closed_loop_poles"].dump() << "\n";
     for (const auto& w : j["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";
   }
   return 0;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "api/ipbench_plugin.h"
+#include "sim/run_watch.hpp"
 
 namespace ipbench::app {
 
@@ -164,6 +165,8 @@ const ipbench_host_config kHostConfig = {
 struct PluginLibrary {
   std::string path;
   const ipbench_plugin* table;
+  bool reads_true_state = false;  // the table declares IPBENCH_CAPABILITY_READS_TRUE_STATE (ABI 2.1)
+  bool sized_context = false;     // built against ABI 2.1 or later: reads a context of any size
 };
 
 // Reads the DesignReport the plugin wrote as YAML text (docs/plugins.md "Design report"); unknown keys are ignored
@@ -200,6 +203,18 @@ DesignReport parse_design_report(const std::string& text, const std::string& sou
         throw ConfigError(source + ": state_space: A, B, C, D have inconsistent shapes");
       r.state_space = std::move(sys);
     }
+    if (const YAML::Node tb = root["time_base"]) {
+      // {type: continuous} (the default) or {type: discrete, period_s: T}.
+      const std::string type = tb.IsMap() && tb["type"] ? tb["type"].as<std::string>() : tb.IsScalar() ? tb.as<std::string>() : "";
+      if (type == "discrete") {
+        r.time_base.discrete = true;
+        r.time_base.period_s = tb["period_s"] ? tb["period_s"].as<double>() : 0.0;
+        if (!(r.time_base.period_s > 0.0) || !std::isfinite(r.time_base.period_s))
+          throw ConfigError(source + ": time_base: a discrete state_space needs period_s > 0 (its sampling period [s])");
+      } else if (type != "continuous") {
+        throw ConfigError(source + ": time_base: expected {type: continuous} or {type: discrete, period_s: T}");
+      }
+    }
     if (root["reads_true_state"]) r.reads_true_state = root["reads_true_state"].as<bool>();
     for (const auto& w : root["warnings"]) r.warnings.push_back(w.as<std::string>());
     if (root["details"]) r.details = load_yaml_string(root["details"].as<std::string>(), source + ": details");
@@ -225,25 +240,45 @@ class PluginController final : public Controller {
     // The POD copy of the context; its strings and arrays live here during the call.
     ipbench_controller_context c{};
     c.struct_size = sizeof(ipbench_controller_context);
-    if (context.plant.A.rows() != 4 || context.plant.A.cols() != 4 || context.plant.B.rows() != 4 ||
-        context.plant.B.cols() != 1)
-      throw ConfigError(library_->path + ": plugins get a 4-state, 1-input design model, this one is " +
-                        std::to_string(context.plant.A.rows()) + " states");
-    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c.A) = context.plant.A;
-    Eigen::Map<Eigen::Vector4d>(c.B) = context.plant.B;
-    std::vector<const char*> names;
-    for (const auto& n : context.output_names) names.push_back(n.c_str());
+    const Eigen::Index n = context.plant.A.rows();
+    if (n < 1 || context.plant.A.cols() != n || context.plant.B.rows() != n || context.plant.B.cols() != 1)
+      throw ConfigError(library_->path + ": plugins get an n-state, 1-input design model; this one's A is " +
+                        std::to_string(n) + "x" + std::to_string(context.plant.A.cols()) + " and B " +
+                        std::to_string(context.plant.B.rows()) + "x" + std::to_string(context.plant.B.cols()));
+    // A plugin of ABI 2.0 reads only A[16], B[4] and the q x 4 output matrix: it cannot be handed another size.
+    if (n != 4 && !library_->sized_context)
+      throw ConfigError(library_->path + ": plugin '" + table_->name + "' was built against plugin ABI " +
+                        std::to_string(table_->abi_major) + "." + std::to_string(table_->abi_minor) +
+                        ", which knows only 4-state design models; this one has " + std::to_string(n) +
+                        " states: rebuild the plugin against plugin ABI 2.1 or later");
     const auto q = static_cast<Eigen::Index>(context.output_names.size());
-    std::vector<double> output_matrix(static_cast<std::size_t>(q) * 4, 0.0);
-    if (context.output_matrix.rows() == q && context.output_matrix.cols() == 4)
-      Eigen::Map<RowMajor>(output_matrix.data(), q, 4) = context.output_matrix;
+    // The model of any size (ABI 2.1), and the fixed 4-state fields of ABI 2.0 when it is that size.
+    RowMajor A = context.plant.A, output_matrix = RowMajor::Zero(q, n);
+    const Eigen::VectorXd B = context.plant.B;
+    if (context.output_matrix.rows() == q && context.output_matrix.cols() == n) output_matrix = context.output_matrix;
+    std::vector<double> output_matrix_4(static_cast<std::size_t>(q) * 4, 0.0);
+    if (n == 4) {
+      Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c.A) = context.plant.A;
+      Eigen::Map<Eigen::Vector4d>(c.B) = context.plant.B;
+      Eigen::Map<RowMajor>(output_matrix_4.data(), q, 4) = output_matrix;
+    }
+    std::vector<const char*> state_names;
+    for (const auto& s : context.state_names) state_names.push_back(s.c_str());
+    state_names.resize(static_cast<std::size_t>(n), "");
+    c.num_states = static_cast<int32_t>(n);
+    c.state_names = state_names.data();
+    c.A_n = A.data();
+    c.B_n = B.data();
+    c.output_matrix_n = output_matrix.data();
+    std::vector<const char*> names;
+    for (const auto& name : context.output_names) names.push_back(name.c_str());
     std::vector<double> noise_std(static_cast<std::size_t>(q), 0.0);
     for (Eigen::Index i = 0; i < q && i < static_cast<Eigen::Index>(context.noise_std.size()); ++i)
       noise_std[static_cast<std::size_t>(i)] = context.noise_std[static_cast<std::size_t>(i)];
     c.design_model = context.design_model.c_str();
     c.num_outputs = static_cast<int32_t>(q);
     c.output_names = names.data();
-    c.output_matrix = output_matrix.data();
+    c.output_matrix = output_matrix_4.data();
     c.noise_std = noise_std.data();
     c.control_period_s = context.control_period_s;
     c.u_max_N = context.u_max_N;
@@ -274,12 +309,16 @@ class PluginController final : public Controller {
 
   void reset() override { check(table_->reset(instance_), "reset"); }
 
+  bool reads_true_state() const override { return library_->reads_true_state; }
+
   StepStatus compute(const StepInput& input, double& u_N) override {
     step_.t_s = input.t_s;
     step_.y = input.y;
     step_.num_outputs = input.num_outputs;
     step_.x_ref_m = input.x_ref_m;
-    step_.true_state = input.true_state;
+    // An undeclared plugin never sees the true state: null, or in an isolated worker the guard page, whose read
+    // the supervisor reports as "read the true state without declaring it" (engine/process_pool.cpp).
+    step_.true_state = library_->reads_true_state ? input.true_state : sim::active_watch() ? guard_ : nullptr;
     step_.x_ref_preview_m = input.x_ref_preview_m;
     double u = 0.0;
     const ipbench_status s = table_->compute(instance_, &step_, &u);
@@ -299,7 +338,12 @@ class PluginController final : public Controller {
       check(table_->design_report(instance_, text.data(), text.size(), &length), "design_report");
     }
     text.resize(std::min(length, text.size() - 1));
-    return parse_design_report(text, library_->path + ": design report of '" + table_->name + "'");
+    const std::string source = library_->path + ": design report of '" + table_->name + "'";
+    DesignReport r = parse_design_report(text, source);
+    if (r.reads_true_state && !library_->reads_true_state)
+      throw ConfigError(source + ": says reads_true_state: true, but the plugin's table does not declare "
+                        "IPBENCH_CAPABILITY_READS_TRUE_STATE, so it is never handed the true state");
+    return r;
   }
 
   RunStatistics run_statistics() const override {
@@ -332,6 +376,7 @@ class PluginController final : public Controller {
   const ipbench_plugin* table_;
   void* instance_;
   ipbench_step_input step_{};
+  const double* guard_ = sim::true_state_guard();  // mapped once per process, before any compute()
 };
 
 // The smallest table of ABI 2.0: every field up to last_error. A plugin of a later 2.x minor has a larger one.
@@ -379,12 +424,15 @@ ControllerFactory load_plugin(const std::string& path) {
   for (const auto& [field, present] : required)
     if (!present) throw ConfigError(path + ": malformed plugin table: '" + field + "' is missing (null)");
 
-  auto library = std::make_shared<const PluginLibrary>(PluginLibrary{path, table});
+  const bool v2_1 = IPBENCH_PLUGIN_HAS_FIELD(table, ipbench_plugin, capabilities);
+  const bool reads_true_state = v2_1 && (table->capabilities & IPBENCH_CAPABILITY_READS_TRUE_STATE) != 0;
+  auto library = std::make_shared<const PluginLibrary>(PluginLibrary{path, table, reads_true_state, v2_1});
   ControllerFactory f;
   f.name = table->name;
   f.description = table->description ? table->description : "";
   f.default_yaml = table->default_yaml ? table->default_yaml : "";
   f.default_source = path;
+  f.capabilities.reads_true_state = reads_true_state;
   f.create = [library]() -> ControllerPtr {
     void* instance = library->table->create();
     if (!instance) return nullptr;  // the engine reports a factory that returned null

@@ -188,14 +188,27 @@ nlohmann::json design_json(const engine::Experiment& ex, const engine::Configure
     const control::StateSpace& k = *r.state_space;
     j["state_space"] = {{"A", matrix_json(k.A)}, {"B", matrix_json(k.B)}, {"C", matrix_json(k.C)},
                         {"D", matrix_json(k.D)}};
-    j["state_space_input"] = r.reads_true_state ? nlohmann::json(control::kStateNames)
+    j["state_space_input"] = r.reads_true_state ? nlohmann::json(context.state_names)
                                                 : nlohmann::json(context.output_names);
+    j["state_space_time_base"] = r.time_base.discrete
+                                     ? nlohmann::json{{"type", "discrete"}, {"period_s", r.time_base.period_s}}
+                                     : nlohmann::json{{"type", "continuous"}};
     const control::StateSpace plant = engine::plant_seen_by(context, r);
-    j["closed_loop_poles"] = complex_json(control::sorted_eigenvalues(control::closed_loop_matrix(plant, k)));
-    // H-infinity norm from the cart force F (entering like u) to theta of that loop; null when it is unstable.
-    const control::HinfNorm h = control::hinf_norm(control::disturbance_to_state(plant, k, 2));
-    j["hinf_norm_F_to_theta"] = h.stable ? nlohmann::json(h.value) : nlohmann::json(nullptr);
-    j["hinf_norm_F_to_theta_peak_rad_s"] = h.stable ? nlohmann::json(h.peak_frequency_rad_s) : nlohmann::json(nullptr);
+    // Closed in the report's time base: z-plane poles (plant under a zero-order hold) for a discrete controller.
+    const engine::LoopPoles loop = engine::closed_loop_poles(context, r);
+    j["closed_loop_poles"] = complex_json(loop.poles);
+    j["closed_loop_poles_plane"] = r.time_base.discrete ? "z" : "s";
+    j["closed_loop_stable"] = loop.stable;
+    if (r.time_base.discrete) {
+      j["closed_loop_poles_continuous_equivalent"] = complex_json(loop.continuous_poles);  // ln(z) / period
+      j["hinf_norm_F_to_theta"] = nullptr;  // a continuous-time measure: not defined for a discrete loop here
+      j["hinf_norm_F_to_theta_peak_rad_s"] = nullptr;
+    } else {
+      // H-infinity norm from the cart force F (entering like u) to theta of that loop; null when it is unstable.
+      const control::HinfNorm h = control::hinf_norm(control::disturbance_to_state(plant, k, 2));
+      j["hinf_norm_F_to_theta"] = h.stable ? nlohmann::json(h.value) : nlohmann::json(nullptr);
+      j["hinf_norm_F_to_theta_peak_rad_s"] = h.stable ? nlohmann::json(h.peak_frequency_rad_s) : nlohmann::json(nullptr);
+    }
   } else {
     j["state_space"] = nullptr;
     j["closed_loop_poles"] = nullptr;

@@ -62,6 +62,20 @@ Eigen::MatrixXd sampled_closed_loop_matrix(const StateSpace& plant, const StateS
   return M;
 }
 
+Eigen::MatrixXd discrete_closed_loop_matrix(const StateSpace& plant, const StateSpace& controller, double dt_s) {
+  (void)closed_loop_matrix(plant, controller);  // the same size checks
+  const Eigen::Index n = plant.A.rows(), nc = controller.A.rows();
+  const DiscreteSystem p = zoh_discretize(plant.A, plant.B, dt_s);
+  Eigen::MatrixXd M(n + nc, n + nc);
+  M.topLeftCorner(n, n) = p.Ad + p.Bd * controller.D * plant.C;
+  if (nc > 0) {
+    M.topRightCorner(n, nc) = p.Bd * controller.C;
+    M.bottomLeftCorner(nc, n) = controller.B * plant.C;
+    M.bottomRightCorner(nc, nc) = controller.A;
+  }
+  return M;
+}
+
 double spectral_radius(const Eigen::MatrixXd& M) {
   if (M.size() == 0) return 0.0;
   return Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues().cwiseAbs().maxCoeff();

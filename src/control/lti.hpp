@@ -25,6 +25,10 @@ Eigen::MatrixXd closed_loop_matrix(const StateSpace& plant, const StateSpace& co
 /// closed-loop matrix over [x; xc]. Its spectral radius < 1 means the sampled loop is stable.
 Eigen::MatrixXd sampled_closed_loop_matrix(const StateSpace& plant, const StateSpace& controller, double dt_s);
 
+/// A plant (D = 0) under a zero-order hold of period dt_s with a controller that is already discrete at that
+/// period (xc[k+1] = Ac xc[k] + Bc y[k], u[k] = Cc xc[k] + Dc y[k]): the discrete closed-loop matrix over [x; xc].
+Eigen::MatrixXd discrete_closed_loop_matrix(const StateSpace& plant, const StateSpace& discrete_controller, double dt_s);
+
 /// Largest eigenvalue modulus.
 double spectral_radius(const Eigen::MatrixXd& M);
 

@@ -1,6 +1,11 @@
 #include "engine/experiment.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+
+#include "control/lti.hpp"
 
 #include "sim/run_watch.hpp"
 
@@ -66,6 +71,7 @@ ControllerContext make_context(const sim::Scenario& s, const plant::CartPoleMode
   } catch (const std::exception& e) {
     throw ConfigError(s.file + ": plant.design_model: cannot build the " + s.design_model + " model: " + e.what());
   }
+  for (const auto& name : control::kStateNames) c.state_names.emplace_back(name);
   c.output_names = s.sensors.outputs;
   c.output_matrix = control::output_matrix(s.sensors.outputs);
   c.noise_std = s.sensors.noise_std;
@@ -100,6 +106,11 @@ ConfiguredController configure_controller(const sim::Scenario& s, const sim::Con
   } catch (const std::exception& e) {
     throw ConfigError(s.file + ": controllers." + entry.name + ": design failed: " + e.what());
   }
+  // The true state goes only to instances that read it in their configuration, and only a type that declared
+  // so up front may say that (sim::ClosedLoop hands every other controller a null true_state).
+  if (cc.controller->reads_true_state() && !it->capabilities.reads_true_state)
+    throw ConfigError(s.file + ": controllers." + entry.name + ": this configuration of '" + entry.type +
+                      "' reads the true state, but its type does not declare capabilities.reads_true_state");
   cc.resolved_block = block.resolved();
   return cc;
 }
@@ -107,8 +118,32 @@ ConfiguredController configure_controller(const sim::Scenario& s, const sim::Con
 }  // namespace
 
 control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report) {
+  const Eigen::Index n = context.plant.A.rows();
   return control::measured_plant(context.plant,
-                                 report.reads_true_state ? Eigen::MatrixXd::Identity(4, 4) : context.output_matrix);
+                                 report.reads_true_state ? Eigen::MatrixXd::Identity(n, n) : context.output_matrix);
+}
+
+LoopPoles closed_loop_poles(const ControllerContext& context, const DesignReport& report) {
+  if (!report.state_space) throw ConfigError("closed_loop_poles: the design report has no state_space");
+  const control::StateSpace plant = plant_seen_by(context, report);
+  LoopPoles l;
+  l.time_base = report.time_base;
+  if (!report.time_base.discrete) {
+    l.poles = control::sorted_eigenvalues(control::closed_loop_matrix(plant, *report.state_space));
+    l.continuous_poles = l.poles;
+    l.stability_measure = l.poles.size() ? l.poles.real().maxCoeff() : -std::numeric_limits<double>::infinity();
+    l.stable = l.stability_measure < 0.0;
+    return l;
+  }
+  const double T = report.time_base.period_s;
+  if (!(T > 0.0) || !std::isfinite(T))
+    throw ConfigError("design report: time_base discrete needs a positive, finite period_s, got " + std::to_string(T));
+  l.poles = control::sorted_eigenvalues(control::discrete_closed_loop_matrix(plant, *report.state_space, T));
+  l.continuous_poles.resize(l.poles.size());
+  for (Eigen::Index i = 0; i < l.poles.size(); ++i) l.continuous_poles(i) = std::log(l.poles(i)) / T;
+  l.stability_measure = l.poles.size() ? l.poles.cwiseAbs().maxCoeff() : 0.0;
+  l.stable = l.stability_measure < 1.0;
+  return l;
 }
 
 Experiment::Experiment(sim::Scenario scenario, Catalog catalog, ConfigureWhen when)

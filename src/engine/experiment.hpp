@@ -35,6 +35,19 @@ YAML::Node merged_block(const YAML::Node& defaults, const YAML::Node& user);
 /// controller reads the true state; D = 0. Pair it with the report's state_space for closed-loop analysis.
 control::StateSpace plant_seen_by(const ControllerContext& context, const DesignReport& report);
 
+/// The closed loop of a linear design (report.state_space) with the plant it sees, in the report's time base: a
+/// continuous controller closes the continuous plant (poles s, stable when every Re s < 0); a discrete one the
+/// plant discretized by a zero-order hold at its period (poles z, stable when every |z| < 1).
+struct LoopPoles {
+  TimeBase time_base;
+  Eigen::VectorXcd poles;               ///< s (continuous) or z (discrete), sorted
+  Eigen::VectorXcd continuous_poles;    ///< s, or ln(z) / period for a discrete loop (its continuous equivalents)
+  bool stable = false;
+  double stability_measure = 0.0;       ///< max Re s (stable < 0) or max |z| (stable < 1)
+};
+/// Throws ConfigError when the report has no state_space or a discrete one without a positive period.
+LoopPoles closed_loop_poles(const ControllerContext& context, const DesignReport& report);
+
 /// When an experiment configures the scenario's controllers: in its constructor, or later, one by one, by the
 /// caller (in isolated worker processes, say, so that a controller that crashes in configure() cannot take the
 /// caller with it).

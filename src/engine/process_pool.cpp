@@ -173,6 +173,7 @@ struct Slot {
   sim::RunWatch watch;
   std::atomic<int> crash_signal{0};
   std::atomic<int> near_memory_limit{0};  // the crash came with the address space at its limit
+  std::atomic<int> read_true_state{0};    // the crash was a read of sim::true_state_guard(): an undeclared true_state
   std::int64_t memory_limit_bytes = 0;    // the worker's RLIMIT_AS (0: none)
 };
 
@@ -191,9 +192,11 @@ std::int64_t address_space_bytes() {
   return pages * static_cast<std::int64_t>(::sysconf(_SC_PAGESIZE));
 }
 
-extern "C" void on_crash_signal(int sig) {
+extern "C" void on_crash_signal(int sig, siginfo_t* info, void* /*context*/) {
   if (g_slot) {
     g_slot->crash_signal.store(sig);
+    if ((sig == SIGSEGV || sig == SIGBUS) && info && sim::is_true_state_guard(info->si_addr))
+      g_slot->read_true_state.store(1);
     const std::int64_t limit = g_slot->memory_limit_bytes;
     if (limit > 0) {
       const std::int64_t used = address_space_bytes();
@@ -211,8 +214,8 @@ void install_crash_handlers() {
   ss.ss_size = sizeof alt_stack;
   ::sigaltstack(&ss, nullptr);  // a stack overflow in a plugin still reaches the handler
   struct sigaction sa {};
-  sa.sa_handler = on_crash_signal;
-  sa.sa_flags = SA_ONSTACK | SA_RESETHAND;
+  sa.sa_sigaction = on_crash_signal;
+  sa.sa_flags = SA_ONSTACK | SA_RESETHAND | SA_SIGINFO;
   sigemptyset(&sa.sa_mask);
   for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::sigaction(sig, &sa, nullptr);
 }
@@ -244,6 +247,7 @@ void install_crash_handlers() {
   (void)memory_MiB;
 #endif
   slot->memory_limit_bytes = limit;
+  slot->read_true_state.store(0);
   install_crash_handlers();
   sim::set_active_watch(&slot->watch);
   for (;;) {
@@ -562,6 +566,7 @@ class Supervisor {
     const std::string where = where_text(slot.watch);
     const double t_s = run_time_s(slot.watch);
     const bool near_limit = slot.near_memory_limit.load() != 0;
+    const bool read_true_state = slot.read_true_state.load() != 0;
     const int status = reap(k);
     if (!item) return;
     WorkerFailure f;
@@ -574,6 +579,11 @@ class Supervisor {
       } else if (sig == SIGKILL) {
         f = {sim::FailureReason::controller_out_of_memory,
              fmt::format("worker killed by SIGKILL {} (not by ipbench: the kernel's out-of-memory killer?)", where)};
+      } else if (read_true_state) {
+        f = {sim::FailureReason::controller_crashed,
+             fmt::format("worker died from {} {}: the controller read the true state (StepInput::true_state) without "
+                         "declaring that it reads it (IPBENCH_CAPABILITY_READS_TRUE_STATE, docs/plugins.md)",
+                         signal_text(sig), where)};
       } else {
         f = {sim::FailureReason::controller_crashed, fmt::format("worker died from {} {}", signal_text(sig), where)};
       }
@@ -738,6 +748,8 @@ std::string encode_linear_design(const DesignReport& r) {
   Writer w;
   w.pod<std::uint8_t>(r.reads_true_state);
   w.pod<std::uint8_t>(r.state_space.has_value());
+  w.pod<std::uint8_t>(r.time_base.discrete);
+  w.pod<double>(r.time_base.period_s);
   if (r.state_space) {
     w.matrix(r.state_space->A);
     w.matrix(r.state_space->B);
@@ -751,7 +763,10 @@ DesignReport decode_linear_design(const std::string& bytes) {
   Reader in(bytes);
   DesignReport r;
   r.reads_true_state = in.pod<std::uint8_t>() != 0;
-  if (in.pod<std::uint8_t>()) {
+  const bool has_state_space = in.pod<std::uint8_t>() != 0;
+  r.time_base.discrete = in.pod<std::uint8_t>() != 0;
+  r.time_base.period_s = in.pod<double>();
+  if (has_state_space) {
     control::StateSpace k;
     k.A = in.matrix();
     k.B = in.matrix();

@@ -117,7 +117,7 @@ sim::RunResult failed_run(const WorkerFailure& failure);
 /// The codec of closed-loop runs.
 Codec<sim::RunResult> run_codec();
 
-/// The linear part of a design report (state_space, reads_true_state) as bytes and back: what loop analysis needs.
+/// The linear part of a design report (state_space, time_base, reads_true_state) as bytes and back: what loop analysis needs.
 std::string encode_linear_design(const DesignReport& report);
 DesignReport decode_linear_design(const std::string& bytes);
 

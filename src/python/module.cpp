@@ -176,15 +176,18 @@ PYBIND11_MODULE(_ipbench, m) {
       d["description"] = f.description;
       d["source"] = f.default_source;
       d["default_yaml"] = f.default_yaml;
+      d["reads_true_state"] = f.capabilities.reads_true_state;
       out.append(d);
     }
     return out;
   });
 
   m.def("register", [](const std::string& name, py::object cls, const std::string& default_yaml, const std::string& source,
-                       const std::string& description) {
-    app::register_session_controller(python::python_factory(name, std::move(cls), default_yaml, source, description));
-  });
+                       const std::string& description, bool reads_true_state) {
+    app::register_session_controller(
+        python::python_factory(name, std::move(cls), default_yaml, source, description, reads_true_state));
+  }, py::arg("name"), py::arg("cls"), py::arg("default_yaml"), py::arg("source"), py::arg("description"),
+     py::arg("reads_true_state") = false);
   m.def("unregister", [](const std::string& name) { return app::unregister_session_controller(name); });
 
   m.def("table4", [](const report::Table4Options& options, bool merge, const std::vector<std::string>& merge_dirs) {

@@ -159,7 +159,7 @@ Eigen::MatrixXd numpy_to_matrix(const py::handle& h, const std::string& what) {
 
 class PyController final : public Controller {
  public:
-  explicit PyController(py::object instance) : instance_(std::move(instance)) {}
+  PyController(py::object instance, bool declared) : instance_(std::move(instance)), declared_(declared) {}
   ~PyController() override {
     py::gil_scoped_acquire gil;
     compute_ = py::object();
@@ -176,6 +176,7 @@ class PyController final : public Controller {
     ctx["A"] = matrix_to_numpy(context.plant.A);
     ctx["B"] = matrix_to_numpy(context.plant.B);
     ctx["C"] = matrix_to_numpy(context.output_matrix);
+    ctx["state_names"] = py::cast(context.state_names);
     ctx["output_names"] = py::cast(context.output_names);
     ctx["noise_std"] = py::array_t<double>(static_cast<py::ssize_t>(context.noise_std.size()), context.noise_std.data());
     ctx["control_period_s"] = context.control_period_s;
@@ -201,11 +202,23 @@ class PyController final : public Controller {
     *alive = false;
     for (const auto& c : *b.children) c->finish();
     block.finish();
+    // The configured choice: what configure() set as self.reads_true_state, else the class's declaration (the
+    // engine refuses a yes from a class that did not declare it).
+    reads_true_state_ = declared_;
+    if (py::hasattr(instance_, "__dict__")) {
+      const py::dict own = instance_.attr("__dict__");
+      if (own.contains("reads_true_state")) reads_true_state_ = py::bool_(own["reads_true_state"]);
+    }
 
     // The step handed to compute(): made once, its arrays refilled in place at every step.
     step_ = ipb.attr("Step")();
     step_.attr("y") = owned_vector(static_cast<std::size_t>(num_outputs_), y_, false);
-    step_.attr("true_state") = owned_vector(4, state_, false);
+    // Undeclared: an object whose every use raises an error naming the declaration (never the true state).
+    const auto n = static_cast<std::size_t>(context.plant.A.rows());
+    num_states_ = n;
+    state_ = nullptr;
+    step_.attr("true_state") = reads_true_state_ ? py::object(owned_vector(n, state_, false))
+                                                 : ipb.attr("UndeclaredTrueState")();
     step_.attr("x_ref_preview_m") =
         preview_samples_ > 0 ? py::object(owned_vector(static_cast<std::size_t>(preview_samples_), preview_, false))
                              : py::object(py::none());
@@ -231,7 +244,7 @@ class PyController final : public Controller {
     if (input.num_outputs != num_outputs_ || !compute_) return StepStatus::failed;
     const PyGILState_STATE gil = PyGILState_Ensure();
     std::memcpy(y_, input.y, sizeof(double) * static_cast<std::size_t>(num_outputs_));
-    if (input.true_state) std::memcpy(state_, input.true_state, sizeof(double) * 4);
+    if (state_ && input.true_state) std::memcpy(state_, input.true_state, sizeof(double) * num_states_);
     if (preview_ && input.x_ref_preview_m)
       std::memcpy(preview_, input.x_ref_preview_m, sizeof(double) * static_cast<std::size_t>(preview_samples_));
     PyObject* t = PyFloat_FromDouble(input.t_s);
@@ -291,11 +304,33 @@ class PyController final : public Controller {
       sys.D = numpy_to_matrix(ss["D"], "state_space D");
       r.state_space = sys;
     }
+    if (d.contains("time_base")) {
+      // "continuous" (the default), or {"type": "discrete", "period_s": T}.
+      const py::object tb = d["time_base"];
+      std::string type;
+      double period_s = 0.0;
+      if (py::isinstance<py::str>(tb)) {
+        type = tb.cast<std::string>();
+      } else if (py::isinstance<py::dict>(tb)) {
+        const py::dict t = py::reinterpret_borrow<py::dict>(tb);
+        type = t.contains("type") ? py::str(t["type"]).cast<std::string>() : "";
+        if (t.contains("period_s")) period_s = t["period_s"].cast<double>();
+      }
+      if (type == "discrete") {
+        if (!(period_s > 0.0) || !std::isfinite(period_s))
+          throw ConfigError("design_report(): time_base: a discrete state_space needs period_s > 0 [s]");
+        r.time_base = TimeBase::sampled(period_s);
+      } else if (type != "continuous") {
+        throw ConfigError("design_report(): time_base: expected \"continuous\" or {\"type\": \"discrete\", \"period_s\": T}");
+      }
+    }
     if (d.contains("reads_true_state")) r.reads_true_state = d["reads_true_state"].cast<bool>();
     if (d.contains("warnings"))
       for (const auto& w : d["warnings"]) r.warnings.push_back(py::str(w));
     return r;
   }
+
+  bool reads_true_state() const override { return reads_true_state_; }
 
   RunStatistics run_statistics() const override {
     py::gil_scoped_acquire gil;
@@ -317,6 +352,9 @@ class PyController final : public Controller {
   py::str name_t_, name_x_ref_;
   int num_outputs_ = 0;
   int preview_samples_ = 0;
+  bool declared_ = false;           // the class declared reads_true_state (ControllerFactory::capabilities)
+  bool reads_true_state_ = false;   // this configuration reads it
+  std::size_t num_states_ = 0;
   double* y_ = nullptr;        // owned by step_.y's capsule
   double* state_ = nullptr;    // owned by step_.true_state's capsule
   double* preview_ = nullptr;  // owned by step_.x_ref_preview_m's capsule
@@ -327,7 +365,7 @@ PyGILState_STATE g_fork_gil;
 }  // namespace
 
 ControllerFactory python_factory(const std::string& name, py::object cls, const std::string& default_yaml,
-                                 const std::string& source, const std::string& description) {
+                                 const std::string& source, const std::string& description, bool reads_true_state) {
   // The class lives as long as the factory (and every copy of it in a catalog).
   auto holder = std::shared_ptr<py::object>(new py::object(std::move(cls)), [](py::object* p) {
     if (Py_IsInitialized()) {
@@ -340,7 +378,8 @@ ControllerFactory python_factory(const std::string& name, py::object cls, const 
   f.description = description;
   f.default_yaml = default_yaml;
   f.default_source = source;
-  f.create = [holder, name]() -> ControllerPtr {
+  f.capabilities.reads_true_state = reads_true_state;
+  f.create = [holder, name, reads_true_state]() -> ControllerPtr {
     py::gil_scoped_acquire gil;
     py::object instance;
     try {
@@ -348,7 +387,7 @@ ControllerFactory python_factory(const std::string& name, py::object cls, const 
     } catch (py::error_already_set& e) {
       throw ConfigError(name + ": creating the Python controller raised " + python_error_text(e));
     }
-    return ControllerPtr(new PyController(std::move(instance)));
+    return ControllerPtr(new PyController(std::move(instance), reads_true_state));
   };
   return f;
 }

@@ -12,9 +12,11 @@
 namespace ipbench::python {
 
 /// A factory that makes controllers from the Python class `cls` (instances of a subclass of ipbench.Controller);
-/// `default_yaml` is its defaults block, `source` names where it came from in messages.
+/// `default_yaml` is its defaults block, `source` names where it came from in messages; reads_true_state is the
+/// class's declaration (ControllerFactory::capabilities): only then does step.true_state hold the true state.
 ControllerFactory python_factory(const std::string& name, pybind11::object cls, const std::string& default_yaml,
-                                 const std::string& source, const std::string& description);
+                                 const std::string& source, const std::string& description,
+                                 bool reads_true_state = false);
 
 /// Binds ipbench._ipbench.Block: the controller's YAML block during configure(), read through ConfigBlock so that
 /// bad values and unknown keys get the file, line and key of every other controller's errors.

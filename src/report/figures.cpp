@@ -142,8 +142,8 @@ void write_figures(const FigureInputs& in) {
     for (const auto& c : in.controllers) {
       const DesignReport r = in.design(c);
       if (!r.state_space) continue;
-      const control::StateSpace p = engine::plant_seen_by(in.context, r);
-      const Eigen::VectorXcd cl = control::sorted_eigenvalues(control::closed_loop_matrix(p, *r.state_space));
+      // A discrete controller's poles as their continuous equivalents ln(z) / T (the axes are in 1/s).
+      const Eigen::VectorXcd cl = engine::closed_loop_poles(in.context, r).continuous_poles;
       Series s;
       s.label = c;
       for (Eigen::Index i = 0; i < cl.size(); ++i) {
@@ -168,7 +168,7 @@ void write_figures(const FigureInputs& in) {
     systems.emplace_back("open loop", open);
     for (const auto& c : in.controllers) {
       const DesignReport r = in.design(c);
-      if (!r.state_space) continue;
+      if (!r.state_space || r.time_base.discrete) continue;  // a continuous-time Bode plot
       const control::StateSpace p = engine::plant_seen_by(in.context, r);
       systems.emplace_back("with " + c, control::closed_loop_system(p, *r.state_space, Bw, Cz));
     }

@@ -217,10 +217,16 @@ json Table4Runner::linear_json(const std::string& preset, const std::string& nam
   const DesignReport r = engine::watched_design_report(*ex.configure(entry(preset, name)).controller, ex.scenario());
   if (!r.state_space) return {{"linear", false}};
   const control::StateSpace plant = engine::plant_seen_by(ex.context(), r);
-  const Eigen::VectorXcd poles = control::sorted_eigenvalues(control::closed_loop_matrix(plant, *r.state_space));
+  // A discrete controller's loop is closed with the plant under a zero-order hold; its poles are reported as their
+  // continuous equivalents ln(z) / T, so max_real_pole keeps its meaning. Margins are a continuous-time analysis.
+  const engine::LoopPoles loop = engine::closed_loop_poles(ex.context(), r);
+  const Eigen::VectorXcd& poles = loop.continuous_poles;
   double max_re = -std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < poles.size(); ++i) max_re = std::max(max_re, poles(i).real());
-  const control::LoopMargins m = control::loop_margins(plant, *r.state_space);
+  const control::LoopMargins m =
+      r.time_base.discrete ? control::LoopMargins{std::numeric_limits<double>::quiet_NaN(), 0.0,
+                                                  std::numeric_limits<double>::quiet_NaN(), 0.0}
+                           : control::loop_margins(plant, *r.state_space);
   auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   return {{"linear", true},
           {"max_real_pole", max_re},

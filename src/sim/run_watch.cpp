@@ -1,11 +1,37 @@
 #include "sim/run_watch.hpp"
 
+#include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
+
+#include <cstdint>
 
 namespace ipbench::sim {
 
 namespace {
 std::atomic<RunWatch*> g_watch{nullptr};
+}
+
+namespace {
+std::atomic<const char*> g_guard{nullptr};
+std::size_t guard_size() { return static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)); }
+}  // namespace
+
+const double* true_state_guard() {
+  static const char* page = [] {
+    void* p = ::mmap(nullptr, guard_size(), PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    const char* c = p == MAP_FAILED ? nullptr : static_cast<const char*>(p);
+    g_guard.store(c);
+    return c;
+  }();
+  return reinterpret_cast<const double*>(page);
+}
+
+bool is_true_state_guard(const void* addr) noexcept {
+  const char* page = g_guard.load();
+  if (!page || !addr) return false;
+  const auto a = reinterpret_cast<std::uintptr_t>(addr), p = reinterpret_cast<std::uintptr_t>(page);
+  return a >= p && a - p < 4096;  // a read of true_state[i], i < 512
 }
 
 RunWatch* active_watch() { return g_watch.load(std::memory_order_relaxed); }

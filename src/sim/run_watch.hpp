@@ -24,6 +24,14 @@ static_assert(std::atomic<double>::is_always_lock_free && std::atomic<std::int64
 RunWatch* active_watch();
 /// Installs the watch of this process (engine/process_pool does, in each worker it forks).
 void set_active_watch(RunWatch* watch);
+/// The true state handed, in isolated workers, to a plugin that did not declare it reads the true state: a page that
+/// may not be read (PROT_NONE, mapped once per process, inherited by forked workers), so such a read kills the
+/// worker with SIGSEGV at an address the supervisor recognizes (is_true_state_guard) and the run fails with a
+/// message naming the true state instead of a bare crash. Null when the page cannot be mapped.
+const double* true_state_guard();
+/// Whether addr lies in the guard page of true_state_guard() (async-signal-safe: reads one pointer).
+bool is_true_state_guard(const void* addr) noexcept;
+
 /// CLOCK_MONOTONIC [ns], the clock every deadline is measured on.
 std::int64_t monotonic_ns();
 

@@ -67,6 +67,9 @@ void ClosedLoop::reset() {
   }
   data_.reset(scenario_.initial_state);
   controller_.reset();
+  // Only a controller whose configuration reads the true state gets it (its type declared the capability, which
+  // engine::configure_controller checks); every other one sees a null StepInput::true_state.
+  pass_true_state_ = controller_.reads_true_state();
   noise_rng_.seed(scenario_.seed);
   normal_.reset();
   u_hold_N_ = 0.0;
@@ -102,7 +105,7 @@ bool ClosedLoop::step() {
     in.y = y_.data();
     in.num_outputs = static_cast<int>(y_.size());
     in.x_ref_m = scenario_.reference.at(t);
-    in.true_state = s.data();
+    in.true_state = pass_true_state_ ? s.data() : nullptr;
     if (!x_ref_preview_.empty()) {
       for (std::size_t k = 0; k < x_ref_preview_.size(); ++k)
         x_ref_preview_[k] = scenario_.reference.at(t + static_cast<double>(k) * scenario_.control_period_s);

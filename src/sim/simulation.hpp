@@ -78,6 +78,7 @@ class ClosedLoop {
   double failure_time_s_ = 0.0;
   std::array<char, 256> failure_detail_{};  // why the run failed, one line
   bool done_ = false;
+  bool pass_true_state_ = false;  // the controller reads the true state (asked at reset())
   RunWatch* watch_ = nullptr;        // published progress for a supervising process (null: none)
 };
 

@@ -13,11 +13,11 @@ import os as _os
 import numpy as _np
 
 from .errors import Error, RunError, ScenarioError
-from ._types import Context, Controller, Step
+from ._types import Context, Controller, Step, UndeclaredTrueState
 from . import _ipbench
 
 __all__ = [
-    "Controller", "Context", "Step", "Result", "CommandResult", "Error", "RunError", "ScenarioError",
+    "Controller", "Context", "Step", "UndeclaredTrueState", "Result", "CommandResult", "Error", "RunError", "ScenarioError",
     "run", "design", "linearize", "controllers", "register", "unregister", "table4", "merge", "render", "report", "sweep",
     "tune",
     "version",
@@ -33,12 +33,14 @@ def version():
 
 # ---- controllers written in Python -----------------------------------------------------------------------------
 
-def register(name, cls, defaults_yaml="", description=""):
+def register(name, cls, defaults_yaml="", description="", reads_true_state=None):
     """Makes the Controller subclass ``cls`` a controller type named ``name`` for this process.
 
     defaults_yaml: its default block as YAML text, or the path of a YAML file (messages then name its lines);
-    it may declare ``tunables:`` and ``by_preset:`` as a built-in's default.yaml does. A name already registered
-    (or a built-in's) raises ScenarioError; unregister() it first."""
+    it may declare ``tunables:`` and ``by_preset:`` as a built-in's default.yaml does. reads_true_state: whether
+    its compute() may read step.true_state (default: the class attribute ``cls.reads_true_state``, False unless
+    set); an undeclared controller never gets the true state. A name already registered (or a built-in's) raises
+    ScenarioError; unregister() it first."""
     if not (isinstance(cls, type) and issubclass(cls, Controller)):
         raise TypeError(f"register({name!r}, ...): expected a subclass of ipbench.Controller, got {cls!r}")
     source = f"python:{cls.__module__}.{cls.__qualname__}"
@@ -47,7 +49,8 @@ def register(name, cls, defaults_yaml="", description=""):
         source = text
         with open(text, encoding="utf-8") as f:
             text = f.read()
-    _ipbench.register(name, cls, text, source, description or (cls.__doc__ or "").strip().split("\n")[0])
+    declared = bool(cls.reads_true_state if reads_true_state is None else reads_true_state)
+    _ipbench.register(name, cls, text, source, description or (cls.__doc__ or "").strip().split("\n")[0], declared)
 
 
 def unregister(name):

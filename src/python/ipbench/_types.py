@@ -5,8 +5,8 @@ adapter (src/python/py_controller.cpp) by name."""
 class Context:
     """What configure() is told about the plant and the loop (all SI units).
 
-    A (4x4), B (4x1): the continuous design model, state x [m], x_dot [m/s], theta [rad], theta_dot [rad/s], input
-    the cart force [N]; C (q x 4): y = C x (+ noise); output_names: the q measured outputs, in the order of step.y;
+    A (n x n), B (n x 1): the continuous design model, its n states named by state_names (x [m], x_dot [m/s],
+    theta [rad], theta_dot [rad/s] for the cart-pole), input the cart force [N]; C (q x n): y = C x (+ noise); output_names: the q measured outputs, in the order of step.y;
     noise_std: their sensor noise std; control_period_s: compute() is called every period, u held between calls;
     u_max_N: the actuator's saturation (inf: none); preset: "paper", "ctms" or "" (a custom model);
     design_model: "analytic" or "mujoco"; reference_preview_s, x_ref_preview_samples: the cart reference preview.
@@ -21,8 +21,8 @@ class Context:
 
 class Step:
     """One call of compute(): t_s [s]; y, the measured outputs (noisy, context.output_names order; NumPy, read
-    only); x_ref_m, the cart reference [m]; true_state, the plant's x, x_dot, theta, theta_dot (for ideal
-    full-state designs only); x_ref_preview_m, r(t + k T) for k = 0 .. context.x_ref_preview_samples - 1 (or None).
+    only); x_ref_m, the cart reference [m]; true_state, the plant's state in context.state_names order, only for
+    a controller that declares ``reads_true_state = True`` (otherwise an UndeclaredTrueState whose every use raises); x_ref_preview_m, r(t + k T) for k = 0 .. context.x_ref_preview_samples - 1 (or None).
 
     The same object and arrays are refilled at every step: copy what you keep beyond the call."""
 
@@ -30,6 +30,31 @@ class Step:
 
     def __repr__(self):
         return f"Step(t_s={self.t_s!r}, y={self.y!r}, x_ref_m={self.x_ref_m!r})"
+
+
+class UndeclaredTrueState:
+    """What step.true_state is for a controller that did not declare ``reads_true_state = True``: every use raises
+    a RuntimeError that says so (the run then fails with controller_exception naming the true state)."""
+
+    __slots__ = ()
+    _MESSAGE = ("step.true_state read by a controller that does not declare reads_true_state = True (a class "
+                "attribute, or ipbench.register(..., reads_true_state=True)): only declared full-state controllers "
+                "are handed the true state")
+
+    def _fail(self, *args, **kwargs):
+        raise RuntimeError(UndeclaredTrueState._MESSAGE)
+
+    __getitem__ = __iter__ = __len__ = __array__ = __float__ = _fail
+    __matmul__ = __rmatmul__ = __mul__ = __rmul__ = __add__ = __radd__ = __sub__ = __rsub__ = __neg__ = _fail
+
+    def __getattr__(self, name):
+        self._fail()
+
+    def __bool__(self):
+        return False
+
+    def __repr__(self):
+        return "UndeclaredTrueState()"
 
 
 class Controller:
@@ -46,9 +71,16 @@ class Controller:
     or a value that is not a number fails this controller's run (controller_exception, controller_nan); the other
     controllers go on.
     design_report() (optional) -> {"gains": {name: array}, "scalars": {name: float}, "state_space": {"A", "B",
-    "C", "D"}, "warnings": [str]}: what ``ipbench.design()`` reports.
+    "C", "D"}, "time_base": "continuous" (default) or {"type": "discrete", "period_s": T}, "reads_true_state": bool,
+    "warnings": [str]}: what ``ipbench.design()`` reports. With a discrete time_base the loop is closed with the
+    plant under a zero-order hold at T and its poles are z-plane poles (stable when |z| < 1).
+    reads_true_state (class attribute, default False): the class declares that compute() may read step.true_state;
+    configure() may set self.reads_true_state = False for a configuration that does not. Undeclared controllers get
+    an UndeclaredTrueState instead of the state.
     run_statistics() (optional) -> {name: float}: counters written into metrics.json.
     """
+
+    reads_true_state = False
 
     def configure(self, block, context):
         pass
