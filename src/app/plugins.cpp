@@ -240,32 +240,32 @@ class PluginController final : public Controller {
     // The POD copy of the context; its strings and arrays live here during the call.
     ipbench_controller_context c{};
     c.struct_size = sizeof(ipbench_controller_context);
-    const Eigen::Index n = context.plant.A.rows();
-    if (n < 1 || context.plant.A.cols() != n || context.plant.B.rows() != n || context.plant.B.cols() != 1)
+    const Eigen::Index ns = context.plant.A.rows();
+    if (ns < 1 || context.plant.A.cols() != ns || context.plant.B.rows() != ns || context.plant.B.cols() != 1)
       throw ConfigError(library_->path + ": plugins get an n-state, 1-input design model; this one's A is " +
-                        std::to_string(n) + "x" + std::to_string(context.plant.A.cols()) + " and B " +
+                        std::to_string(ns) + "x" + std::to_string(context.plant.A.cols()) + " and B " +
                         std::to_string(context.plant.B.rows()) + "x" + std::to_string(context.plant.B.cols()));
     // A plugin of ABI 2.0 reads only A[16], B[4] and the q x 4 output matrix: it cannot be handed another size.
-    if (n != 4 && !library_->sized_context)
+    if (ns != 4 && !library_->sized_context)
       throw ConfigError(library_->path + ": plugin '" + table_->name + "' was built against plugin ABI " +
                         std::to_string(table_->abi_major) + "." + std::to_string(table_->abi_minor) +
-                        ", which knows only 4-state design models; this one has " + std::to_string(n) +
+                        ", which knows only 4-state design models; this one has " + std::to_string(ns) +
                         " states: rebuild the plugin against plugin ABI 2.1 or later");
     const auto q = static_cast<Eigen::Index>(context.output_names.size());
     // The model of any size (ABI 2.1), and the fixed 4-state fields of ABI 2.0 when it is that size.
-    RowMajor A = context.plant.A, output_matrix = RowMajor::Zero(q, n);
+    RowMajor A = context.plant.A, output_matrix = RowMajor::Zero(q, ns);
     const Eigen::VectorXd B = context.plant.B;
-    if (context.output_matrix.rows() == q && context.output_matrix.cols() == n) output_matrix = context.output_matrix;
+    if (context.output_matrix.rows() == q && context.output_matrix.cols() == ns) output_matrix = context.output_matrix;
     std::vector<double> output_matrix_4(static_cast<std::size_t>(q) * 4, 0.0);
-    if (n == 4) {
+    if (ns == 4) {
       Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c.A) = context.plant.A;
       Eigen::Map<Eigen::Vector4d>(c.B) = context.plant.B;
       Eigen::Map<RowMajor>(output_matrix_4.data(), q, 4) = output_matrix;
     }
     std::vector<const char*> state_names;
     for (const auto& s : context.state_names) state_names.push_back(s.c_str());
-    state_names.resize(static_cast<std::size_t>(n), "");
-    c.num_states = static_cast<int32_t>(n);
+    state_names.resize(static_cast<std::size_t>(ns), "");
+    c.num_states = static_cast<int32_t>(ns);
     c.state_names = state_names.data();
     c.A_n = A.data();
     c.B_n = B.data();

@@ -15,6 +15,19 @@ add_library(newer_minor_plugin MODULE newer_minor_plugin.c)
 set_target_properties(newer_minor_plugin PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(newer_minor_plugin PRIVATE ipbench_plugin_sdk m)
 
+# The C example as a plugin of ABI 2.0 (a table without the 2.1 fields): loads, runs 4-state plants only.
+add_library(old_minor_plugin MODULE old_minor_plugin.c)
+set_target_properties(old_minor_plugin PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(old_minor_plugin PRIVATE ipbench_plugin_sdk m)
+
+# Full-state feedback from StepInput::true_state, declaring that it reads it, and the same code not declaring it.
+add_library(true_state_declared_plugin MODULE true_state_plugin.cpp)
+target_compile_definitions(true_state_declared_plugin PRIVATE IPBENCH_TEST_DECLARE=1)
+target_link_libraries(true_state_declared_plugin PRIVATE ipbench_plugin_sdk)
+add_library(true_state_undeclared_plugin MODULE true_state_plugin.cpp)
+target_compile_definitions(true_state_undeclared_plugin PRIVATE IPBENCH_TEST_DECLARE=0)
+target_link_libraries(true_state_undeclared_plugin PRIVATE ipbench_plugin_sdk)
+
 # Misbehaves on request (statuses, exceptions) and reports every part of a design report.
 add_library(faulty_plugin MODULE faulty_plugin.cpp)
 target_link_libraries(faulty_plugin PRIVATE ipbench_plugin_sdk)
@@ -77,11 +90,15 @@ set(plugin_definitions
   C_PLUGIN="$<TARGET_FILE:c_pole_placement_plugin>"
   C_PLUGIN_INSTALLED_SDK="${IPBENCH_EXAMPLE_C_BUILD}/libpole_placement_c_plugin.so"
   FAULTY_PLUGIN="$<TARGET_FILE:faulty_plugin>"
-  NEWER_MINOR_PLUGIN="$<TARGET_FILE:newer_minor_plugin>")
+  NEWER_MINOR_PLUGIN="$<TARGET_FILE:newer_minor_plugin>"
+  OLD_MINOR_PLUGIN="$<TARGET_FILE:old_minor_plugin>"
+  TRUE_STATE_DECLARED_PLUGIN="$<TARGET_FILE:true_state_declared_plugin>"
+  TRUE_STATE_UNDECLARED_PLUGIN="$<TARGET_FILE:true_state_undeclared_plugin>")
 
 add_executable(test_plugins test_plugins.cpp)
 target_link_libraries(test_plugins PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ipbench_test_common)
-add_dependencies(test_plugins ipbench c_pole_placement_plugin faulty_plugin newer_minor_plugin)
+add_dependencies(test_plugins ipbench c_pole_placement_plugin faulty_plugin newer_minor_plugin old_minor_plugin
+                 true_state_declared_plugin true_state_undeclared_plugin)
 target_compile_definitions(test_plugins PRIVATE ${plugin_definitions})
 gtest_discover_tests(test_plugins PROPERTIES FIXTURES_REQUIRED example_plugin_all_builds)
 
@@ -91,3 +108,11 @@ target_link_libraries(test_plugins_alloc PRIVATE ipbench_app GTest::gtest_main i
 add_dependencies(test_plugins_alloc c_pole_placement_plugin)
 target_compile_definitions(test_plugins_alloc PRIVATE ${plugin_definitions})
 gtest_discover_tests(test_plugins_alloc PROPERTIES FIXTURES_REQUIRED example_plugin)
+
+# The plugin adapter in-process: a design model of any size crosses ABI 2.1 and is refused to an ABI 2.0 plugin.
+add_executable(test_plugin_context test_plugin_context.cpp)
+target_link_libraries(test_plugin_context PRIVATE ipbench_app GTest::gtest_main)
+add_dependencies(test_plugin_context old_minor_plugin true_state_declared_plugin true_state_undeclared_plugin
+                 c_pole_placement_plugin)
+target_compile_definitions(test_plugin_context PRIVATE ${plugin_definitions})
+gtest_discover_tests(test_plugin_context)

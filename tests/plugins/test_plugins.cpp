@@ -221,3 +221,98 @@ TEST(Plugins, DesignReportCrossesAsYamlTextIntact) {
   EXPECT_EQ(j["warnings"][0].get<std::string>(), "a \"quoted\" warning\nwith a newline and a tab\t and N");
   EXPECT_EQ(j["parameters"]["mode"], "none");  // details: top-level keys become keys of design --json
 }
+
+namespace {
+
+// impulse_1N.yaml with a controller `other` of `type` beside its lqr.
+fs::path scenario_beside_lqr(const std::string& type, const fs::path& dir) {
+  const fs::path file = dir / "scenario.yaml";
+  write_file(file, slurp(scenario("impulse_1N.yaml")) + "  other: {type: " + type + "}\n");
+  return file;
+}
+
+// Its metrics, run in isolated workers.
+nlohmann::json metrics_beside_lqr(const std::string& plugin, const std::string& type, const std::string& out_name,
+                                  int* code) {
+  const fs::path dir = tmp_dir(out_name);
+  const fs::path file = scenario_beside_lqr(type, dir);
+  const Result r = run("run " + file.string() + " --plugin " + plugin + " --out " + (dir / "out").string());
+  *code = r.code;
+  return fs::exists(dir / "out" / "metrics.json") ? read_json(dir / "out" / "metrics.json")["controllers"]
+                                                  : nlohmann::json();
+}
+
+}  // namespace
+
+TEST(Plugins, AnUndeclaredTrueStateReadFailsItsRunNamingTheTrueState) {
+  int code = 0;
+  const nlohmann::json m = metrics_beside_lqr(TRUE_STATE_UNDECLARED_PLUGIN, "true_state_undeclared", "ts_undeclared",
+                                              &code);
+  EXPECT_EQ(code, 1);
+  ASSERT_TRUE(m.contains("other")) << m.dump();
+  EXPECT_TRUE(m["other"]["failed"].get<bool>());
+  EXPECT_EQ(m["other"]["failure_reason"], "controller_crashed");
+  const std::string detail = m["other"]["failure_detail"].get<std::string>();
+  EXPECT_NE(detail.find("read the true state (StepInput::true_state) without declaring"), std::string::npos) << detail;
+  // lqr beside it is unchanged: the same metrics as alone.
+  const nlohmann::json alone = impulse_metrics(TRUE_STATE_UNDECLARED_PLUGIN, "lqr", "ts_lqr_alone");
+  EXPECT_FALSE(m["lqr"]["failed"].get<bool>());
+  EXPECT_EQ(m["lqr"].dump(), alone["controllers"]["lqr"].dump());
+}
+
+TEST(Plugins, TheSameCodeDeclaringTheTrueStateRunsOnIt) {
+  int code = 0;
+  const nlohmann::json m = metrics_beside_lqr(TRUE_STATE_DECLARED_PLUGIN, "true_state_declared", "ts_declared", &code);
+  EXPECT_EQ(code, 0);
+  ASSERT_TRUE(m.contains("other")) << m.dump();
+  EXPECT_FALSE(m["other"]["failed"].get<bool>()) << m["other"].dump();
+  EXPECT_GT(m["other"]["max_abs_theta_rad"].get<double>(), 0.0);  // the pulse moved the pole: it was balanced
+  EXPECT_LE(m["other"]["max_abs_theta_rad"].get<double>(), 0.1);
+  const nlohmann::json alone = impulse_metrics(TRUE_STATE_DECLARED_PLUGIN, "lqr", "ts_lqr_alone2");
+  EXPECT_EQ(m["lqr"].dump(), alone["controllers"]["lqr"].dump());
+}
+
+TEST(Plugins, WithoutIsolationAnUndeclaredPluginStillNeverGetsTheTrueState) {
+  // Outside an isolated worker there is no guard page: the plugin sees null (here its read crashes the process, as
+  // any crashing plugin does without isolation); handed the state, it would have run (the declared twin does).
+  const fs::path out = tmp_dir("ts_no_isolation");
+  const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + TRUE_STATE_UNDECLARED_PLUGIN +
+                       " --controller true_state_undeclared --isolation none --out " + out.string());
+  EXPECT_NE(r.code, 0) << r.out;
+}
+
+TEST(Plugins, ADiscreteDesignReportIsClosedInTheZPlane) {
+  const fs::path file = scenario_beside_lqr("true_state_declared", tmp_dir("ts_design"));
+  const std::string base =
+      "design " + file.string() + " --plugin " + TRUE_STATE_DECLARED_PLUGIN + " --controller other --json";
+  // Continuous: the static gain from the true state places the closed-loop poles at -2, -3, -4, -5 exactly.
+  const Result c = run(base);
+  ASSERT_EQ(c.code, 0) << c.out;
+  const nlohmann::json jc = nlohmann::json::parse(c.out);
+  EXPECT_EQ(jc["closed_loop_poles_plane"], "s");
+  EXPECT_EQ(jc["state_space_time_base"]["type"], "continuous");
+  ASSERT_EQ(jc["closed_loop_poles"].size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(jc["closed_loop_poles"][i][0].get<double>(), -5.0 + i, 1e-6) << jc.dump();
+  // The same gain reported as a discrete controller at the 10 ms control period: closed with the plant under a
+  // zero-order hold, its poles are inside the unit circle and near exp(p T) of the continuous design.
+  const Result d = run(base + " --set controllers.other.discrete_report=true");
+  ASSERT_EQ(d.code, 0) << d.out;
+  const nlohmann::json jd = nlohmann::json::parse(d.out);
+  EXPECT_EQ(jd["closed_loop_poles_plane"], "z");
+  EXPECT_EQ(jd["state_space_time_base"]["type"], "discrete");
+  EXPECT_EQ(jd["state_space_time_base"]["period_s"].get<double>(), 0.01);
+  EXPECT_TRUE(jd["closed_loop_stable"].get<bool>());
+  ASSERT_EQ(jd["closed_loop_poles"].size(), 4u);
+  for (const auto& z : jd["closed_loop_poles"]) {
+    const double mag = std::hypot(z[0].get<double>(), z[1].get<double>());
+    EXPECT_LT(mag, 1.0) << jd.dump();
+    EXPECT_GT(mag, std::exp(-6.0 * 0.01)) << jd.dump();  // |z| = exp(Re s T), Re s in about [-5, -2]
+    EXPECT_LT(mag, std::exp(-1.5 * 0.01)) << jd.dump();
+  }
+  ASSERT_EQ(jd["closed_loop_poles_continuous_equivalent"].size(), 4u);
+  EXPECT_TRUE(jd["hinf_norm_F_to_theta"].is_null());
+  // The text output labels the poles as z-plane ones.
+  const Result text = run("design " + file.string() + " --plugin " + TRUE_STATE_DECLARED_PLUGIN +
+                          " --controller other --set controllers.other.discrete_report=true");
+  EXPECT_NE(text.out.find("closed-loop poles (z, period 0.01 s)"), std::string::npos) << text.out;
+}

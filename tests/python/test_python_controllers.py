@@ -188,3 +188,117 @@ def test_register_rejects_builtin_names_and_non_controllers():
     with pytest.raises(TypeError):
         ipbench.register("py_not", object, "")
     assert not ipbench.unregister("py_never_registered")
+
+
+# ---- the true state goes only to controllers that declare it; discrete design reports -----------------------
+
+def _dlqr(context, Q, R):
+    """A discrete LQR at the control period: the plant under a zero-order hold, the discrete Riccati equation."""
+    from scipy.linalg import expm, solve_discrete_are
+
+    A, B, T = context.A, context.B, context.control_period_s
+    n = A.shape[0]
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n], M[:n, n:] = A * T, B * T
+    E = expm(M)
+    Ad, Bd = E[:n, :n], E[:n, n:]
+    P = solve_discrete_are(Ad, Bd, Q, np.array([[R]]))
+    return np.linalg.solve(R + Bd.T @ P @ Bd, Bd.T @ P @ Ad).ravel()
+
+
+class DiscreteFullState(ipbench.Controller):
+    """u[k] = -K (x[k] - [r, 0, 0, 0]) from the true state, K from a discrete LQR at the control period."""
+
+    reads_true_state = True
+
+    def configure(self, block, context):
+        self.names = list(context.state_names)
+        self.K = _dlqr(context, np.diag([1000.0, 0.0, 1000.0, 0.0]), 1.0)
+        self.T = context.control_period_s
+
+    def compute(self, step):
+        e = np.array(step.true_state, dtype=float)
+        e[0] -= step.x_ref_m
+        return float(-self.K @ e)
+
+    def design_report(self):
+        return {"gains": {"K": self.K.reshape(1, 4)},
+                "state_space": {"A": np.zeros((0, 0)), "B": np.zeros((0, 4)), "C": np.zeros((1, 0)),
+                                "D": -self.K.reshape(1, 4)},
+                "time_base": {"type": "discrete", "period_s": self.T},
+                "reads_true_state": True}
+
+
+class UndeclaredFullState(DiscreteFullState):
+    reads_true_state = False
+
+
+class ClaimsInConfigure(UndeclaredFullState):
+    def configure(self, block, context):
+        super().configure(block, context)
+        self.reads_true_state = True  # a configuration cannot claim what the class did not declare
+
+
+def test_a_declared_discrete_full_state_controller_runs_and_its_loop_is_closed_in_the_z_plane():
+    ipbench.register("py_dlqr", DiscreteFullState)
+    try:
+        assert {c["name"]: c["reads_true_state"] for c in ipbench.controllers(details=True)}["py_dlqr"] is True
+        r = ipbench.run(IMPULSE, preset="ctms", controllers=["lqr", "py_dlqr"])
+        assert not r.failed
+        assert 0 < r.metrics["py_dlqr"]["max_abs_theta_rad"] < 0.1
+        d = ipbench.design(IMPULSE, "py_dlqr", preset="ctms")
+    finally:
+        ipbench.unregister("py_dlqr")
+    assert d["closed_loop_poles_plane"] == "z"
+    assert d["state_space_time_base"] == {"type": "discrete", "period_s": pytest.approx(0.01)}
+    assert d["closed_loop_stable"] is True
+    z = d["closed_loop_poles"]
+    assert len(z) == 4 and np.all(np.abs(z) < 1.0)
+    # The continuous equivalents ln(z) / T are in the left half plane.
+    assert np.all(d["closed_loop_poles_continuous_equivalent"].real < 0)
+
+
+@pytest.mark.parametrize("isolation", ["process", "none"])
+def test_an_undeclared_python_controller_never_gets_the_true_state(isolation):
+    alone = ipbench.run(IMPULSE, preset="ctms", controllers=["lqr"], isolation=isolation)
+    ipbench.register("py_undeclared", UndeclaredFullState)
+    try:
+        r = ipbench.run(IMPULSE, preset="ctms", controllers=["lqr", "py_undeclared"], isolation=isolation)
+    finally:
+        ipbench.unregister("py_undeclared")
+    assert r.failed == {"py_undeclared": "controller_exception"}
+    assert "step.true_state read by a controller that does not declare reads_true_state" in \
+        r.metrics["py_undeclared"]["failure_detail"]
+    assert r.metrics["py_undeclared"]["failure_time_s"] == 0.0
+    assert r.metrics["lqr"] == alone.metrics["lqr"]
+
+
+def test_register_declares_the_true_state_for_a_class_and_configure_cannot_claim_it_alone():
+    ipbench.register("py_declared_by_register", UndeclaredFullState, reads_true_state=True)
+    ipbench.register("py_claims", ClaimsInConfigure)
+    try:
+        assert not ipbench.run(IMPULSE, preset="ctms", controllers=["py_declared_by_register"]).failed
+        with pytest.raises(ipbench.ScenarioError) as e:
+            ipbench.run(IMPULSE, preset="ctms", controllers=["py_claims"])
+        assert "reads the true state, but its type does not declare capabilities.reads_true_state" in str(e.value)
+    finally:
+        ipbench.unregister("py_declared_by_register")
+        ipbench.unregister("py_claims")
+
+
+def test_the_context_names_the_states():
+    seen = {}
+
+    class Names(ipbench.Controller):
+        def configure(self, block, context):
+            seen["names"] = list(context.state_names)
+
+        def compute(self, step):
+            return 0.0
+
+    ipbench.register("py_names", Names)
+    try:
+        ipbench.run(IMPULSE, preset="ctms", controllers=["py_names"], isolation="none", set={"duration_s": 0.05})
+    finally:
+        ipbench.unregister("py_names")
+    assert seen["names"] == ["x", "x_dot", "theta", "theta_dot"]
