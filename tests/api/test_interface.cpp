@@ -20,13 +20,6 @@ namespace {
 
 const std::string kImpulse = std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml";
 
-const ControllerFactory& builtin(const std::string& name) {
-  static const std::vector<ControllerFactory> all = builtin_controllers();
-  for (const auto& f : all)
-    if (f.name == name) return f;
-  throw std::runtime_error("no built-in " + name);
-}
-
 ConfigBlock default_block(const ControllerFactory& f, const std::string& preset) {
   auto defaults_source = std::make_shared<ConfigSource>();
   defaults_source->file = f.default_source;
@@ -100,8 +93,8 @@ TEST(ApiInterface, EveryBuiltinRefusesADesignModelThatIsNotTheFourStateCartPole)
   A.topLeftCorner(4, 4) = ctx.plant.A;
   A(4, 4) = -1.0;
   ctx.plant.A = A;
-  ctx.plant.B = Eigen::VectorXd::Zero(n);
-  ctx.plant.B.head(4) = ex->context().plant.B;
+  ctx.plant.B = Eigen::MatrixXd::Zero(n, 1);
+  ctx.plant.B.topRows(4) = ex->context().plant.B;
   ctx.plant.C = Eigen::MatrixXd::Identity(n, n);
   ctx.plant.D = Eigen::MatrixXd::Zero(n, 1);
   ctx.state_names.push_back("actuator_lag");

@@ -1,5 +1,5 @@
-/* The C example as a plugin of a newer minor ABI version (2.7) whose table has a field appended: an ipbench of
- * ABI 2.0 loads it and reads only the fields it knows, as the ABI promises within a major. */
+/* The C example as a plugin of a newer minor ABI version (this SDK's minor + 7) whose table has a field appended: an
+ * ipbench of the older minor loads it and reads only the fields it knows, as the ABI promises within a major. */
 #define ipbench_plugin_entry example_plugin_entry
 #include "../../examples/plugin_c/pole_placement.c"
 #undef ipbench_plugin_entry

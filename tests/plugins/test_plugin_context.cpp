@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/plugins.hpp"
+#include "control/linear_model.hpp"
 
 using namespace ipbench;
 
@@ -22,7 +23,10 @@ ControllerContext context_with_states(int n) {
   c.plant.C = Eigen::MatrixXd::Identity(n, n);
   c.plant.D = Eigen::MatrixXd::Zero(n, 1);
   for (int i = 0; i < n; ++i) c.state_names.push_back("s" + std::to_string(i));
-  if (n == 4) c.state_names = {"x", "x_dot", "theta", "theta_dot"};
+  if (n == 4) {  // the cart-pole itself: designs on it succeed
+    c.plant = control::analytic_cartpole(control::CartPoleParameters{});
+    c.state_names = {"x", "x_dot", "theta", "theta_dot"};
+  }
   c.output_names = {"x", "theta"};
   c.output_matrix = Eigen::MatrixXd::Zero(2, n);
   c.output_matrix(0, 0) = 1.0;

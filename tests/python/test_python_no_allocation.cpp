@@ -23,6 +23,7 @@ import ipbench
 
 class StateFeedback(ipbench.Controller):
     """u = -K x on the true state, K from the block: arithmetic on floats only."""
+    reads_true_state = True
     def configure(self, block, context):
         k = block.get_vector("K", 4)
         self.k0, self.k1, self.k2, self.k3 = (float(v) for v in k)
@@ -52,7 +53,8 @@ TEST(PythonNoAllocation, ClosedLoopStepWithAPythonControllerAllocatesNothing) {
   ASSERT_EQ(report.gains.at(0).first, "K");
 
   app::register_session_controller(
-      python::python_factory("py_state_feedback", scope["StateFeedback"], "K: [0, 0, 0, 0]\n", "test", "test"));
+      python::python_factory("py_state_feedback", scope["StateFeedback"], "K: [0, 0, 0, 0]\n", "test", "test",
+                             /*reads_true_state=*/true));
   sim::ScenarioOverrides o;
   o.controllers = {"py_state_feedback"};
   o.preset = "ctms";
