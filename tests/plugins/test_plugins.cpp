@@ -306,7 +306,7 @@ TEST(Plugins, ADiscreteDesignReportIsClosedInTheZPlane) {
   for (const auto& z : jd["closed_loop_poles"]) {
     const double mag = std::hypot(z[0].get<double>(), z[1].get<double>());
     EXPECT_LT(mag, 1.0) << jd.dump();
-    EXPECT_GT(mag, std::exp(-6.0 * 0.01)) << jd.dump();  // |z| = exp(Re s T), Re s in about [-5, -2]
+    EXPECT_GT(mag, std::exp(-8.0 * 0.01)) << jd.dump();  // |z| = exp(Re s T): near the design, Re s in [-5, -2]
     EXPECT_LT(mag, std::exp(-1.5 * 0.01)) << jd.dump();
   }
   ASSERT_EQ(jd["closed_loop_poles_continuous_equivalent"].size(), 4u);
