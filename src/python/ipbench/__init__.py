@@ -60,7 +60,7 @@ def unregister(name):
 
 def controllers(plugins=None, details=False):
     """The registered controller names (built-ins, then Python ones, then the plugins'), or with details=True a
-    list of dicts (name, description, source, default_yaml)."""
+    list of dicts (name, description, source, default_yaml, reads_true_state: the type's declared capability)."""
     found = _ipbench.controllers(list(plugins or []))
     return found if details else [c["name"] for c in found]
 
