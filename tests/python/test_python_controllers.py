@@ -298,7 +298,7 @@ def test_the_context_names_the_states():
 
     ipbench.register("py_names", Names)
     try:
-        ipbench.run(IMPULSE, preset="ctms", controllers=["py_names"], isolation="none", set={"duration_s": 0.05})
+        ipbench.run(IMPULSE, preset="ctms", controllers=["py_names"], isolation="none")
     finally:
         ipbench.unregister("py_names")
     assert seen["names"] == ["x", "x_dot", "theta", "theta_dot"]
