@@ -116,8 +116,8 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
 
   ConfigBlock con = block.child("constraints");
   constrained_ = con.get_bool("enabled", false);
-  bound_u_N_ = con.get_double("u_max_N", std::numeric_limits<double>::infinity(), Range::positive());
-  bound_du_Nps_ = con.get_double("du_max_Nps", std::numeric_limits<double>::infinity(), Range::positive());
+  bound_u_N_ = con.get_double("u_max_N", std::numeric_limits<double>::infinity(), Range::positive().allowing_infinity());
+  bound_du_Nps_ = con.get_double("du_max_Nps", std::numeric_limits<double>::infinity(), Range::positive().allowing_infinity());
   points_s_.clear();
   for (const auto& text : con.get_string_list("points_s", {"0"})) {
     try {

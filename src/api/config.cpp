@@ -1,11 +1,16 @@
 #include "api/config.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <optional>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 
 namespace ipbench {
 
@@ -22,6 +27,21 @@ bool looks_like_key(const std::string& s) {
 }
 
 }  // namespace
+
+std::string clip_for_message(const std::string& value) {
+  std::string out;
+  std::size_t shown = 0;
+  for (const char c : value) {
+    if (shown == config_limits::kMaxEchoChars) return out + "...";
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20 || u == 0x7f) out += "?";
+    else out += c;
+    ++shown;
+  }
+  return out;
+}
 
 // Messages are "FILE:LINE: KEY: what", "FILE: KEY: what", "FILE:LINE: what" or "--set KEY: what".
 ConfigError::ConfigError(const std::string& message) : std::runtime_error(message) {
@@ -189,22 +209,44 @@ std::string ConfigBlock::where(const std::string& key) const {
   return loc + ": " + fk;
 }
 
-std::string ConfigBlock::describe_value(const std::string& key) const {
-  YAML::Node n = lookup(key, nullptr);
+namespace {
+std::string describe_node(const YAML::Node& n) {
   if (!n.IsDefined()) return "nothing (key missing)";
   if (n.IsNull()) return "null";
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsScalar()) return "'" + clip_for_message(n.Scalar()) + "'";
   if (n.IsSequence()) return "a list of " + std::to_string(n.size());
   return "a mapping";
 }
+}  // namespace
+
+std::string ConfigBlock::describe_value(const std::string& key) const { return describe_node(lookup(key, nullptr)); }
 
 void ConfigBlock::fail(const std::string& key, const std::string& expected) const {
   throw ConfigError(where(key) + ": expected " + expected + ", got " + describe_value(key));
 }
 
-double ConfigBlock::parse_double(const std::string& key, const YAML::Node& n, const Range& range) const {
+double ConfigBlock::parse_double(const std::string& key, const YAML::Node& n, const Range& range,
+                                 const std::string& element) const {
   double v = 0.0;
   const std::string what = number_expected(range);
+  // An element of a list or mapping (Q.diag[1]) is named, with its own value.
+  const auto fail = [&](const std::string&, const std::string& expected) {
+    if (element.empty()) this->fail(key, expected);
+    std::string w = where(key);
+    // An element set by itself (--set KEY.diag.1=...) is already named by its --set.
+    if (w.rfind("--set ", 0) == 0 && w != "--set " + full_key(key))
+      throw ConfigError(w + ": expected " + expected + ", got " + describe_node(n));
+    // In a file, the element's own line: "FILE:LINE: KEY" -> "FILE:ELEMENT_LINE: KEY".
+    const std::size_t head = w.rfind(": " + full_key(key));
+    if (w.rfind("--set ", 0) != 0 && head != std::string::npos && n.Mark().line >= 0) {
+      std::string file = w.substr(0, head);
+      const std::size_t colon = file.rfind(':');
+      if (colon != std::string::npos && file.find_first_not_of("0123456789", colon + 1) == std::string::npos)
+        file.resize(colon);
+      w = file + ":" + std::to_string(n.Mark().line + 1) + w.substr(head);
+    }
+    throw ConfigError(w + element + ": expected " + expected + ", got " + describe_node(n));
+  };
   if (!n.IsScalar()) fail(key, what);
   const std::string& s = n.Scalar();
   // YAML's spellings of infinity and NaN (.inf, .Inf, .INF, +.inf, -.inf, .nan, .NaN, .NAN) and C's inf / nan.
@@ -327,7 +369,7 @@ std::vector<std::string> ConfigBlock::get_string_list(const std::string& key, co
     for (const auto& item : n) {
       if (!item.IsScalar()) fail(key, what);
       if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), item.Scalar()) == allowed.end())
-        throw ConfigError(where(key) + ": expected " + what + ", got '" + item.Scalar() + "'");
+        throw ConfigError(where(key) + ": expected " + what + ", got '" + clip_for_message(item.Scalar()) + "'");
       out.push_back(item.Scalar());
     }
   }
@@ -347,21 +389,24 @@ Eigen::MatrixXd ConfigBlock::get_matrix(const std::string& key, int rows, int co
   if (!n.IsDefined()) fail(key, what);
   read_.insert(key);
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(rows, cols);
-  // A weight or gain matrix has no use for infinite entries.
-  auto num = [&](const YAML::Node& x) { return parse_double(key, x, Range::any_finite()); };
+  // A weight or gain matrix has no use for infinite entries. A bad entry is named: Q.diag[1], K[0][2].
+  const auto num = [&](const YAML::Node& x, const std::string& element) {
+    return parse_double(key, x, Range::any_finite(), element);
+  };
+  const auto at = [](int i) { return "[" + std::to_string(i) + "]"; };
   if (n.IsScalar() && rows * cols == 1) {
-    m(0, 0) = num(n);
+    m(0, 0) = num(n, "");
   } else if (n.IsMap() && rows == cols && n.size() == 1 && cget(n, "diag").IsSequence() &&
              static_cast<int>(cget(n, "diag").size()) == rows) {
     const YAML::Node diag = cget(n, "diag");
-    for (int i = 0; i < rows; ++i) m(i, i) = num(diag[i]);
+    for (int i = 0; i < rows; ++i) m(i, i) = num(diag[i], ".diag" + at(i));
   } else if (n.IsSequence() && (rows == 1 || cols == 1) && static_cast<int>(n.size()) == rows * cols &&
              (n.size() == 0 || n[0].IsScalar())) {
-    for (int i = 0; i < rows * cols; ++i) m(rows == 1 ? 0 : i, rows == 1 ? i : 0) = num(n[i]);
+    for (int i = 0; i < rows * cols; ++i) m(rows == 1 ? 0 : i, rows == 1 ? i : 0) = num(n[i], at(i));
   } else if (n.IsSequence() && static_cast<int>(n.size()) == rows) {
     for (int r = 0; r < rows; ++r) {
       if (!n[r].IsSequence() || static_cast<int>(n[r].size()) != cols) fail(key, what);
-      for (int c = 0; c < cols; ++c) m(r, c) = num(n[r][c]);
+      for (int c = 0; c < cols; ++c) m(r, c) = num(n[r][c], at(r) + at(c));
     }
   } else {
     fail(key, what);
@@ -458,17 +503,158 @@ void ConfigBlock::finish() const {
   }
 }
 
-YAML::Node load_yaml_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file for reading");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return load_yaml_string(buf.str(), path);
+namespace {
+
+// Walks a YAML text's events before yaml-cpp builds its nodes, counting nodes as they are once aliases are
+// expanded: every alias adds the size of the node it names. yaml-cpp shares an aliased node in the tree, but every
+// walk over it (the duplicate-key check, Clone, the emitter, a reader) expands it, so nine nested aliases of nine
+// ("billion laughs", under a kilobyte) would mean 10^9 nodes and minutes at 100 % CPU. Refused here instead, in
+// milliseconds, naming the key where the count ran over.
+class ShapeCheck : public YAML::EventHandler {
+ public:
+  // where(mark, key): the message head, "FILE:LINE: KEY" or "--set KEY".
+  // input_limits: lists, mappings and strings are bounded too (config_limits).
+  ShapeCheck(std::function<std::string(const YAML::Mark&, const std::string&)> where, bool input_limits)
+      : where_(std::move(where)), input_limits_(input_limits) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, 1, nullptr); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    const auto it = sizes_.find(anchor);
+    leaf(mark, 0, it == sizes_.end() ? 1 : it->second, nullptr);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string& value) override {
+    leaf(mark, anchor, 1, &value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(mark, anchor, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Frame {
+    bool map = false;
+    bool at_key = true;       // a mapping: the next node is a key
+    std::string key;          // a mapping: the key of the value being read
+    std::size_t index = 0;    // a list: the element being read; a mapping: the entry
+    YAML::anchor_t anchor = 0;
+    std::uint64_t start = 0;  // nodes counted before this one
+  };
+
+  // The dotted key of the node being read ("<top>" at the top), in the form ConfigBlock's messages use.
+  std::string path() const {
+    std::string p;
+    for (const auto& f : frames_) {
+      if (f.map) {
+        if (!f.at_key) p += (p.empty() ? "" : ".") + f.key;
+      } else {
+        p += "[" + std::to_string(f.index) + "]";
+      }
+    }
+    return p.empty() ? "<top>" : p;
+  }
+
+  void fail(const YAML::Mark& mark, const std::string& expected, const std::string& got) const {
+    throw ConfigError(where_(mark, path()) + ": expected " + expected + ", got " + got);
+  }
+  // A node begins: its list or mapping may be full.
+  void begin(const YAML::Mark& mark) {
+    if (!input_limits_ || frames_.empty()) return;
+    const Frame& f = frames_.back();
+    if (f.index < config_limits::kMaxListLength || (f.map && !f.at_key)) return;
+    const std::string n = std::to_string(config_limits::kMaxListLength);
+    if (f.map) fail(mark, "a mapping of at most " + n + " keys", "more");
+    fail(mark, "a list of at most " + n + " elements", "more");
+  }
+  void count(const YAML::Mark& mark, std::uint64_t n) {
+    total_ += n;
+    if (total_ > config_limits::kMaxYamlNodes)
+      throw ConfigError(where_(mark, path()) + ": expected at most " + std::to_string(config_limits::kMaxYamlNodes) +
+                        " YAML nodes with aliases expanded, got more (aliases nested too deep)");
+  }
+  // A node is done: the mapping above moves from its key to its value or on to the next key, a list to its next
+  // element.
+  void done(const std::string* key_text) {
+    if (frames_.empty()) return;
+    Frame& f = frames_.back();
+    if (f.map) {
+      if (f.at_key) f.key = key_text ? *key_text : std::string("?");
+      else ++f.index;
+      f.at_key = !f.at_key;
+    } else {
+      ++f.index;
+    }
+  }
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, std::uint64_t n, const std::string* value) {
+    begin(mark);
+    if (input_limits_ && value && value->size() > config_limits::kMaxStringBytes)
+      fail(mark, "a string of at most " + std::to_string(config_limits::kMaxStringBytes) + " bytes",
+           std::to_string(value->size()) + " bytes");
+    count(mark, n);
+    if (anchor) sizes_[anchor] = n;
+    done(value);
+  }
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool map) {
+    begin(mark);
+    const std::uint64_t start = total_;
+    count(mark, 1);
+    Frame f;
+    f.map = map;
+    f.anchor = anchor;
+    f.start = start;
+    frames_.push_back(std::move(f));
+  }
+  void close() {
+    const Frame f = std::move(frames_.back());
+    frames_.pop_back();
+    if (f.anchor) sizes_[f.anchor] = total_ - f.start;
+    done(nullptr);
+  }
+
+  std::function<std::string(const YAML::Mark&, const std::string&)> where_;
+  std::vector<Frame> frames_;
+  std::unordered_map<YAML::anchor_t, std::uint64_t> sizes_;
+  std::uint64_t total_ = 0;
+  bool input_limits_ = false;
+};
+
+// Runs ShapeCheck over the first document of `text` (the one YAML::Load reads). Throws ConfigError, or
+// YAML::ParserException for a syntax error (the caller words it).
+void check_shape(const std::string& text, std::function<std::string(const YAML::Mark&, const std::string&)> where,
+                 bool input_limits) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  ShapeCheck check(std::move(where), input_limits);
+  parser.HandleNextDocument(check);
 }
 
-YAML::Node load_yaml_string(const std::string& text, const std::string& name) {
+}  // namespace
+
+YAML::Node load_yaml_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open the file for reading");
+  // Read one byte past the limit, never more: a huge file (or /dev/zero) is refused without being read.
+  std::string text(config_limits::kMaxFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > config_limits::kMaxFileBytes)
+    throw ConfigError(path + ": expected a file of at most " + std::to_string(config_limits::kMaxFileBytes) +
+                      " bytes (1 MiB), got more");
+  return load_yaml_string(text, path, true);
+}
+
+YAML::Node load_yaml_string(const std::string& text, const std::string& name, bool input_limits) {
   YAML::Node root;
   try {
+    check_shape(text, [&](const YAML::Mark& mark, const std::string& key) {
+      return name + ":" + std::to_string(mark.line + 1) + ": " + key;
+    }, input_limits);
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
@@ -482,11 +668,19 @@ YAML::Node load_yaml_string(const std::string& text, const std::string& name) {
 void apply_override(YAML::Node& root, const std::string& assignment, ConfigSource& source) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set " + assignment + ": expected KEY=VALUE with a dotted KEY such as plant.pole_mass_kg=0.3");
+    throw ConfigError("--set " + clip_for_message(assignment) +
+                      ": expected KEY=VALUE with a dotted KEY such as plant.pole_mass_kg=0.3");
   const std::string key = assignment.substr(0, eq);
+  if (key.size() > config_limits::kMaxStringBytes)
+    throw ConfigError("--set " + clip_for_message(key) + ": expected a key of at most " +
+                      std::to_string(config_limits::kMaxStringBytes) + " bytes, got " + std::to_string(key.size()));
   YAML::Node value;
   try {
-    value = YAML::Load(assignment.substr(eq + 1));
+    const std::string text = assignment.substr(eq + 1);
+    check_shape(text, [&](const YAML::Mark&, const std::string& sub) {
+      return "--set " + key + (sub == "<top>" ? std::string() : sub[0] == '[' ? sub : "." + sub);
+    }, true);
+    value = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError("--set " + key + ": value is not valid YAML: " + e.msg);
   }

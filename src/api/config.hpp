@@ -4,6 +4,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Dense>
+#include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -13,6 +15,23 @@
 #include <vector>
 
 namespace ipbench {
+
+/// Bounds on what ipbench reads from a YAML file or a --set value (docs/scenarios.md, "Limits").
+namespace config_limits {
+/// Nodes of one document once its aliases are expanded (a "billion laughs" file is refused, not expanded).
+inline constexpr std::uint64_t kMaxYamlNodes = 1'000'000;
+/// Bytes of a scenario, sweep, spec or tuning file (load_yaml_file).
+inline constexpr std::size_t kMaxFileBytes = 1u << 20;
+/// Elements of one list (disturbances, seeds, an axis's values, ...) and keys of one mapping.
+inline constexpr std::size_t kMaxListLength = 10'000;
+/// Bytes of one string (a description, a name, a path, a key).
+inline constexpr std::size_t kMaxStringBytes = 4096;
+/// Characters of a value echoed in a message ("got '...'"); longer ones are cut and end in "...".
+inline constexpr std::size_t kMaxEchoChars = 80;
+}  // namespace config_limits
+
+/// A value as messages echo it: control characters escaped, cut to config_limits::kMaxEchoChars plus "...".
+std::string clip_for_message(const std::string& value);
 
 /// Bad input. what() is one line: "FILE:LINE: KEY: expected ..., got ...". Maps to exit code 2.
 class ConfigError : public std::runtime_error {
@@ -39,22 +58,29 @@ struct ConfigSource {
 };
 
 /// Inclusive numeric range for validation; names the unit in error messages. NaN is never accepted; +-infinity
-/// (YAML .inf) only where the range reaches it and allow_infinite is set (keys where .inf has a documented meaning,
-/// e.g. "unsaturated"); finite() turns that off.
+/// (YAML .inf) only where the range reaches it and allow_infinite is set, which is opt-in (allowing_infinity(), for
+/// keys where .inf has a documented meaning, e.g. "unsaturated").
 struct Range {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
-  bool allow_infinite = true;
+  bool allow_infinite = false;
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }
   static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false}; }
   static Range closed(double lo, double hi) { return {lo, hi, false}; }
   /// Any finite number.
   static Range any_finite() { return Range{}.finite(); }
-  /// This range without its infinite ends: .inf and -.inf are rejected.
+  /// This range without its infinite ends: .inf and -.inf are rejected (the default).
   Range finite() const {
     Range r = *this;
     r.allow_infinite = false;
+    return r;
+  }
+  /// This range with the infinite ends it reaches: opt-in, for keys where .inf has a documented meaning
+  /// (u_max_N: .inf is an unsaturated actuator).
+  Range allowing_infinity() const {
+    Range r = *this;
+    r.allow_infinite = true;
     return r;
   }
 };
@@ -115,7 +141,9 @@ class ConfigBlock {
   YAML::Node lookup(const std::string& key, bool* from_defaults) const;
   std::string full_key(const std::string& key) const;
   std::string describe_value(const std::string& key) const;
-  double parse_double(const std::string& key, const YAML::Node& n, const Range& range) const;
+  // element: the element of the key's value n is (".diag[1]", "[0][2]"), named in messages; "" for the value itself.
+  double parse_double(const std::string& key, const YAML::Node& n, const Range& range,
+                      const std::string& element = "") const;
 
   YAML::Node node_, defaults_;
   std::shared_ptr<const ConfigSource> source_, defaults_source_;
@@ -124,11 +152,14 @@ class ConfigBlock {
   YAML::Node resolved_;
 };
 
-/// Loads a YAML file; throws ConfigError "FILE: cannot read", "FILE:LINE: YAML syntax error: ..." or
+/// Loads a YAML file of at most config_limits::kMaxFileBytes whose lists, mappings and strings keep within
+/// config_limits; throws ConfigError "FILE: cannot read", "FILE:LINE: YAML syntax error: ..." or
 /// "FILE:LINE: KEY: duplicate key (first at line N)".
 YAML::Node load_yaml_file(const std::string& path);
-/// Parses YAML text (embedded defaults); name is used in messages. Rejects duplicate keys like load_yaml_file.
-YAML::Node load_yaml_string(const std::string& text, const std::string& name);
+/// Parses YAML text (embedded defaults); name is used in messages. Rejects duplicate keys like load_yaml_file, and
+/// aliases that expand past config_limits::kMaxYamlNodes; with input_limits also lists, mappings and strings over
+/// their limits (what load_yaml_file and apply_override check).
+YAML::Node load_yaml_string(const std::string& text, const std::string& name, bool input_limits = false);
 /// Applies "a.b.c=VALUE" (VALUE parsed as YAML) to root, recording the key in source.
 void apply_override(YAML::Node& root, const std::string& assignment, ConfigSource& source);
 

@@ -38,21 +38,28 @@ class ConfigError : public std::runtime_error {
 };
 
 /// Inclusive numeric range of a config read (as ipbench::Range): NaN never passes, +-infinity only where the range
-/// reaches it and allow_infinite is set; finite() turns that off.
+/// reaches it and allow_infinite is set, which is opt-in (allowing_infinity()).
 struct Range {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
-  bool allow_infinite = true;
+  bool allow_infinite = false;
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }
   static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false}; }
   static Range closed(double lo, double hi) { return {lo, hi, false}; }
   /// Any finite number.
   static Range any_finite() { return Range{}.finite(); }
-  /// This range without its infinite ends: .inf and -.inf are rejected.
+  /// This range without its infinite ends: .inf and -.inf are rejected (the default).
   Range finite() const {
     Range r = *this;
     r.allow_infinite = false;
+    return r;
+  }
+  /// This range with the infinite ends it reaches: opt-in, for keys where .inf has a documented meaning
+  /// (u_max_N: .inf is an unsaturated actuator).
+  Range allowing_infinity() const {
+    Range r = *this;
+    r.allow_infinite = true;
     return r;
   }
   /// The C form handed to the host.

@@ -40,14 +40,14 @@ DisturbanceSet DisturbanceSet::parse(std::vector<ConfigBlock> items) {
     } else if (type == "sine") {
       d.type = DisturbanceType::sine;
       d.start_s = b.get_double("start_s", time);
-      d.end_s = b.get_double("end_s", Range::non_negative());
+      d.end_s = b.get_double("end_s", Range::non_negative().allowing_infinity());
       d.amplitude_N = b.get_double("amplitude_N", finite);
       d.frequency_Hz = b.get_double("frequency_Hz", positive);
       d.phase_rad = b.get_double("phase_rad", finite);
     } else {
       d.type = DisturbanceType::stochastic;
       d.start_s = b.get_double("start_s", time);
-      d.end_s = b.get_double("end_s", Range::non_negative());
+      d.end_s = b.get_double("end_s", Range::non_negative().allowing_infinity());
       d.intensity_N2ps = b.get_double("intensity_N2ps", positive);
       d.sample_time_s = b.get_double("sample_time_s", positive);
     }

@@ -218,11 +218,11 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
   if (std::abs(steps_per_control - std::round(steps_per_control)) > 1e-9 * steps_per_control ||
       std::round(steps_per_control) < 1)
     control_block.fail("period_s", "a whole multiple of plant.timestep_s = " + std::to_string(*s.plant.timestep_s));
-  s.u_max_N = control_block.get_double("u_max_N", Range::positive());  // .inf: unsaturated
+  s.u_max_N = control_block.get_double("u_max_N", Range::positive().allowing_infinity());  // .inf: unsaturated
   s.reference_preview_s = control_block.get_double("reference_preview_s", Range::closed(0.0, 60.0));  // 0: no preview
-  s.limits.step_deadline_s = control_block.get_double("step_deadline_s", Range::positive());
-  s.limits.run_deadline_s = control_block.get_double("run_deadline_s", Range::positive());
-  s.limits.configure_deadline_s = control_block.get_double("configure_deadline_s", Range::positive());
+  s.limits.step_deadline_s = control_block.get_double("step_deadline_s", Range::positive().allowing_infinity());
+  s.limits.run_deadline_s = control_block.get_double("run_deadline_s", Range::positive().allowing_infinity());
+  s.limits.configure_deadline_s = control_block.get_double("configure_deadline_s", Range::positive().allowing_infinity());
   s.limits.worker_memory_MiB = control_block.get_double("worker_memory_MiB", Range{16.0, 1e9}.finite());
   control_block.finish();
 

@@ -63,7 +63,7 @@ double number(const std::string& file, const YAML::Node& n, const std::string& k
     if (std::isfinite(v)) return v;
   } catch (const YAML::Exception&) {
   }
-  throw ConfigError(where(file, n, key) + ": expected a finite number, got '" + set_text(n) + "'");
+  throw ConfigError(where(file, n, key) + ": expected a finite number, got '" + clip_for_message(set_text(n)) + "'");
 }
 
 Axis parse_axis(const std::string& file, const std::string& key, const YAML::Node& n) {
@@ -89,7 +89,7 @@ Axis parse_axis(const std::string& file, const std::string& key, const YAML::Nod
       try {
         log = n["log"].as<bool>();
       } catch (const YAML::Exception&) {
-        throw ConfigError(where(file, n["log"], k + ".log") + ": expected true or false, got '" + set_text(n["log"]) + "'");
+        throw ConfigError(where(file, n["log"], k + ".log") + ": expected true or false, got '" + clip_for_message(set_text(n["log"])) + "'");
       }
     }
     if (log && !(from > 0 && to > 0))
@@ -131,7 +131,7 @@ SampledKey parse_sampled(const std::string& file, const std::string& key, const 
     if (!(s.std > 0)) throw ConfigError(where(file, n["std"], k + ".std") + ": expected a std > 0");
   } else {
     throw ConfigError(where(file, n["distribution"], k + ".distribution") + ": expected uniform, loguniform or normal, got '" +
-                      s.distribution + "'");
+                      clip_for_message(s.distribution) + "'");
   }
   for (const auto& kv : n)
     if (!known.count(kv.first.Scalar()))
@@ -198,7 +198,7 @@ SweepSpec load_sweep(const std::string& path) {
         if (seed < 0) throw YAML::Exception(v.Mark(), "negative");
         s.seeds.push_back(static_cast<std::uint64_t>(seed));
       } catch (const YAML::Exception&) {
-        throw ConfigError(where(path, v, "seeds") + ": expected whole numbers >= 0, got '" + set_text(v) + "'");
+        throw ConfigError(where(path, v, "seeds") + ": expected whole numbers >= 0, got '" + clip_for_message(set_text(v)) + "'");
       }
     }
   } else {

@@ -56,7 +56,7 @@ double number(const YAML::Node& n, const std::string& where, const std::string& 
     return n.as<double>();
   } catch (const std::exception&) {
     throw ConfigError(at_line(where, n) + ": tunables: " + key + ": expected a number, got '" +
-                      (n.IsScalar() ? n.Scalar() : std::string("a non-scalar")) + "'");
+                      clip_for_message(n.IsScalar() ? n.Scalar() : std::string("a non-scalar")) + "'");
   }
 }
 
@@ -85,11 +85,11 @@ std::vector<Tunable> parse_tunables(const YAML::Node& list, const std::string& w
     t.max = number(r[1], where, t.key + ".range");
     const std::string scale = e["scale"] ? e["scale"].as<std::string>() : "linear";
     if (scale != "log" && scale != "linear")
-      throw ConfigError(here + ": tunables: " + t.key + ".scale: expected log or linear, got '" + scale + "'");
+      throw ConfigError(here + ": tunables: " + t.key + ".scale: expected log or linear, got '" + clip_for_message(scale) + "'");
     t.log_scale = scale == "log";
     const std::string type = e["type"] ? e["type"].as<std::string>() : "real";
     if (type != "real" && type != "integer")
-      throw ConfigError(here + ": tunables: " + t.key + ".type: expected real or integer, got '" + type + "'");
+      throw ConfigError(here + ": tunables: " + t.key + ".type: expected real or integer, got '" + clip_for_message(type) + "'");
     t.integer = type == "integer";
     if (!(std::isfinite(t.min) && std::isfinite(t.max) && t.min < t.max))
       throw ConfigError(fmt::format("{}: tunables: {}.range: expected finite MIN < MAX, got [{}, {}]", here, t.key, t.min, t.max));
@@ -127,7 +127,7 @@ double read_value(const YAML::Node& block, const Tunable& t, const std::string& 
   try {
     return n.as<double>();
   } catch (const std::exception&) {
-    throw ConfigError(where + ": tunables: " + t.key + ": expected a number in the block, got '" + n.Scalar() + "'");
+    throw ConfigError(where + ": tunables: " + t.key + ": expected a number in the block, got '" + clip_for_message(n.Scalar()) + "'");
   }
 }
 

@@ -1,6 +1,7 @@
 // ConfigBlock: typed reads, defaults, resolved echo, and one-line errors naming file, line and key.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <tuple>
@@ -131,13 +132,22 @@ TEST(ConfigBlock, DuplicateKeyNamesFileKeyAndBothLines) {
 }
 
 TEST(ConfigBlock, NonFiniteNumbersNeedARangeThatAllowsThem) {
-  // Ranges reaching infinity take .inf unless finite(); NaN is never a number.
+  // Ranges reaching infinity take .inf only where the read opts in (allowing_infinity()); NaN is never a number.
   for (const char* text : {"m: .inf", "m: .Inf", "m: +.inf", "m: inf"}) {
     ConfigBlock open(YAML::Load(text), src("s.yaml"), "control");
-    EXPECT_TRUE(std::isinf(open.get_double("m", Range::positive()))) << text;
+    EXPECT_TRUE(std::isinf(open.get_double("m", Range::positive().allowing_infinity()))) << text;
+    for (const Range& r : {Range::positive(), Range::positive().finite(), Range{}}) {
+      ConfigBlock finite(YAML::Load(text), src("s.yaml"), "control");
+      const std::string msg = error_of([&] { finite.get_double("m", r); });
+      EXPECT_NE(msg.find("s.yaml:1: control.m: expected a finite number"), std::string::npos) << msg;
+    }
     ConfigBlock finite(YAML::Load(text), src("s.yaml"), "control");
-    const std::string msg = error_of([&] { finite.get_double("m", Range::positive().finite()); });
-    EXPECT_NE(msg.find("s.yaml:1: control.m: expected a finite number > 0, got '"), std::string::npos) << msg;
+    EXPECT_EQ(error_of([&] { finite.get_double("m", Range::positive()); }),
+              std::string("s.yaml:1: control.m: expected a finite number > 0, got '") + (text + 3) + "'");
+  }
+  for (const char* text : {"m: .nan", "m: .NaN"}) {
+    ConfigBlock b(YAML::Load(text), src("s.yaml"), "control");
+    EXPECT_FALSE(error_of([&] { b.get_double("m", Range::positive().allowing_infinity()); }).empty()) << text;
   }
   for (const char* text : {"m: -.inf", "m: -.INF"}) {
     ConfigBlock b(YAML::Load(text), src("s.yaml"), "plant");
@@ -157,7 +167,7 @@ TEST(ConfigBlock, NonFiniteNumbersNeedARangeThatAllowsThem) {
   EXPECT_NE(error_of([&] { d.get_double("m", Range::any_finite()); }).find("d.yaml:1: x.m: expected a finite number"),
             std::string::npos);
   ConfigBlock q(YAML::Load("Q: [1, .inf]"), src("s.yaml"), "lqr");
-  EXPECT_NE(error_of([&] { q.get_matrix("Q", 2, 1); }).find("lqr.Q: expected a finite number"), std::string::npos);
+  EXPECT_EQ(error_of([&] { q.get_matrix("Q", 2, 1); }), "s.yaml:1: lqr.Q[1]: expected a finite number, got '.inf'");
   ConfigBlock fine(YAML::Load("m: 2.5"), src("s.yaml"), "x");
   EXPECT_DOUBLE_EQ(fine.get_double("m", Range::positive().finite()), 2.5);
 }
@@ -203,4 +213,139 @@ TEST(ConfigBlock, ValueEchoesIntoResolvedAndDefaultKeysKeepTheirOrder) {
   EXPECT_EQ(b.resolved()["g"].as<int>(), 2);
   EXPECT_EQ(b.resolved()["a"][1].as<int>(), 2);
   EXPECT_NO_THROW(b.finish());
+}
+
+namespace {
+// Nine anchors of nine aliases each: under a kilobyte, 9^9 (387 million) nodes once expanded.
+std::string billion_laughs(const std::string& indent = "") {
+  std::string text = indent + "a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int i = 1; i <= 9; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    text += indent + "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 9; ++k) text += (k ? ", " : "") + prev;
+    text += "]\n";
+  }
+  return text;
+}
+double seconds_of(const std::function<void()>& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+TEST(ConfigHostile, AliasExpansionIsBoundedInFilesAndSetValues) {
+  const std::string text = "name: x\nplant:\n" + billion_laughs("  ");
+  ASSERT_LT(text.size(), 1000u);
+  std::string msg;
+  EXPECT_LT(seconds_of([&] { msg = error_of([&] { ipbench::load_yaml_string(text, "laughs.yaml"); }); }), 1.0);
+  EXPECT_EQ(msg.rfind("laughs.yaml:", 0), 0u) << msg;
+  EXPECT_NE(msg.find(": plant.a"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("expected at most 1000000 YAML nodes with aliases expanded"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos);
+  const ConfigError e(msg);
+  EXPECT_EQ(e.file(), "laughs.yaml");
+  EXPECT_GT(e.line(), 2);
+  EXPECT_EQ(e.key().rfind("plant.a", 0), 0u) << e.key();
+
+  const std::string file = testing::TempDir() + "/ipbench_laughs.yaml";
+  std::ofstream(file) << text;
+  EXPECT_LT(seconds_of([&] { msg = error_of([&] { ipbench::load_yaml_file(file); }); }), 1.0);
+  EXPECT_EQ(msg.rfind(file + ":", 0), 0u) << msg;
+
+  // The same document as a --set value.
+  std::string flow = "{a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]";
+  for (int i = 1; i <= 9; ++i) {
+    flow += ", a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 9; ++k) flow += (k ? ", " : "") + ("*a" + std::to_string(i - 1));
+    flow += "]";
+  }
+  flow += "}";
+  YAML::Node root = YAML::Load("{}");
+  ConfigSource s;
+  EXPECT_LT(seconds_of([&] { msg = error_of([&] { ipbench::apply_override(root, "plant=" + flow, s); }); }), 1.0);
+  EXPECT_EQ(msg.rfind("--set plant.a", 0), 0u) << msg;
+  EXPECT_NE(msg.find("aliases"), std::string::npos) << msg;
+  EXPECT_TRUE(s.overridden_keys.empty());
+
+  // Aliases that expand to a few nodes stay fine.
+  const YAML::Node ok = ipbench::load_yaml_string("x: &x {a: 1, b: [1, 2]}\ny: *x\nz: [*x, *x]\n", "ok.yaml");
+  EXPECT_EQ(ok["z"][1]["b"][1].as<int>(), 2);
+}
+
+TEST(ConfigHostile, FileSizeListLengthAndStringLengthAreBounded) {
+  namespace lim = ipbench::config_limits;
+  std::string msg;
+  // A 50 MB scenario with 666k disturbances: refused by its size, before it is parsed.
+  const std::string big = testing::TempDir() + "/ipbench_big.yaml";
+  {
+    std::ofstream out(big);
+    out << "name: big\ndisturbances:\n";
+    const std::string item = "  - {type: impulse, time_s: 1.0, impulse_Ns: 0.5, note: padding-padding-pad}\n";
+    for (int i = 0; i < 666000; ++i) out << item;
+  }
+  EXPECT_LT(seconds_of([&] { msg = error_of([&] { ipbench::load_yaml_file(big); }); }), 1.0);
+  EXPECT_EQ(msg, big + ": expected a file of at most 1048576 bytes (1 MiB), got more");
+  std::remove(big.c_str());
+
+  // One list over 10,000 elements names the key and the first element too many.
+  std::string list = "name: x\ndisturbances: [";
+  for (std::size_t i = 0; i <= lim::kMaxListLength; ++i) list += i ? ", {}" : "{}";
+  list += "]\n";
+  ASSERT_LT(list.size(), lim::kMaxFileBytes);
+  const std::string file = testing::TempDir() + "/ipbench_long_list.yaml";
+  std::ofstream(file) << list;
+  EXPECT_LT(seconds_of([&] { msg = error_of([&] { ipbench::load_yaml_file(file); }); }), 1.0);
+  EXPECT_EQ(msg, file + ":2: disturbances[10000]: expected a list of at most 10000 elements, got more");
+  EXPECT_EQ(ConfigError(msg).key(), "disturbances[10000]");
+  // Exactly the limit is fine.
+  std::string ok = "seeds: [";
+  for (std::size_t i = 0; i < lim::kMaxListLength; ++i) ok += (i ? ", " : "") + std::to_string(i);
+  std::ofstream(file) << ok << "]\n";
+  EXPECT_EQ(ipbench::load_yaml_file(file)["seeds"].size(), lim::kMaxListLength);
+
+  // A description of 5000 bytes.
+  std::ofstream(file) << "name: x\nplant: {preset: paper}\ndescription: " << std::string(5000, 'x') << "\n";
+  EXPECT_EQ(error_of([&] { ipbench::load_yaml_file(file); }),
+            file + ":3: description: expected a string of at most 4096 bytes, got 5000 bytes");
+  // Embedded text (defaults, a plugin's design report) is only bounded in its alias expansion.
+  EXPECT_NO_THROW(ipbench::load_yaml_string("d: " + std::string(5000, 'x'), "embedded"));
+
+  // A 131 KB --set value is refused in one short line, without echoing it.
+  YAML::Node root = YAML::Load("{}");
+  ConfigSource s;
+  msg = error_of([&] { ipbench::apply_override(root, "description=" + std::string(131000, 'y'), s); });
+  EXPECT_EQ(msg, "--set description: expected a string of at most 4096 bytes, got 131000 bytes");
+  std::string items = "disturbances=[";
+  while (items.size() < 131000) items += "{}, ";
+  items += "{}]";
+  msg = error_of([&] { ipbench::apply_override(root, items, s); });
+  EXPECT_EQ(msg, "--set disturbances[10000]: expected a list of at most 10000 elements, got more");
+  msg = error_of([&] { ipbench::apply_override(root, std::string(131000, 'z'), s); });
+  EXPECT_LT(msg.size(), 200u) << msg.size();
+  EXPECT_EQ(msg.rfind("--set " + std::string(80, 'z') + "...: expected KEY=VALUE", 0), 0u) << msg.substr(0, 200);
+  EXPECT_TRUE(s.overridden_keys.empty());
+
+  // A refused value is echoed cut to 80 characters, on one line.
+  ConfigBlock b(YAML::Load("m: \"" + std::string(3000, 'a') + "\\nmore\""), src("s.yaml"), "x");
+  msg = error_of([&] { b.get_double("m"); });
+  EXPECT_EQ(msg, "s.yaml:1: x.m: expected a number, got '" + std::string(80, 'a') + "...'");
+  EXPECT_EQ(ipbench::clip_for_message("a\nb"), "a\\nb");
+}
+
+TEST(ConfigHostile, ABadElementOfAMatrixIsNamedWithItsValue) {
+  ConfigBlock d(YAML::Load("Q: {diag: [10, .nan, 100, 1]}"), src("s.yaml"), "controllers.lqr");
+  EXPECT_EQ(error_of([&] { d.get_matrix("Q", 4, 4); }),
+            "s.yaml:1: controllers.lqr.Q.diag[1]: expected a finite number, got '.nan'");
+  EXPECT_EQ(ConfigError(error_of([&] { d.get_matrix("Q", 4, 4); })).key(), "controllers.lqr.Q.diag[1]");
+  ConfigBlock n(YAML::Load("K:\n  - [1, 2]\n  - [3, x]\n"), src("s.yaml"), "c");
+  EXPECT_EQ(error_of([&] { n.get_matrix("K", 2, 2); }), "s.yaml:3: c.K[1][1]: expected a number, got 'x'");
+  ConfigBlock v(YAML::Load("v: [1, [2]]"), src("s.yaml"), "c");
+  EXPECT_EQ(error_of([&] { v.get_matrix("v", 2, 1); }), "s.yaml:1: c.v[1]: expected a number, got a list of 1");
+  // Set from the command line: the --set key, then the element.
+  YAML::Node root = YAML::Load("{}");
+  auto s = src("s.yaml");
+  ipbench::apply_override(root, "c.Q={diag: [1, .inf]}", *s);
+  ConfigBlock c(root["c"], s, "c");
+  EXPECT_EQ(error_of([&] { c.get_matrix("Q", 2, 2); }), "--set c.Q.diag[1]: expected a finite number, got '.inf'");
 }

@@ -126,3 +126,59 @@ TEST(Experiment, DottedSetOfAListElementEqualsSettingTheWholeList) {
     EXPECT_EQ(std::string(e.what()).rfind("--set controllers.lqr.Q.diag.1", 0), 0u) << e.what();
   }
 }
+
+namespace {
+
+// Every numeric leaf of a controller's default block as a --set key (lists element by element: KEY.N), leaving out
+// what is not the controller's own parameters (tunables:, by_preset:).
+void numeric_keys(const YAML::Node& n, const std::string& path, std::vector<std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (path.empty() && (k == "tunables" || k == "by_preset")) continue;
+      numeric_keys(kv.second, path.empty() ? k : path + "." + k, out);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) numeric_keys(n[i], path + "." + std::to_string(i), out);
+  } else if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    const bool yaml_non_finite = s == ".inf" || s == "-.inf" || s == "+.inf" || s == ".nan";
+    if ((!s.empty() && end == s.c_str() + s.size()) || yaml_non_finite) out.push_back(path);
+  }
+}
+
+}  // namespace
+
+// .inf and .nan on every numeric key of every built-in's default block: refused before anything runs, naming the
+// key (exit 2 on the command line), except the keys where infinity has a documented meaning; NaN everywhere.
+TEST(ConfigHostile, EveryNumericKeyOfEveryBuiltinRefusesNonFiniteValues) {
+  const std::set<std::string> infinity_means_none = {"kfmpc.constraints.u_max_N", "kfmpc.constraints.du_max_Nps"};
+  std::set<std::string> accepted;
+  std::size_t tried = 0;
+  for (const auto& factory : host::controller_catalog({})) {
+    std::vector<std::string> keys;
+    numeric_keys(load_yaml_string(factory.default_yaml, factory.default_source), "", keys);
+    EXPECT_FALSE(keys.empty()) << factory.name;
+    for (const auto& key : keys) {
+      for (const char* value : {".inf", "-.inf", ".nan"}) {
+        sim::ScenarioOverrides o;
+        o.controllers = {factory.name};
+        const std::string set_key = "controllers." + factory.name + "." + key;
+        o.set = {set_key + "=" + value};
+        ++tried;
+        try {
+          (void)host::load_experiment(kImpulse, o);
+          accepted.insert(factory.name + "." + key + (value[0] == '-' ? " -inf" : value[1] == 'n' ? " nan" : ""));
+        } catch (const ConfigError& e) {
+          const std::string msg = e.what();
+          EXPECT_EQ(msg.rfind("--set " + set_key + ": expected ", 0), 0u) << msg;
+          EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+        }
+      }
+    }
+  }
+  EXPECT_GT(tried, 100u);
+  EXPECT_EQ(accepted, infinity_means_none);
+}
