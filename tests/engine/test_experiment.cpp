@@ -182,3 +182,22 @@ TEST(ConfigHostile, EveryNumericKeyOfEveryBuiltinRefusesNonFiniteValues) {
   EXPECT_GT(tried, 100u);
   EXPECT_EQ(accepted, infinity_means_none);
 }
+
+// The scenario keys where .inf means "none" keep taking it; the scenario's other numbers do not.
+TEST(ConfigHostile, ScenarioKeysWhereInfinityMeansNoneTakeIt) {
+  sim::ScenarioOverrides o;
+  o.controllers = {"lqr"};
+  o.set = {"control.u_max_N=.inf", "control.step_deadline_s=.inf", "control.run_deadline_s=.inf",
+           "control.configure_deadline_s=.inf",
+           "disturbances=[{type: sine, amplitude_N: 0.1, frequency_Hz: 1, end_s: .inf}, "
+           "{type: stochastic, intensity_N2ps: 0.01, end_s: .inf}]"};
+  EXPECT_NO_THROW((void)host::load_experiment(kImpulse, o));
+  for (const char* set : {"control.u_max_N=.nan", "control.u_max_N=-.inf", "plant.cart_mass_kg=.inf",
+                          "control.worker_memory_MiB=.inf", "duration_s=.inf",
+                          "disturbances=[{type: pulse, start_s: 1, duration_s: .inf, amplitude_N: 1}]"}) {
+    sim::ScenarioOverrides bad;
+    bad.controllers = {"lqr"};
+    bad.set = {set};
+    EXPECT_THROW((void)host::load_experiment(kImpulse, bad), ConfigError) << set;
+  }
+}
