@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <initializer_list>
 #include <limits>
 #include <new>
 #include <optional>
@@ -74,6 +75,11 @@ class ConfigBlock {
   }
   std::string get_string(const std::string& key, const std::vector<std::string>& allowed = {}) {
     return read_string(key, nullptr, allowed);
+  }
+  /// get_string("form", {"a", "b"}): the allowed spellings as a braced list (a list-initialized
+  /// std::initializer_list wins over the fallback overload, which would otherwise be ambiguous).
+  std::string get_string(const std::string& key, std::initializer_list<std::string> allowed) {
+    return read_string(key, nullptr, std::vector<std::string>(allowed));
   }
   std::string get_string(const std::string& key, const std::string& fallback,
                          const std::vector<std::string>& allowed = {}) {

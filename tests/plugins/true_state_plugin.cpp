@@ -13,6 +13,10 @@
 
 namespace {
 
+// Compiles only if the SDK's get_string takes the allowed spellings as a braced list (it was ambiguous).
+[[maybe_unused]] std::string braced_choices(ipbench::ConfigBlock& block) { return block.get_string("form", {"a", "b"}); }
+
+
 const char* kDefaults = R"(
 poles: [-2.0, -3.0, -4.0, -5.0]   # closed-loop poles of the continuous full-state design [1/s]
 discrete_report: false            # report the gain as a discrete controller at the control period
