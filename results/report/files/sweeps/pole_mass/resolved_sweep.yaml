@@ -1,5 +1,5 @@
 # Resolved from scenarios/sweeps/pole_mass.yaml by ipbench sweep: every default filled in.
-base_scenario: scenarios/impulse_1N.yaml
+base_scenario: ../impulse_1N.yaml
 preset: ctms
 controllers: [lqr, pid, kfmpc]
 set: []
