@@ -35,6 +35,7 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(LAPACK REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of plugin libraries (host/plugins.cpp)
 find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
 # fuzzylite 6 (Debian libfuzzylite-dev): fuzzy inference of the fuzzy and fsmc controllers.
 find_path(FUZZYLITE_INCLUDE_DIR fl/Headers.h REQUIRED)
@@ -152,7 +153,7 @@ add_library(ipbench_host STATIC
   src/host/catalog.cpp
   src/host/plugins.cpp
   src/host/data_files.cpp)
-target_link_libraries(ipbench_host PUBLIC ipbench_outputs ipbench_controllers ${CMAKE_DL_LIBS})
+target_link_libraries(ipbench_host PUBLIC ipbench_outputs ipbench_controllers ${CMAKE_DL_LIBS} PRIVATE OpenSSL::Crypto)
 target_compile_definitions(ipbench_host PRIVATE IPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Layer 6: the study engine every many-run command uses: items, shards, the resume journal, one result record,

@@ -24,12 +24,13 @@ done
 
 # libqhull-dev: Debian's mujoco CMake config lists /usr/include/libqhull_r in its include path.
 # libjs-chart.js: `ipbench report` copies its Chart.js into the site.
+# libssl-dev: SHA-256 (OpenSSL's libcrypto) of every plugin library, recorded in shards, journals and provenance.
 packages=(
   build-essential cmake pkg-config gfortran git
   libmujoco-dev libqhull-dev libeigen3-dev libslicot-dev liblapack-dev libblas-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libosmesa6-dev libopencv-dev libgif-dev libfuzzylite-dev libmgl-dev libpagmo-dev
-  libjs-chart.js
+  libjs-chart.js libssl-dev
 )
 # The tests and benchmarks need these; the main job does not.
 # clang: the plugin tests build the example plugin with a second compiler (the C ABI must not care).

@@ -79,6 +79,7 @@ RunOutput run_scenario(const RunOptions& o, std::ostream& log, bool write) {
     result.runs.emplace_back(c.entry.name, std::move(c.run));
   }
   metrics["provenance"] = provenance_json();
+  metrics["provenance"]["plugins"] = host::plugin_fingerprints(ex.catalog());
   std::vector<std::string> words{"ipbench", "run", o.scenario_path};
   const auto overrides = override_words(o.overrides, o.plugins);
   words.insert(words.end(), overrides.begin(), overrides.end());

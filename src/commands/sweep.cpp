@@ -40,6 +40,7 @@ int command_sweep(const SweepOptions& in, std::ostream& log) {
   ro.isolation = engine::isolation_for(sim::load_scenario(plan.spec.base_scenario, item_overrides(plan, plan.items.front())),
                                        o.isolation);
   const study::StudyKey key = study_key(plan, o);
+  study::check_resume(key, ro);
   const std::vector<std::string> ids = item_ids(plan);
   std::size_t in_shard = 0;
   for (std::size_t i = 0; i < ids.size(); ++i) in_shard += shard.holds(i);
@@ -77,6 +78,7 @@ int merge_sweep(const study::MergedShards& shards, const std::string& sweep_path
   const SweepPlan plan = make_plan(load_sweep(o.sweep_path));
   if (plan.spec.resolved_yaml != shards.spec.get<std::string>())
     throw ConfigError(o.sweep_path + ": this sweep file is not the one the shards ran (its resolved sweep differs)");
+  study::check_plugins(shards, study_key(plan, o).plugins);
   study::check_complete(item_ids(plan), shards.records);
   outputs::OutputFolder folder(o.out_dir, "runs.json");
   log << fmt::format("merge: {} runs from {} shard files\n", shards.records.size(), shards.files.size());

@@ -126,6 +126,7 @@ study::StudyKey study_key(const Table4Plan& plan, const Table4Options& o) {
   key.overrides = {{"presets", plan.presets},   {"controllers", o.controllers},         {"sets", o.sets},
                    {"plugins", o.plugins},       {"tuned", o.tuned_dir},                 {"tuning_tables", o.tuning_tables_dir},
                    {"figures", o.figures}};
+  key.plugins = host::plugin_fingerprints(plan.catalog);
   key.source = {{"spec_file", o.spec_path.empty() ? std::string() : fs::absolute(o.spec_path).lexically_normal().string()}};
   return key;
 }
@@ -192,6 +193,7 @@ int command_table4(const Table4Options& o, std::ostream& log) {
                                : std::string(".table4.resume.jsonl"));
   ro.work = {.jobs = o.jobs, .unit = "items", .progress = &log};
   ro.isolation = engine::isolation_for(runner.preset(plan.presets.front()).scenario(), o.isolation);
+  study::check_resume(key, ro);
   const auto configure_failed = [&](std::size_t i) {
     const auto f = configure_failures.find(plan.items[i].preset + "/" + plan.items[i].controller);
     return f == configure_failures.end() ? nullptr : &f->second;
@@ -265,6 +267,7 @@ int merge_table4(const study::MergedShards& shards, const Table4Options& given, 
   if (outputs::yaml_text(plan.spec.resolved) != shards.spec.get<std::string>())
     throw ConfigError((o.spec_path.empty() ? std::string("the default spec") : o.spec_path) +
                       ": not the spec the shards ran (its resolved spec differs)");
+  study::check_plugins(shards, host::plugin_fingerprints(plan.catalog));
   study::check_complete(item_ids(plan), shards.records);
   Results results;
   Timing timing;

@@ -40,6 +40,7 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
   }
   ro.work = {.jobs = o.jobs, .unit = "optimizer runs", .progress = o.progress};
   ro.isolation = engine::isolation_for(s, o.isolation);
+  study::check_resume(p.key, ro);
   log << fmt::format("tuning {} controller(s) of {} ({}): {} episodes each ({} per candidate x {} candidates x {} restarts){}\n",
                      p.targets.size(), s.name, s.preset, spec.episodes_used(), spec.episodes_per_candidate(),
                      spec.candidates_per_restart(), spec.restarts, spec.front.enabled ? ", and as much again for the front" : "");
@@ -83,6 +84,7 @@ int merge_tune(const study::MergedShards& shards, const TuneOptions& given, std:
   const TuneStudy p = prepare_study(o);
   if (p.key.spec != shards.spec)
     throw ConfigError(o.scenario_path + ": not the scenario the shards tuned (its resolved scenario or tuning block differs)");
+  study::check_plugins(shards, p.key.plugins);
   study::check_complete(p.ids, shards.records);
   outputs::OutputFolder folder(p.out_dir, "tuning.json");
   log << fmt::format("merge: {} optimizer runs from {} shard files\n", shards.records.size(), shards.files.size());

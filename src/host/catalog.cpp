@@ -1,6 +1,7 @@
 #include "host/catalog.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "host/plugins.hpp"
 #include "controllers/registry.hpp"
@@ -35,6 +36,17 @@ bool unregister_session_controller(const std::string& name) {
 }
 
 const std::vector<ControllerFactory>& session_controllers() { return session_registry(); }
+
+nlohmann::json plugin_fingerprints(const engine::Catalog& catalog) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const ControllerFactory& f : catalog) {
+    const std::string sha256 = loaded_plugin_sha256(f.default_source);
+    if (!sha256.empty())
+      out[f.name] = {{"library", std::filesystem::absolute(f.default_source).lexically_normal().string()},
+                     {"sha256", sha256}};
+  }
+  return out;
+}
 
 engine::Catalog controller_catalog(const std::vector<std::string>& plugin_paths) {
   engine::Catalog all = builtin_controllers();

@@ -2,6 +2,8 @@
 // Which controllers a command can use: the built-ins (the only place outside controllers/ that knows them)
 // and the plugins named on the command line or in the scenario. Also the one way a command prepares a
 // scenario file: load, pick the catalog, hand both to the engine.
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -12,6 +14,11 @@ namespace ipbench::host {
 /// Built-in controllers, then those registered in this process (register_session_controller), then the plugins',
 /// checking that names are unique.
 engine::Catalog controller_catalog(const std::vector<std::string>& plugin_paths);
+
+/// What identifies the plugin controllers of a catalog: {NAME: {"library": PATH, "sha256": HEX}} for each controller
+/// a plugin library provides (built-ins and session registrations have none). Studies put it in their key, so a
+/// plugin rebuilt between shards or before --resume is refused, and every output's provenance records it.
+nlohmann::json plugin_fingerprints(const engine::Catalog& catalog);
 
 /// Adds a controller type made by code in this process (the Python bindings register Python classes here) to
 /// every catalog built from now on; it runs wherever built-ins run, forked workers included. Throws ConfigError

@@ -1,15 +1,23 @@
 #include "host/plugins.hpp"
 
 #include <dlfcn.h>
+#include <fmt/format.h>
+#include <openssl/evp.h>
 
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
 #include <filesystem>
 #include <new>
 #include <stdexcept>
 
 #include "api/ipbench_plugin.h"
+#include "engine/process_pool.hpp"
 #include "sim/run_watch.hpp"
 
 namespace ipbench::host {
@@ -384,10 +392,9 @@ constexpr std::size_t kTableSize_2_0 = offsetof(ipbench_plugin, last_error) + si
 // struct_size, abi_major, abi_minor: what every major keeps at the start.
 constexpr std::size_t kTableHeaderSize = 3 * sizeof(uint32_t);
 
-}  // namespace
-
-ControllerFactory load_plugin(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ConfigError(path + ": plugin file not found");
+// dlopen()s the library and checks its table (ABI major first); ConfigError "PATH: ..." (one line) otherwise. The
+// handle stays open (the process keeps the library).
+const ipbench_plugin* open_table(const std::string& path) {
   void* handle = dlopen(std::filesystem::absolute(path).c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) throw ConfigError(path + ": cannot load plugin: " + dlerror());
   auto entry = reinterpret_cast<ipbench_plugin_entry_fn>(dlsym(handle, IPBENCH_PLUGIN_ENTRY_SYMBOL));
@@ -424,6 +431,95 @@ ControllerFactory load_plugin(const std::string& path) {
   for (const auto& [field, present] : required)
     if (!present) throw ConfigError(path + ": malformed plugin table: '" + field + "' is missing (null)");
 
+  return table;
+}
+
+// The libraries this process has loaded: path as named -> SHA-256 of its file when loaded; and which (absolute path,
+// SHA-256) pairs passed the first load in a worker. Guarded because the Python bindings may load from any thread.
+struct LoadedPlugins {
+  std::mutex mu;
+  std::map<std::string, std::string> sha256_by_path;
+  std::set<std::pair<std::string, std::string>> probed;
+};
+LoadedPlugins& loaded_plugins() {
+  static LoadedPlugins* p = new LoadedPlugins;  // never destroyed: workers forked late may still read it
+  return *p;
+}
+
+// How long the first load of a plugin (its constructors and entry point) may take in its worker [s].
+constexpr double kPluginLoadDeadline_s = 10.0;
+
+// The first load of a plugin file (these bytes, at this path) runs in a forked worker: a constructor that aborts,
+// an entry "point" that is a data object, or a load that never returns then cost that worker, and ipbench names
+// the plugin and what happened in one line instead of dying with it.
+void probe_in_worker(const std::string& path, const std::string& sha256) {
+  const auto key = std::make_pair(std::filesystem::absolute(path).lexically_normal().string(), sha256);
+  {
+    std::lock_guard<std::mutex> l(loaded_plugins().mu);
+    if (loaded_plugins().probed.count(key)) return;
+  }
+  engine::WorkOptions work;
+  work.jobs = 1;
+  engine::IsolationOptions iso;
+  iso.idle_deadline_s = kPluginLoadDeadline_s;
+  iso.label = [&](std::size_t) { return "plugin " + path; };
+  const std::vector<engine::IsolatedResult> r = engine::map_isolated(
+      1, [&](std::size_t) { return std::string(open_table(path)->name); }, work, iso);
+  if (r.at(0).failure) {
+    const engine::WorkerFailure& f = *r[0].failure;
+    std::string what;
+    if (f.reason == sim::FailureReason::controller_timeout) {
+      what = fmt::format("did not finish loading within {:g} s (its worker was stopped)", kPluginLoadDeadline_s);
+    } else {
+      // "worker died from SIGSEGV (Segmentation fault) outside configure() and compute()": the cause is the load.
+      const std::string cause = f.detail.substr(0, f.detail.find(" outside "));
+      what = (f.reason == sim::FailureReason::controller_out_of_memory ? "ran out of memory while loading ("
+                                                                       : "crashed while loading (") +
+             cause + ")";
+    }
+    throw ConfigError(path + ": the plugin " + what + ": a constructor of the library or its entry point '"
+                      IPBENCH_PLUGIN_ENTRY_SYMBOL "' failed");
+  }
+  std::lock_guard<std::mutex> l(loaded_plugins().mu);
+  loaded_plugins().probed.insert(key);
+}
+
+}  // namespace
+
+std::string file_sha256(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot read the file: " + std::strerror(errno));
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), &EVP_MD_CTX_free);
+  if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1) throw std::runtime_error("SHA-256 is unavailable");
+  std::vector<char> buffer(1 << 16);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    if (in.gcount() > 0) EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw ConfigError(path + ": cannot read the file");
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_DigestFinal_ex(ctx.get(), digest, &length);
+  std::string hex;
+  for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
+  return hex;
+}
+
+std::string loaded_plugin_sha256(const std::string& path) {
+  std::lock_guard<std::mutex> l(loaded_plugins().mu);
+  const auto it = loaded_plugins().sha256_by_path.find(path);
+  return it == loaded_plugins().sha256_by_path.end() ? std::string() : it->second;
+}
+
+ControllerFactory load_plugin(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw ConfigError(path + ": plugin file not found");
+  const std::string sha256 = file_sha256(path);
+  probe_in_worker(path, sha256);
+  const ipbench_plugin* table = open_table(path);
+  {
+    std::lock_guard<std::mutex> l(loaded_plugins().mu);
+    loaded_plugins().sha256_by_path[path] = sha256;
+  }
   const bool v2_1 = IPBENCH_PLUGIN_HAS_FIELD(table, ipbench_plugin, capabilities);
   const bool reads_true_state = v2_1 && (table->capabilities & IPBENCH_CAPABILITY_READS_TRUE_STATE) != 0;
   auto library = std::make_shared<const PluginLibrary>(PluginLibrary{path, table, reads_true_state, v2_1});

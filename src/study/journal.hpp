@@ -11,6 +11,10 @@
 
 namespace ipbench::study {
 
+/// Where two run keys (or study identities) first differ, as "PATH differs: A against B" (values cut to a short
+/// line); "" when they are equal. Merge and --resume name it when they refuse.
+std::string key_difference(const nlohmann::json& a, const nlohmann::json& b);
+
 class Journal {
  public:
   /// Opens (and, with resume, reads) the journal at path. `kind` names the command in the header and messages
@@ -20,6 +24,10 @@ class Journal {
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
+
+  /// What the constructor with resume refuses, checked without opening the journal for writing: ConfigError when
+  /// `path` holds the journal of another run (a missing journal is fine: everything runs).
+  static void check(const std::filesystem::path& path, const std::string& kind, const nlohmann::json& run_key);
 
   /// The records read back by resume, by item id.
   const std::map<std::string, nlohmann::json>& loaded() const { return loaded_; }

@@ -23,31 +23,6 @@ namespace {
 constexpr const char* kShardMark = "ipbench_shard";
 
 // The first key at which two JSON values differ, as a dotted path ("" when they are equal).
-std::string first_difference(const json& a, const json& b, const std::string& path) {
-  if (a.type() != b.type()) return path.empty() ? "(the whole value)" : path;
-  if (a.is_object()) {
-    std::set<std::string> keys;
-    for (const auto& [k, v] : a.items()) keys.insert(k);
-    for (const auto& [k, v] : b.items()) keys.insert(k);
-    for (const auto& k : keys) {
-      const std::string p = path.empty() ? k : path + "." + k;
-      if (!a.contains(k) || !b.contains(k)) return p;
-      const std::string d = first_difference(a.at(k), b.at(k), p);
-      if (!d.empty()) return d;
-    }
-    return "";
-  }
-  if (a.is_array()) {
-    if (a.size() != b.size()) return path;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const std::string d = first_difference(a[i], b[i], fmt::format("{}[{}]", path, i));
-      if (!d.empty()) return d;
-    }
-    return "";
-  }
-  return a == b ? "" : (path.empty() ? "(the whole value)" : path);
-}
-
 }  // namespace
 
 bool Shard::holds(std::size_t i) const { return in_shard(i, index, count); }
@@ -69,21 +44,36 @@ Shard parse_shard(const std::string& text) {
 
 json StudyKey::identity() const {
   const json p = outputs::provenance_json();
+  json plugin_sha256 = json::object();
+  for (const auto& [name, f] : plugins.items()) plugin_sha256[name] = f.value("sha256", json());
   return {{"kind", kind},
           {"spec", spec},
           {"overrides", overrides},
+          {"plugin_sha256", plugin_sha256},
           {"ipbench", p.value("ipbench_version", json())},
           {"revision", p.value("git_revision", json())},
           {"dirty", p.value("git_tree_dirty", json())}};
+}
+
+namespace {
+
+json run_key(const StudyKey& key, const RunOptions& o) {
+  json k = key.identity();
+  k["shard"] = {o.shard.index, o.shard.count};
+  return k;
+}
+
+}  // namespace
+
+void check_resume(const StudyKey& key, const RunOptions& o) {
+  if (o.resume) Journal::check(o.journal, key.kind, run_key(key, o));
 }
 
 Records run_study(const StudyKey& key, const std::vector<std::string>& ids, const std::function<json(std::size_t)>& run,
                   const RunOptions& o, RunSummary* summary,
                   const std::function<json(std::size_t, const engine::WorkerFailure&)>& on_failure,
                   const std::function<bool(std::size_t)>& skip) {
-  json run_key = key.identity();
-  run_key["shard"] = {o.shard.index, o.shard.count};
-  Journal journal(o.journal, key.kind, run_key, o.resume);
+  Journal journal(o.journal, key.kind, run_key(key, o), o.resume);
   Records records;
   std::vector<std::size_t> remaining;
   RunSummary s;
@@ -150,10 +140,11 @@ MergedShards read_shards(const std::vector<std::string>& dirs) {
       m.spec = id.at("spec");
       m.overrides = id.at("overrides");
       m.source = j.value("source", json());
+      m.plugin_sha256 = id.value("plugin_sha256", json::object());
       m.shard_count = j.at("of").get<int>();
     } else if (id != *identity) {
       throw ConfigError(f.string() + ": a shard of another study than " + first.string() + " (" +
-                        first_difference(*identity, id, "") + " differs); merge only shards of one command line");
+                        key_difference(*identity, id) + "); merge only shards of one command line");
     } else if (j.at("of").get<int>() != m.shard_count) {
       throw ConfigError(f.string() + ": a shard of " + std::to_string(j.at("of").get<int>()) + " where " +
                         first.string() + " is one of " + std::to_string(m.shard_count));
@@ -185,6 +176,24 @@ std::string shard_kind(const std::string& dir) {
   } catch (const std::exception&) {
     return "";
   }
+}
+
+void check_plugins(const MergedShards& shards, const json& now) {
+  auto short_hash = [](const json& v) { return v.is_string() ? v.get<std::string>().substr(0, 12) : v.dump(); };
+  for (const auto& [name, f] : now.items()) {
+    const json sha = f.value("sha256", json());
+    if (!shards.plugin_sha256.contains(name))
+      throw ConfigError(f.value("library", name) + ": plugin controller '" + name +
+                        "' was not loaded by the shards' runs; merge with the plugins the shards ran");
+    if (shards.plugin_sha256.at(name) != sha)
+      throw ConfigError(f.value("library", name) + ": the plugin library of '" + name +
+                        "' changed since the shards ran (SHA-256 " + short_hash(shards.plugin_sha256.at(name)) +
+                        "... in the shards, " + short_hash(sha) + "... now); run the shards again with one build");
+  }
+  for (const auto& [name, sha] : shards.plugin_sha256.items())
+    if (!now.contains(name))
+      throw ConfigError(shards.files.front().string() + ": the shards ran plugin controller '" + name +
+                        "', which the merge did not load; pass the same --plugin as the shards");
 }
 
 void check_complete(const std::vector<std::string>& ids, const Records& records) {

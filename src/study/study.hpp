@@ -38,10 +38,13 @@ struct StudyKey {
   std::string kind;
   nlohmann::json spec;
   nlohmann::json overrides = nlohmann::json::object();
+  /// The plugin controllers the study can use, host::plugin_fingerprints(): their SHA-256 is part of the identity
+  /// (the library paths are not, like `source`).
+  nlohmann::json plugins = nlohmann::json::object();
   /// Where the spec came from (e.g. the sweep file's absolute path), written into shard files for the merge to find
   /// it again, but not part of the identity: shards run from other folders or mounts still merge.
   nlohmann::json source;
-  /// kind, spec, overrides and the ipbench revision (and whether its tree was dirty) as one JSON object.
+  /// kind, spec, overrides, each plugin's SHA-256 and the ipbench revision (and whether its tree was dirty) as one JSON object.
   nlohmann::json identity() const;
 };
 
@@ -64,6 +67,10 @@ struct RunSummary {
   std::size_t resumed = 0;   ///< read back from the journal
   std::size_t ran = 0;
 };
+
+/// With options.resume, ConfigError (one line, naming what differs: an input, a plugin's SHA-256, the revision) when
+/// the journal is another run's; call it before printing or computing anything. run_study checks it again.
+void check_resume(const StudyKey& key, const RunOptions& options);
 
 /// Runs the items of `ids` that belong to the shard and are not in the resumed journal: run(i) computes item i's
 /// record (in a worker when isolation says so; a failed worker is recorded as failure_record, extended by
@@ -89,6 +96,7 @@ struct MergedShards {
   nlohmann::json spec;
   nlohmann::json overrides;
   nlohmann::json source;  ///< the first file's StudyKey::source
+  nlohmann::json plugin_sha256 = nlohmann::json::object();  ///< {controller: SHA-256} of the plugins the shards ran
   int shard_count = 0;
   Records records;
   std::vector<std::filesystem::path> files;
@@ -103,6 +111,10 @@ void check_kind(const MergedShards& shards, const std::string& want);
 
 /// The kind recorded in the first shard file of `dir` ("" when it holds none or they are not shard files).
 std::string shard_kind(const std::string& dir);
+
+/// ConfigError "LIBRARY: the plugin library of 'NAME' changed since the shards ran (SHA-256 ... in the shards, ...
+/// now)" unless the plugins the merge loaded now (`now`, host::plugin_fingerprints) are the ones the shards recorded.
+void check_plugins(const MergedShards& shards, const nlohmann::json& now);
 
 /// Checks that every id of the plan has a record; ConfigError naming the first missing one otherwise.
 void check_complete(const std::vector<std::string>& ids, const Records& records);

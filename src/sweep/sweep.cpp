@@ -649,6 +649,7 @@ Outputs build_outputs(const SweepPlan& plan, const std::map<std::string, json>& 
               {"points", points},
               {"runs", runs},
               {"provenance", outputs::provenance_json()}};
+  doc["provenance"]["plugins"] = plugin_fingerprints(plan, plugins);
   std::vector<std::string> words{"ipbench", "sweep", s.file};
   for (const auto& p : plugins) words.insert(words.end(), {"--plugin", p});
   if (!figures) words.emplace_back("--no-figures");
@@ -688,11 +689,19 @@ bool any_fault(const std::map<std::string, json>& results, std::ostream& log) {
   return faults > 0;
 }
 
+json plugin_fingerprints(const SweepPlan& plan, const std::vector<std::string>& plugins) {
+  if (plan.items.empty()) return json::object();
+  // The base scenario as the first item loads it: its `plugins:` and the command line's.
+  const sim::Scenario s = sim::load_scenario(plan.spec.base_scenario, item_overrides(plan, plan.items.front()));
+  return host::plugin_fingerprints(host::scenario_catalog(s, plugins));
+}
+
 study::StudyKey study_key(const SweepPlan& plan, const SweepOptions& o) {
   study::StudyKey key;
   key.kind = "sweep";
   key.spec = plan.spec.resolved_yaml;
   key.overrides = {{"plugins", o.plugins}, {"figures", o.figures}};
+  key.plugins = plugin_fingerprints(plan, o.plugins);
   key.source = {{"sweep_file", fs::absolute(o.sweep_path).lexically_normal().string()}};
   return key;
 }

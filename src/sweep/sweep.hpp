@@ -111,6 +111,10 @@ std::string default_out(const SweepOptions& options);
 bool any_fault(const std::map<std::string, nlohmann::json>& results, std::ostream& log);
 /// What decides a sweep's results (the resolved sweep, the plugins) and where its file is.
 study::StudyKey study_key(const SweepPlan& plan, const SweepOptions& options);
+
+/// The plugin controllers the sweep's points can use (its base scenario's `plugins:` and `plugins`), as
+/// host::plugin_fingerprints() gives them.
+nlohmann::json plugin_fingerprints(const SweepPlan& plan, const std::vector<std::string>& plugins);
 /// The item ids in plan order.
 std::vector<std::string> item_ids(const SweepPlan& plan);
 

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host/catalog.hpp"
 #include "outputs/writers.hpp"
 #include "engine/controller_runs.hpp"
 #include "table4/figures.hpp"
@@ -172,6 +173,7 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   if (const auto t = o.plan.tuning_tables.find(o.preset); t != o.plan.tuning_tables.end())
     md += tuning_section(t->second, o.plan.columns_tuned, o.out);
   json provenance = outputs::provenance_json();
+  provenance["plugins"] = host::plugin_fingerprints(o.plan.catalog);
   if (o.plan.columns_tuned) provenance["tuned_from"] = o.plan.tuned_from.at(o.preset);
   std::vector<std::string> words{"ipbench", "table4", "--preset", o.preset};
   words.insert(words.end(), o.plan.command_options.begin(), o.plan.command_options.end());

@@ -436,6 +436,7 @@ TuneStudy prepare_study(const TuneOptions& o) {
                    {"budget", o.spec.budget_episodes ? json(*o.spec.budget_episodes) : json(nullptr)},
                    {"seed", o.spec.seed ? json(*o.spec.seed) : json(nullptr)},
                    {"front", o.spec.front}};
+  key.plugins = host::plugin_fingerprints(ex.catalog());
   key.source = {{"scenario_file", fs::absolute(o.scenario_path).lexically_normal().string()}};
   return {std::move(ex), std::move(spec), std::move(out_dir), std::move(targets), std::move(episodes),
           std::move(items), std::move(ids), std::move(key)};
@@ -523,6 +524,7 @@ int finish_study(const TuneOptions& o, const TuneStudy& p, const study::Records&
     if (results[c].best)
       results[c].tuned_block = with_values(targets[c].base_block, targets[c].tunables, results[c].best->values);
   json provenance = outputs::provenance_json();
+  provenance["plugins"] = p.key.plugins;
   std::vector<std::string> words{"ipbench", "tune", o.scenario_path};
   const auto overrides = outputs::override_words(o.overrides, o.plugins);
   words.insert(words.end(), overrides.begin(), overrides.end());

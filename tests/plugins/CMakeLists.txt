@@ -28,6 +28,16 @@ add_library(true_state_undeclared_plugin MODULE true_state_plugin.cpp)
 target_compile_definitions(true_state_undeclared_plugin PRIVATE IPBENCH_TEST_DECLARE=0)
 target_link_libraries(true_state_undeclared_plugin PRIVATE ipbench_plugin_sdk)
 
+# Fail while loading (hostile_plugin.c): the host's first load of each runs in a worker.
+foreach(mode DATA_ENTRY ABORT_CTOR HANG_CTOR SEGV_ENTRY)
+  string(TOLOWER ${mode} lower)
+  add_library(hostile_${lower}_plugin MODULE hostile_plugin.c)
+  set_target_properties(hostile_${lower}_plugin PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_definitions(hostile_${lower}_plugin PRIVATE HOSTILE_${mode}=1)
+  target_link_libraries(hostile_${lower}_plugin PRIVATE ipbench_plugin_sdk m)
+  list(APPEND hostile_plugins hostile_${lower}_plugin)
+endforeach()
+
 # Misbehaves on request (statuses, exceptions) and reports every part of a design report.
 add_library(faulty_plugin MODULE faulty_plugin.cpp)
 target_link_libraries(faulty_plugin PRIVATE ipbench_plugin_sdk)
@@ -93,13 +103,17 @@ set(plugin_definitions
   NEWER_MINOR_PLUGIN="$<TARGET_FILE:newer_minor_plugin>"
   OLD_MINOR_PLUGIN="$<TARGET_FILE:old_minor_plugin>"
   TRUE_STATE_DECLARED_PLUGIN="$<TARGET_FILE:true_state_declared_plugin>"
-  TRUE_STATE_UNDECLARED_PLUGIN="$<TARGET_FILE:true_state_undeclared_plugin>")
+  TRUE_STATE_UNDECLARED_PLUGIN="$<TARGET_FILE:true_state_undeclared_plugin>"
+  HOSTILE_DATA_ENTRY_PLUGIN="$<TARGET_FILE:hostile_data_entry_plugin>"
+  HOSTILE_ABORT_CTOR_PLUGIN="$<TARGET_FILE:hostile_abort_ctor_plugin>"
+  HOSTILE_HANG_CTOR_PLUGIN="$<TARGET_FILE:hostile_hang_ctor_plugin>"
+  HOSTILE_SEGV_ENTRY_PLUGIN="$<TARGET_FILE:hostile_segv_entry_plugin>")
 
 add_executable(test_plugins test_plugins.cpp)
 target_link_libraries(test_plugins PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json ipbench_test_common)
 add_dependencies(test_plugins ipbench c_pole_placement_plugin faulty_plugin newer_minor_plugin old_minor_plugin
-                 true_state_declared_plugin true_state_undeclared_plugin)
-target_compile_definitions(test_plugins PRIVATE ${plugin_definitions})
+                 true_state_declared_plugin true_state_undeclared_plugin ${hostile_plugins})
+target_compile_definitions(test_plugins PRIVATE ${plugin_definitions} $<$<BOOL:${IPBENCH_SANITIZE}>:IPBENCH_SANITIZED>)
 gtest_discover_tests(test_plugins PROPERTIES FIXTURES_REQUIRED example_plugin_all_builds)
 
 # compute() through the adapter allocates nothing (its own binary: it replaces operator new and malloc & co.).

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -315,4 +316,109 @@ TEST(Plugins, ADiscreteDesignReportIsClosedInTheZPlane) {
   const Result text = run("design " + file.string() + " --plugin " + TRUE_STATE_DECLARED_PLUGIN +
                           " --controller other --set controllers.other.discrete_report=true");
   EXPECT_NE(text.out.find("closed-loop poles (z, period 0.01 s)"), std::string::npos) << text.out;
+}
+
+// A plugin that fails while it loads (a constructor that aborts or hangs, an entry "point" that is data or faults)
+// costs only the worker that loads it first: exit 2, one line naming the plugin and what happened, nothing written.
+TEST(Plugins, APluginThatDiesWhileLoadingIsExitTwoWithOneLineNamingIt) {
+  const fs::path dir = tmp_dir("hostile_load");
+  const struct {
+    const char* plugin;
+    const char* expected;
+  } cases[] = {
+      {HOSTILE_DATA_ENTRY_PLUGIN, "the plugin crashed while loading"},
+      {HOSTILE_ABORT_CTOR_PLUGIN, "the plugin crashed while loading"},
+      {HOSTILE_SEGV_ENTRY_PLUGIN, "the plugin crashed while loading"},
+      {HOSTILE_HANG_CTOR_PLUGIN, "the plugin did not finish loading within 10 s"},
+  };
+  for (const auto& c : cases) {
+    for (const std::string command : {"run " + scenario("impulse_1N.yaml") + " --controller lqr --out " +
+                                          (dir / "out").string(),
+                                      std::string("list")}) {
+      const Result r = run(command + " --plugin " + c.plugin);
+      EXPECT_EQ(r.code, 2) << c.plugin << ": " << r.out;
+      const std::string last = r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1);
+      EXPECT_NE(last.find(c.plugin), std::string::npos) << r.out;
+      EXPECT_NE(last.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << r.out;
+#ifndef IPBENCH_SANITIZED  // under the sanitizers the dying worker prints its report first
+      EXPECT_TRUE(one_line(r.out)) << r.out;
+#endif
+      EXPECT_FALSE(fs::exists(dir / "out"));
+    }
+  }
+}
+
+namespace {
+
+// A copy of the C plugin at `path`, made different by `tag` bytes after its end (the loader ignores them): a
+// "rebuild" with the same controller and behaviour but other contents.
+void copy_plugin(const fs::path& path, const std::string& tag) {
+  fs::copy_file(C_PLUGIN, path, fs::copy_options::overwrite_existing);
+  std::ofstream(path, std::ios::app | std::ios::binary) << tag;
+}
+
+}  // namespace
+
+// Each plugin's SHA-256 is part of a study's identity: shards of two builds do not merge, a journal of one build is
+// not resumed with another, and the outputs' provenance records it.
+TEST(Plugins, APluginRebuiltBetweenShardsOrBeforeResumeIsRefusedByItsHash) {
+  const fs::path dir = tmp_dir("plugin_rebuilt");
+  const fs::path plugin = dir / "libpp.so";
+  const std::string sweep = write_file(dir / "s.yaml", "base_scenario: " + scenario("impulse_1N.yaml") +
+                                                           "\npreset: ctms\ncontrollers: [pole_placement_c, lqr]\n"
+                                                           "seeds: [1, 2, 3, 4]\n"
+                                                           "axes:\n  plant.pole_mass_kg: {from: 0.1, to: 0.3, num: 6}\n");
+  copy_plugin(plugin, "build A");
+  const std::string common = " --plugin " + plugin.string();
+  ASSERT_EQ(run("sweep " + sweep + common + " --shard 1/2 --out " + (dir / "shards").string()).code, 0);
+  copy_plugin(plugin, "build B");
+  ASSERT_EQ(run("sweep " + sweep + common + " --shard 2/2 --out " + (dir / "shards").string()).code, 0);
+  const Result merged = run("merge " + (dir / "shards").string() + " --out " + (dir / "merged").string());
+  EXPECT_EQ(merged.code, 2) << merged.out;
+  EXPECT_NE(merged.out.find("plugin_sha256.pole_placement_c differs"), std::string::npos) << merged.out;
+  EXPECT_TRUE(one_line(merged.out)) << merged.out;
+  EXPECT_FALSE(fs::exists(dir / "merged"));
+
+  // Both shards of build B, and the plugin rebuilt again before the merge: the merge's own load is checked too.
+  ASSERT_EQ(run("sweep " + sweep + common + " --shard 1/2 --out " + (dir / "shards").string()).code, 0);
+  copy_plugin(plugin, "build C");
+  const Result stale = run("merge " + (dir / "shards").string() + " --out " + (dir / "merged").string());
+  EXPECT_EQ(stale.code, 2) << stale.out;
+  EXPECT_NE(stale.out.find("changed since the shards ran"), std::string::npos) << stale.out;
+  EXPECT_FALSE(fs::exists(dir / "merged"));
+  copy_plugin(plugin, "build B");
+  const Result good = run("merge " + (dir / "shards").string() + " --out " + (dir / "merged").string());
+  ASSERT_EQ(good.code, 0) << good.out;
+  const nlohmann::json provenance = read_json(dir / "merged" / "runs.json").at("provenance");
+  ASSERT_TRUE(provenance.contains("plugins")) << provenance.dump();
+  EXPECT_EQ(provenance["plugins"]["pole_placement_c"]["sha256"].get<std::string>().size(), 64u) << provenance.dump();
+
+  // A journal left by a kill, then the plugin swapped: --resume refuses it, naming the plugin.
+  const fs::path killed = dir / "killed", journal = dir / ".killed.resume.jsonl";
+  ipbench::test::run_command("bash -c '" + std::string(IPBENCH_BIN) + " sweep " + sweep + common +
+                             " --resume --out " + killed.string() + " & pid=$!; for i in $(seq 1500); do n=$(cat " +
+                             journal.string() + " 2>/dev/null | wc -l); [ \"$n\" -ge 3 ] && break; sleep 0.02; done; "
+                             "kill -9 $pid; wait $pid'");
+  ASSERT_TRUE(fs::exists(journal)) << "the kill came too late to test resuming";
+  copy_plugin(plugin, "build D");
+  const Result resumed = run("sweep " + sweep + common + " --resume --out " + killed.string());
+  EXPECT_EQ(resumed.code, 2) << resumed.out;
+  EXPECT_NE(resumed.out.find("plugin_sha256.pole_placement_c differs"), std::string::npos) << resumed.out;
+  EXPECT_TRUE(one_line(resumed.out)) << resumed.out;
+  EXPECT_FALSE(fs::exists(killed));
+}
+
+// `ipbench run` records the SHA-256 of each plugin library in metrics.json's provenance.
+TEST(Plugins, RunProvenanceRecordsThePluginsHash) {
+  const fs::path out = tmp_dir("plugin_provenance");
+  const Result r = run("run " + scenario("impulse_1N.yaml") + " --plugin " + C_PLUGIN +
+                       " --controller pole_placement_c --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json p = read_json(out / "metrics.json").at("provenance").at("plugins").at("pole_placement_c");
+  EXPECT_EQ(p.at("library").get<std::string>(), fs::absolute(C_PLUGIN).lexically_normal().string());
+  const std::string hash = p.at("sha256").get<std::string>();
+  EXPECT_EQ(hash.size(), 64u);
+  // Against the system's sha256sum, an independent implementation.
+  const auto sum = ipbench::test::run_command("sha256sum " + std::string(C_PLUGIN));
+  EXPECT_EQ(sum.out.substr(0, 64), hash);
 }
