@@ -1,6 +1,7 @@
 #include "outputs/output_folder.hpp"
 
 #include <fcntl.h>
+#include <pwd.h>
 #include <stdio.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <vector>
 
 #include "api/config.hpp"
 
@@ -52,6 +54,73 @@ std::string make_parent(const std::string& final_path, const std::string& shown)
                    ec.value());
   }
   return parent.string();
+}
+
+// "alice (uid 1000)", or "uid 1000" for a uid without a passwd entry.
+std::string user_name(uid_t uid) {
+  passwd entry{}, *found = nullptr;
+  char buffer[1024];
+  if (::getpwuid_r(uid, &entry, buffer, sizeof buffer, &found) == 0 && found)
+    return std::string(found->pw_name) + " (uid " + std::to_string(uid) + ")";
+  return "uid " + std::to_string(uid);
+}
+
+// Why this process could not remove or rename `entry` of folder `parent` (stat results given), or "" when it
+// can: the sticky bit lets only the entry's owner, the folder's owner or a privileged user do it (unlink(2)).
+std::string sticky_refusal(const struct stat& entry, const struct stat& parent, const std::string& parent_shown) {
+  const uid_t me = ::geteuid();
+  if (!(parent.st_mode & S_ISVTX) || me == 0 || me == entry.st_uid || me == parent.st_uid) return "";
+  return "it belongs to " + user_name(entry.st_uid) + " and " + parent_shown +
+         " is sticky (only its owner or the entry's may remove or rename it)";
+}
+
+// The reason this process cannot replace the existing output `path` (a folder it would remove whole, or a file it
+// would rename over), or "" when it can. Checked before any computing, so a run that could never commit is refused
+// at once with the real reason instead of after its work (a sticky parent) or leaving the previous run behind as a
+// hidden staging folder it cannot remove (a writable parent, another user's folders inside).
+std::string replace_refusal(const std::string& path, const std::string& shown) {
+  struct stat st{}, parent_st{};
+  if (::lstat(path.c_str(), &st) != 0) return "";
+  const fs::path parent = fs::path(path).parent_path();
+  const fs::path shown_parent = fs::path(shown).parent_path();
+  const std::string parent_shown = shown_parent.empty() ? std::string(".") : shown_parent.string();
+  if (::stat(parent.c_str(), &parent_st) == 0) {
+    const std::string sticky = sticky_refusal(st, parent_st, parent_shown);
+    if (!sticky.empty()) return sticky;
+  }
+  if (!S_ISDIR(st.st_mode)) return "";
+  // Removing a folder whole needs write and search permission in it and in every folder below it.
+  std::vector<fs::path> folders{path};
+  while (!folders.empty()) {
+    const fs::path d = folders.back();
+    folders.pop_back();
+    struct stat ds{};
+    if (::lstat(d.c_str(), &ds) != 0 || !S_ISDIR(ds.st_mode)) continue;
+    const std::string d_shown = (fs::path(shown) / fs::relative(d, path)).lexically_normal().string();
+    if (::faccessat(AT_FDCWD, d.c_str(), W_OK | X_OK, AT_EACCESS) != 0) {
+      const std::string which = d == fs::path(path) ? std::string("it") : d_shown;
+      char mode[16];
+      std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(ds.st_mode & 07777));
+      if (ds.st_uid == ::geteuid()) return which + " is not writable (mode " + mode + "), so what it holds cannot be removed";
+      return which + " belongs to " + user_name(ds.st_uid) + " (mode " + mode + ") and this user, " +
+             user_name(::geteuid()) + ", cannot remove what it holds";
+    }
+    std::error_code ec;
+    for (auto it = fs::directory_iterator(d, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+      struct stat es{};
+      if (::lstat(it->path().c_str(), &es) != 0) continue;
+      const std::string sticky = sticky_refusal(es, ds, d_shown);
+      if (!sticky.empty()) return (fs::path(d_shown) / it->path().filename()).string() + ": " + sticky;
+      if (S_ISDIR(es.st_mode)) folders.push_back(it->path());
+    }
+  }
+  return "";
+}
+
+void check_replaceable(const std::string& path, const std::string& shown, const std::string& what) {
+  const std::string why = replace_refusal(path, shown);
+  if (!why.empty())
+    throw IoError(shown + ": cannot replace " + what + ": " + why + "; remove it as its owner or name another output");
 }
 
 std::string dot_name(const std::string& parent, const std::string& name, const std::string& suffix) {
@@ -224,6 +293,10 @@ OutputFolder::OutputFolder(const std::string& dir, const std::string& marker, bo
                         ", so it is not an ipbench output; outputs replace their folder as a whole: name a new or "
                         "empty folder, or remove this one");
   }
+  // The previous output and what a killed writer left must be ours to remove, or the commit could never finish.
+  check_replaceable(final_, shown_, "the previous output");
+  check_replaceable(staging_, shown_, "what an interrupted writer left (" + fs::path(staging_).filename().string() + ")");
+  check_replaceable(old_, shown_, "the previous run's leftovers (" + fs::path(old_).filename().string() + ")");
   recover();
   if (::mkdir(staging_.c_str(), 0777) != 0) {
     const fs::path shown_parent = fs::path(shown_).parent_path();
@@ -374,6 +447,7 @@ OutputFile::OutputFile(const std::string& path)
       lock_(dot_name(parent_, fs::path(final_).filename().string(), ".lock"), shown_) {
   struct stat st{};
   if (::stat(final_.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw io_error(shown_, "cannot replace it with a file", EISDIR);
+  check_replaceable(final_, shown_, "the previous file");
   remove_stale_partials(final_);
   // Created now, so a folder we cannot write to fails before any computing.
   const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);

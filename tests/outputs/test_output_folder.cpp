@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <grp.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -333,4 +335,113 @@ TEST(OutputFile, CommitRenamesIntoPlaceAndStaleTemporaryFilesOfDeadWritersAreRem
   }
   EXPECT_EQ(get(dir / "v.mp4"), "new video");
   EXPECT_EQ(tree(dir), (std::vector<std::string>{".v.partial-1.json", "v.mp4"}));
+}
+
+namespace {
+
+// What `body` throws when run by the unprivileged user nobody (uid/gid 65534) in a forked child: "" for nothing,
+// else the IoError's message ("!" + what() for any other exception). Needs root to switch users.
+std::string as_nobody(const std::function<void()>& body) {
+  int fds[2];
+  if (::pipe(fds) != 0) return "pipe failed";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string message;
+    if (::setgroups(0, nullptr) != 0 || ::setresgid(65534, 65534, 65534) != 0 || ::setresuid(65534, 65534, 65534) != 0) {
+      message = "!cannot become nobody";
+    } else {
+      try {
+        body();
+      } catch (const IoError& e) {
+        message = e.what();
+      } catch (const std::exception& e) {
+        message = std::string("!") + e.what();
+      }
+    }
+    (void)!::write(fds[1], message.data(), message.size());
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string message;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(fds[0], buffer, sizeof buffer)) > 0;) message.append(buffer, static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return message;
+}
+
+// A scratch folder nobody can reach (the build tree may sit below folders it cannot enter), made by root.
+fs::path shared_scratch(const std::string& name, fs::perms mode) {
+  const fs::path d = fs::temp_directory_path() / ("ipbench-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  fs::permissions(d, mode);
+  return d;
+}
+
+// A previous `run` output owned by root, with a subfolder (a controller's traces) and default modes 0755/0644.
+void root_owned_output(const fs::path& out) {
+  fs::create_directories(out / "lqr");
+  std::ofstream(out / "metrics.json") << "{}";
+  std::ofstream(out / "lqr" / "trace.csv") << "t\n";
+  fs::permissions(out, fs::perms(0755));
+  fs::permissions(out / "lqr", fs::perms(0755));
+}
+
+}  // namespace
+
+// Another user's previous output is refused when the folder is constructed (before any computing), naming the
+// owner and the reason, and left as it was: in a writable parent (its folders are not ours to empty) and in a
+// sticky one (only the owner may rename it). Before, the sticky case failed only at commit, and the writable one
+// swapped the old run into a hidden staging folder it could not remove, which blocked every later run.
+TEST(OutputFolder, AnotherUsersPreviousOutputIsRefusedBeforeComputingWithTheRealReason) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to make files of another user";
+  const fs::perms all = fs::perms::all, sticky = fs::perms::all | fs::perms::sticky_bit;
+
+  const fs::path writable = shared_scratch("writable-parent", all);
+  root_owned_output(writable / "out");
+  const auto before = tree(writable / "out");
+  std::string m = as_nobody([&] { OutputFolder f((writable / "out").string(), "metrics.json"); });
+  EXPECT_NE(m.find((writable / "out").string() + ": cannot replace the previous output: it belongs to root (uid 0)"),
+            std::string::npos) << m;
+  EXPECT_NE(m.find("nobody (uid 65534), cannot remove what it holds"), std::string::npos) << m;
+  EXPECT_EQ(tree(writable / "out"), before);
+  EXPECT_FALSE(fs::exists(writable / ".out.staging"));
+  // A folder writable by all but a subfolder that is not: the subfolder is named.
+  fs::permissions(writable / "out", all);
+  m = as_nobody([&] { OutputFolder f((writable / "out").string(), "metrics.json"); });
+  EXPECT_NE(m.find("out/lqr belongs to root (uid 0) (mode 0755)"), std::string::npos) << m;
+  // Made the other user's to remove: accepted, committed, and the previous run is gone.
+  fs::permissions(writable / "out" / "lqr", all);
+  m = as_nobody([&] {
+    OutputFolder f((writable / "out").string(), "metrics.json");
+    f.write("metrics.json", "{\"new\": 1}");
+    f.commit();
+  });
+  EXPECT_EQ(m, "");
+  EXPECT_FALSE(fs::exists(writable / "out" / "lqr"));
+
+  const fs::path tmp = shared_scratch("sticky-parent", sticky);
+  root_owned_output(tmp / "out");
+  fs::permissions(tmp / "out", all);
+  fs::permissions(tmp / "out" / "lqr", all);
+  m = as_nobody([&] { OutputFolder f((tmp / "out").string(), "metrics.json"); });
+  EXPECT_NE(m.find("cannot replace the previous output: it belongs to root (uid 0) and"), std::string::npos) << m;
+  EXPECT_NE(m.find("is sticky"), std::string::npos) << m;
+  EXPECT_TRUE(fs::exists(tmp / "out" / "lqr" / "trace.csv"));
+  EXPECT_FALSE(fs::exists(tmp / ".out.staging"));
+  // The same for a single output file (a video, a shard file).
+  std::ofstream(tmp / "v.mp4") << "old";
+  m = as_nobody([&] { OutputFile f((tmp / "v.mp4").string()); });
+  EXPECT_NE(m.find("cannot replace the previous file: it belongs to root (uid 0)"), std::string::npos) << m;
+
+  // What an interrupted writer of another user left is named as such.
+  const fs::path left = shared_scratch("leftover", all);
+  root_owned_output(left / ".out.staging");
+  m = as_nobody([&] { OutputFolder f((left / "out").string(), "metrics.json"); });
+  EXPECT_NE(m.find("cannot replace what an interrupted writer left (.out.staging): it belongs to root"),
+            std::string::npos) << m;
+  for (const auto& d : {writable, tmp, left}) fs::remove_all(d);
 }
