@@ -72,6 +72,7 @@ class Writer {
       for (Eigen::Index j = 0; j < m.cols(); ++j) pod(m(i, j));
   }
   std::string take() { return std::move(out_); }
+  void reserve(std::size_t bytes) { out_.reserve(bytes); }
 
  private:
   std::string out_;
@@ -174,10 +175,48 @@ struct Slot {
   std::atomic<int> crash_signal{0};
   std::atomic<int> near_memory_limit{0};  // the crash came with the address space at its limit
   std::atomic<int> read_true_state{0};    // the crash was a read of sim::true_state_guard(): an undeclared true_state
-  std::int64_t memory_limit_bytes = 0;    // the worker's RLIMIT_AS (0: none)
+  std::atomic<std::int64_t> memory_limit_bytes{0};  // the worker's soft RLIMIT_AS now (0: none)
 };
 
 Slot* g_slot = nullptr;  // this worker's slot (in a worker only)
+
+// The worker's address-space limit (soft RLIMIT_AS): what it started with + control.worker_memory_MiB for the
+// controller + the harness's grant for the runs of the item in progress (sim::grant_run_memory, sized by
+// sim::run_memory_bytes and bounded by control.trace_memory_MiB at scenario load). The grant is reset to 0 at the start
+// of each item and is the largest run's need within it (the runs of an item are sequential, so many runs do not add
+// up to a larger controller budget). The hard limit stays what the worker inherited (normally none) so the soft one
+// can be raised; the closed loop holds its unused grant as reserved address space while the controller runs.
+struct MemoryLimit {
+  bool enabled = false;
+  std::int64_t baseline = 0;    // address space when the worker started [bytes]
+  std::int64_t controller = 0;  // control.worker_memory_MiB [bytes]
+  std::int64_t grant = 0;       // the harness's grant for the current item [bytes]
+  rlim_t hard = RLIM_INFINITY;
+};
+MemoryLimit g_memory;
+
+// Sets the soft limit to baseline + controller + grant (not above the hard limit); false when setrlimit refused.
+bool apply_memory_limit() {
+  std::int64_t soft = g_memory.baseline + g_memory.controller + g_memory.grant;
+  if (g_memory.hard != RLIM_INFINITY && static_cast<rlim_t>(soft) > g_memory.hard) soft = static_cast<std::int64_t>(g_memory.hard);
+  const rlimit rl{static_cast<rlim_t>(soft), g_memory.hard};
+  if (::setrlimit(RLIMIT_AS, &rl) != 0) return false;
+  if (g_slot) g_slot->memory_limit_bytes.store(soft);
+  return true;
+}
+
+// sim::RunMemoryGrantHook of a worker: the limit grows to cover `bytes` of harness memory for the item's runs.
+bool grant_run_memory_hook(std::size_t bytes) {
+  if (!g_memory.enabled) return false;
+  const std::int64_t b = bytes > static_cast<std::size_t>(std::numeric_limits<std::int64_t>::max() / 4)
+                             ? std::numeric_limits<std::int64_t>::max() / 4
+                             : static_cast<std::int64_t>(bytes);
+  if (b > g_memory.grant) {
+    g_memory.grant = b;
+    apply_memory_limit();
+  }
+  return true;
+}
 
 // Address space of this process [bytes] from /proc/self/statm, with async-signal-safe calls only.
 std::int64_t address_space_bytes() {
@@ -197,7 +236,7 @@ extern "C" void on_crash_signal(int sig, siginfo_t* info, void* /*context*/) {
     g_slot->crash_signal.store(sig);
     if ((sig == SIGSEGV || sig == SIGBUS) && info && sim::is_true_state_guard(info->si_addr))
       g_slot->read_true_state.store(1);
-    const std::int64_t limit = g_slot->memory_limit_bytes;
+    const std::int64_t limit = g_slot->memory_limit_bytes.load();
     if (limit > 0) {
       const std::int64_t used = address_space_bytes();
       if (used >= 0 && used + (64LL << 20) >= limit) g_slot->near_memory_limit.store(1);
@@ -235,24 +274,32 @@ void install_crash_handlers() {
   ::signal(SIGPIPE, SIG_IGN);
   g_slot = slot;
   const std::int64_t baseline = address_space_bytes();
-  std::int64_t limit = 0;
+  slot->memory_limit_bytes.store(0);
+  g_memory = MemoryLimit{};
 #if !defined(IPBENCH_ASAN)
   // ASan reserves terabytes of shadow address space, so no address-space limit under it.
-  if (baseline > 0 && std::isfinite(memory_MiB)) {
-    limit = baseline + static_cast<std::int64_t>(memory_MiB * 1048576.0);
-    rlimit rl{static_cast<rlim_t>(limit), static_cast<rlim_t>(limit)};
-    if (::setrlimit(RLIMIT_AS, &rl) != 0) limit = 0;
+  rlimit inherited{};
+  if (baseline > 0 && std::isfinite(memory_MiB) && ::getrlimit(RLIMIT_AS, &inherited) == 0) {
+    g_memory.baseline = baseline;
+    g_memory.controller = static_cast<std::int64_t>(memory_MiB * 1048576.0);
+    g_memory.hard = inherited.rlim_max;
+    g_memory.enabled = apply_memory_limit();
   }
 #else
   (void)memory_MiB;
 #endif
-  slot->memory_limit_bytes = limit;
+  sim::set_run_memory_grant_hook(grant_run_memory_hook);
   slot->read_true_state.store(0);
   install_crash_handlers();
   sim::set_active_watch(&slot->watch);
   for (;;) {
     std::uint64_t item = 0;
     if (!read_all(cmd_fd, &item, sizeof item)) ::_exit(0);
+    if (g_memory.enabled && g_memory.grant != 0) {
+      // Each item starts with the controller's budget alone; its runs grant the harness's memory again.
+      g_memory.grant = 0;
+      apply_memory_limit();
+    }
     FrameHeader h{frame_result, 0, item, 0};
     std::string payload;
     try {
@@ -277,9 +324,10 @@ void install_crash_handlers() {
       payload = "an exception that is not a std::exception";
     }
     slot->watch.phase.store(sim::RunWatch::idle);
-    // A controller that leaked or ran out of memory must not cost the next item its memory: start afresh.
-    const std::int64_t used = address_space_bytes();
-    if (h.kind == frame_out_of_memory || (limit > 0 && used > baseline + (limit - baseline) / 2)) h.retire = 1;
+    // A controller that leaked or ran out of memory must not cost the next item its memory: start afresh. What the
+    // worker holds beyond its start, less the result about to be sent (the harness's), against the controller's budget.
+    const std::int64_t used = address_space_bytes() - static_cast<std::int64_t>(payload.capacity());
+    if (h.kind == frame_out_of_memory || (g_memory.enabled && used > baseline + g_memory.controller / 2)) h.retire = 1;
     h.length = payload.size();
     std::cout.flush();
     std::cerr.flush();
@@ -699,6 +747,12 @@ std::vector<IsolatedResult> map_isolated(std::size_t count, const std::function<
 std::string encode_run(const sim::RunResult& r) {
   static_assert(std::is_trivially_copyable_v<sim::Metrics>);
   Writer w;
+  // Sized up front: appending the trace and then growing the string would hold three times the trace's bytes for a
+  // moment (sim::run_memory_bytes counts one encoded copy).
+  std::size_t size = 256 + sizeof(sim::Metrics) + r.data.size() * sizeof(double) + r.failure_detail.size();
+  for (const auto& c : r.columns) size += 8 + c.size();
+  for (const auto& stat : r.controller_statistics) size += 16 + stat.first.size();
+  w.reserve(size);
   w.pod<std::uint64_t>(r.columns.size());
   for (const auto& c : r.columns) w.str(c);
   w.doubles(r.data);

@@ -34,6 +34,52 @@ bool is_true_state_guard(const void* addr) noexcept {
   return a >= p && a - p < 4096;  // a read of true_state[i], i < 512
 }
 
+namespace {
+std::atomic<RunMemoryGrantHook> g_grant_hook{nullptr};
+}
+
+void set_run_memory_grant_hook(RunMemoryGrantHook hook) { g_grant_hook.store(hook); }
+
+bool grant_run_memory(std::size_t bytes) {
+  const RunMemoryGrantHook hook = g_grant_hook.load();
+  return hook != nullptr && hook(bytes);
+}
+
+AddressSpaceReservation::AddressSpaceReservation(AddressSpaceReservation&& other) noexcept
+    : base_(other.base_), bytes_(other.bytes_) {
+  other.base_ = nullptr;
+  other.bytes_ = 0;
+}
+
+AddressSpaceReservation& AddressSpaceReservation::operator=(AddressSpaceReservation&& other) noexcept {
+  if (this != &other) {
+    release();
+    base_ = other.base_;
+    bytes_ = other.bytes_;
+    other.base_ = nullptr;
+    other.bytes_ = 0;
+  }
+  return *this;
+}
+
+bool AddressSpaceReservation::hold(std::size_t bytes) {
+  release();
+  if (bytes == 0) return true;
+  const std::size_t page = guard_size();
+  const std::size_t rounded = (bytes + page - 1) / page * page;
+  void* p = ::mmap(nullptr, rounded, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (p == MAP_FAILED) return false;
+  base_ = p;
+  bytes_ = rounded;
+  return true;
+}
+
+void AddressSpaceReservation::release() noexcept {
+  if (base_) ::munmap(base_, bytes_);
+  base_ = nullptr;
+  bytes_ = 0;
+}
+
 RunWatch* active_watch() { return g_watch.load(std::memory_order_relaxed); }
 void set_active_watch(RunWatch* watch) { g_watch.store(watch, std::memory_order_relaxed); }
 

@@ -4,6 +4,7 @@
 // configure() is over its deadline. Only lock-free atomics: the worker writes it in the hot loop and from
 // signal handlers, the supervisor reads it from another process.
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 
 namespace ipbench::sim {
@@ -31,6 +32,39 @@ void set_active_watch(RunWatch* watch);
 const double* true_state_guard();
 /// Whether addr lies in the guard page of true_state_guard() (async-signal-safe: reads one pointer).
 bool is_true_state_guard(const void* addr) noexcept;
+
+/// The harness's memory for one closed-loop run (its trace and metrics, sim::run_memory_bytes) is not the
+/// controller's: an isolated worker limits its address space to what it started with + control.worker_memory_MiB
+/// for the controller + a grant for the harness. A worker installs a hook (engine/process_pool does, in each worker it
+/// forks) that raises its limit to cover `bytes` of harness memory and returns whether a limit is in force; the
+/// closed loop calls grant_run_memory() before it allocates its buffers.
+using RunMemoryGrantHook = bool (*)(std::size_t bytes);
+void set_run_memory_grant_hook(RunMemoryGrantHook hook);
+/// Asks the worker's limit to cover `bytes` of harness memory for the run about to start. False, and nothing done,
+/// outside isolated workers (no hook) and where no limit is in force (under ASan, say).
+bool grant_run_memory(std::size_t bytes);
+
+/// Address space held back, never touched (an anonymous PROT_NONE mapping: it counts towards RLIMIT_AS but costs
+/// no memory). The closed loop holds the part of its grant its buffers do not use yet (what finish() and the
+/// result's encoding will take) while the controller runs, so that the controller's allocations meet the limit at
+/// control.worker_memory_MiB, not at worker_memory_MiB plus the harness's unused grant.
+class AddressSpaceReservation {
+ public:
+  AddressSpaceReservation() = default;
+  ~AddressSpaceReservation() { release(); }
+  AddressSpaceReservation(const AddressSpaceReservation&) = delete;
+  AddressSpaceReservation& operator=(const AddressSpaceReservation&) = delete;
+  AddressSpaceReservation(AddressSpaceReservation&& other) noexcept;
+  AddressSpaceReservation& operator=(AddressSpaceReservation&& other) noexcept;
+  /// Holds `bytes` (rounded up to pages) instead of what was held; false when the mapping failed (nothing held).
+  bool hold(std::size_t bytes);
+  void release() noexcept;
+  std::size_t bytes() const { return bytes_; }
+
+ private:
+  void* base_ = nullptr;
+  std::size_t bytes_ = 0;
+};
 
 /// CLOCK_MONOTONIC [ns], the clock every deadline is measured on.
 std::int64_t monotonic_ns();

@@ -8,6 +8,7 @@
 
 #include "control/linear_model.hpp"
 #include "scenario_defaults_yaml.hpp"
+#include "sim/simulation.hpp"
 
 namespace ipbench::sim {
 namespace fs = std::filesystem;
@@ -128,6 +129,28 @@ void parse_reference(ConfigBlock b, YAML::Node defaults, Reference& r) {
   b.finish();
 }
 
+// The harness's memory for one run is sized before anything runs: a run whose trace would not fit
+// control.trace_memory_MiB is bad input (one line naming duration_s, plant.timestep_s and the limit), not an
+// allocation of terabytes, nor a run that fails late as the controller's fault.
+void check_run_memory(const ConfigBlock& top, const Scenario& s) {
+  const std::size_t rows = run_steps(s.duration_s, *s.plant.timestep_s);
+  const double need_MiB = static_cast<double>(run_memory_bytes(s)) / 1048576.0;
+  if (need_MiB <= s.limits.trace_memory_MiB) return;
+  auto num = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  std::ostringstream m;
+  m.setf(std::ios::fixed);
+  m.precision(0);
+  m << top.where("duration_s") << ": " << num(s.duration_s) << " s at plant.timestep_s = " << num(*s.plant.timestep_s)
+    << " s is " << rows << " trace rows; their trace and metrics need " << std::ceil(need_MiB)
+    << " MiB, over control.trace_memory_MiB = " << num(s.limits.trace_memory_MiB)
+    << " MiB (shorten duration_s, raise plant.timestep_s or raise control.trace_memory_MiB)";
+  throw ConfigError(m.str());
+}
+
 }  // namespace
 
 double Reference::at(double t) const {
@@ -224,9 +247,11 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
   s.limits.run_deadline_s = control_block.get_double("run_deadline_s", Range::positive().allowing_infinity());
   s.limits.configure_deadline_s = control_block.get_double("configure_deadline_s", Range::positive().allowing_infinity());
   s.limits.worker_memory_MiB = control_block.get_double("worker_memory_MiB", Range{16.0, 1e9}.finite());
+  s.limits.trace_memory_MiB = control_block.get_double("trace_memory_MiB", Range{1.0, 1e9}.finite());
   control_block.finish();
 
   parse_sensors(top.child("sensors"), s);
+  check_run_memory(top, s);
   s.disturbances = DisturbanceSet::parse(top.child_list("disturbances"));
   // Drawn once per scenario: every controller meets the same stochastic force.
   s.disturbances.prepare(s.seed, s.duration_s);

@@ -64,12 +64,16 @@ struct Reference {
 };
 
 /// What a worker process may spend on one controller (scenario `control.*_deadline_s`, `worker_memory_MiB`);
-/// enforced only with process isolation: a worker over a limit is stopped and the run fails.
+/// enforced only with process isolation: a worker over a limit is stopped and the run fails. `trace_memory_MiB`
+/// bounds the harness's own memory for a run instead, checked at load in every mode.
 struct WorkerLimits {
   double step_deadline_s = 1.0;        ///< wall clock of one compute() call [s]
   double run_deadline_s = 600.0;       ///< wall clock of one closed-loop run [s]
   double configure_deadline_s = 120.0; ///< wall clock of one configure() [s]
-  double worker_memory_MiB = 4096.0;   ///< address space a worker may add to what it starts with [MiB]
+  double worker_memory_MiB = 4096.0;   ///< address space a worker may add to what it starts with, for the controller [MiB]
+  /// The harness's memory for one run (trace and metrics, sim::run_memory_bytes) [MiB]: checked when the scenario is
+  /// loaded, and added to a worker's limit for the run (sim::grant_run_memory), beside worker_memory_MiB.
+  double trace_memory_MiB = 2048.0;
 };
 
 struct Scenario {

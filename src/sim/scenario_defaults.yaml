@@ -29,7 +29,8 @@ control:
   step_deadline_s: 1.0           # wall-clock limit of one compute() call in a worker process [s]; over it: controller_timeout
   run_deadline_s: 600.0          # wall-clock limit of one closed-loop run in a worker process [s]; over it: controller_timeout
   configure_deadline_s: 120.0    # wall-clock limit of one configure() (the design) in a worker process [s]
-  worker_memory_MiB: 4096        # address space a worker may add to what it starts with [MiB]; over it: controller_out_of_memory
+  worker_memory_MiB: 4096        # address space a worker may add to what it starts with for the controller's own allocations (the harness's control.trace_memory_MiB is added on top) [MiB]; over it: controller_out_of_memory
+  trace_memory_MiB: 2048         # memory the harness may use for one run's trace and metrics, beside control.worker_memory_MiB [MiB]; a run that needs more is refused at load
 sensors:
   outputs: [x, theta]            # measured states, in the order controllers receive them
   full_scale:                    # the scale noise_percent refers to, per output

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <new>
 
 #include "sim/run_watch.hpp"
@@ -40,22 +41,50 @@ bool is_controller_fault(FailureReason r) {
   }
 }
 
+std::size_t run_steps(double duration_s, double timestep_s) {
+  const double steps = duration_s / timestep_s;
+  if (!(steps < 9.0e18)) return std::numeric_limits<std::size_t>::max();  // inf, nan or past llround's range
+  if (!(steps > 0.0)) return 0;
+  return static_cast<std::size_t>(std::llround(steps));
+}
+
+std::size_t run_memory_bytes(std::size_t steps, std::size_t columns) {
+  const double bytes = 3.0 * static_cast<double>(steps) * static_cast<double>(columns + 6) * sizeof(double);
+  if (!(bytes < 1.8e19)) return std::numeric_limits<std::size_t>::max();
+  return static_cast<std::size_t>(bytes);
+}
+
+std::size_t run_memory_bytes(const Scenario& s) {
+  return run_memory_bytes(run_steps(s.duration_s, s.plant.timestep_s.value_or(0.0)), trace_columns(s.sensors.outputs.size()));
+}
+
 ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenario, Controller& controller)
     : model_(model), scenario_(scenario), controller_(controller), data_(model) {
   dt_s_ = model.timestep_s();
   u_max_N_ = effective_u_max_N(scenario, model);
-  total_steps_ = static_cast<std::size_t>(std::llround(scenario.duration_s / dt_s_));
+  total_steps_ = run_steps(scenario.duration_s, dt_s_);
   steps_per_control_ = static_cast<std::size_t>(std::llround(scenario.control_period_s / dt_s_));
   if (steps_per_control_ < 1) steps_per_control_ = 1;
   for (const auto& name : scenario.sensors.outputs) output_state_index_.push_back(control::state_index(name));
   y_.assign(output_state_index_.size(), 0.0);
   x_ref_preview_.assign(static_cast<std::size_t>(preview_samples(scenario)), 0.0);
-  columns_ = 8 + y_.size();  // ..., y_<output>..., x_ref
+  columns_ = trace_columns(y_.size());  // ..., y_<output>..., x_ref
+  // In an isolated worker, the limit grows by what the harness is about to take before it takes it: the trace is the
+  // harness's memory, not the controller's (control.worker_memory_MiB).
+  memory_bytes_ = run_memory_bytes(total_steps_, columns_);
+  memory_granted_ = grant_run_memory(memory_bytes_);
   trace_.assign(total_steps_ * columns_, 0.0);
   step_cost_ns_.assign(total_steps_ / steps_per_control_ + 1, 0.0);
 }
 
 void ClosedLoop::reset() {
+  if (memory_granted_) {
+    // While the controller runs, the part of the grant the buffers do not use yet is held back as address space, so
+    // the controller's own allocations still meet the limit at control.worker_memory_MiB. finish() lets it go just
+    // before it allocates the result.
+    const std::size_t held = (trace_.capacity() + step_cost_ns_.capacity()) * sizeof(double);
+    reserve_.hold(memory_bytes_ > held ? memory_bytes_ - held : 0);
+  }
   // The run's deadline covers the controller's reset() too.
   watch_ = active_watch();
   if (watch_) {
@@ -187,6 +216,7 @@ bool ClosedLoop::step() {
 }
 
 RunResult ClosedLoop::finish() {
+  reserve_.release();
   RunResult r;
   r.columns = {"t", "x", "x_dot", "theta", "theta_dot", "u", "F"};
   for (const auto& o : scenario_.sensors.outputs) r.columns.push_back("y_" + o);

@@ -10,11 +10,25 @@
 #include "api/controller.hpp"
 #include "plant/cartpole_plant.hpp"
 #include "sim/metrics.hpp"
+#include "sim/run_watch.hpp"
 #include "sim/scenario.hpp"
 
 namespace ipbench::sim {
 
-struct RunWatch;
+/// Rows of a run's in-memory trace: one per physics step, llround(duration_s / plant.timestep_s) (the trace is kept at
+/// the physics rate whatever output.trace_period_s is; that key only thins trace.csv). Saturates instead of
+/// overflowing for a duration that is not finite.
+std::size_t run_steps(double duration_s, double timestep_s);
+/// Columns of the trace: t, x, x_dot, theta, theta_dot, u, F, y_<output>..., x_ref.
+inline std::size_t trace_columns(std::size_t outputs) { return 8 + outputs; }
+/// The memory the harness takes for one run of `steps` rows and `columns` columns [bytes]: the one formula that both
+/// the check at scenario load (control.trace_memory_MiB) and the worker's grant (grant_run_memory) use. Three copies
+/// of every row, each with six doubles more (the trace the loop fills, the RunResult::data that finish() copies it
+/// to, and the bytes it is encoded to for the supervisor, or decoded from them without isolation; with finish()'s five
+/// per-step metric series and the step costs): 3 x steps x (columns + 6) x 8 bytes. Saturates at SIZE_MAX.
+std::size_t run_memory_bytes(std::size_t steps, std::size_t columns);
+/// run_memory_bytes of a scenario's runs (duration_s, plant.timestep_s, sensors.outputs).
+std::size_t run_memory_bytes(const Scenario& scenario);
 
 /// Why a run ended early; none for a run that reached duration_s.
 /// The controller_crashed/_timeout/_out_of_memory reasons come from the worker supervisor (engine/process_pool):
@@ -53,6 +67,8 @@ class ClosedLoop {
   bool failed() const { return failure_ != FailureReason::none; }
   std::size_t steps_done() const { return step_; }
   std::size_t total_steps() const { return total_steps_; }
+  /// run_memory_bytes of this loop, granted to the harness (grant_run_memory) before its buffers were allocated.
+  std::size_t memory_bytes() const { return memory_bytes_; }
   /// Finishes the result of the steps taken so far (metrics, trimmed trace); moves the trace out.
   RunResult finish();
 
@@ -63,6 +79,9 @@ class ClosedLoop {
   Controller& controller_;
   plant::CartPoleData data_;
   std::size_t total_steps_ = 0, steps_per_control_ = 1, step_ = 0, columns_ = 0;
+  std::size_t memory_bytes_ = 0;       // run_memory_bytes(total_steps_, columns_)
+  bool memory_granted_ = false;        // a worker's limit covers memory_bytes_ beside the controller's budget
+  AddressSpaceReservation reserve_;    // the grant's part the buffers do not use yet, held while the controller runs
   double dt_s_ = 0.0;
   double u_hold_N_ = 0.0;
   double u_max_N_ = 0.0;               // effective saturation: control.u_max_N and the actuator's, the smaller
