@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -175,6 +176,34 @@ TEST(Cli, DuplicateKeysAndNonFiniteNumbersExitTwoWithOneLineAndWriteNothing) {
   const Result inf = run("run " + scenario("impulse_1N.yaml") + " --set control.u_max_N=.inf --set duration_s=1.5 --out " +
                          (dir / "o_inf").string());
   EXPECT_EQ(inf.code, 0) << inf.out;
+}
+
+// A run too long for its memory is bad input found at load, before anything runs: a duration past its range (1e7 s),
+// and a trace the harness could not hold in control.trace_memory_MiB (3600 s at a 10 us physics step: 360 million
+// rows, 132 GB; before, a worker set about allocating them and the run failed as controller_out_of_memory), or one
+// over a lowered limit. Exit 2 within a second, one line naming the file, the line and the keys, nothing written.
+TEST(Cli, ARunTooLongForItsMemoryIsRefusedAtOnceWithOneLine) {
+  const fs::path dir = tmp_dir("trace_memory");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"name: huge\nduration_s: 1.0e7\ncontrollers: {lqr: {}}\n",
+       ":2: duration_s: expected a number in [0, 3600], got '1.0e7'"},
+      {"name: fine\nduration_s: 3600\nplant: {timestep_s: 1.0e-5}\ncontrollers: {lqr: {}}\n",
+       ":2: duration_s: 3600 s at plant.timestep_s = 1e-05 s is 360000000 trace rows; their trace and metrics need "
+       "131836 MiB, over control.trace_memory_MiB = 2048 MiB (shorten duration_s, raise plant.timestep_s or raise "
+       "control.trace_memory_MiB)"},
+      {"name: long\nduration_s: 1200\ncontrol: {worker_memory_MiB: 64, trace_memory_MiB: 256}\ncontrollers: {lqr: {}}\n",
+       ":2: duration_s: 1200 s at plant.timestep_s = 0.001 s is 1200000 trace rows; their trace and metrics need 440 MiB, "
+       "over control.trace_memory_MiB = 256 MiB"},
+  };
+  for (const auto& c : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    expect_bad_scenarios(dir, {c}, true);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("refused in %.2f s\n", s);
+    // About half a second on this project's machines (most of it ipbench starting); the bound leaves room for a loaded
+    // machine, and is hours below what allocating and filling the rows would take.
+    EXPECT_LT(s, 3.0) << c.first;
+  }
 }
 
 TEST(Cli, FailedRunExitsOneAndStillWritesItsResults) {

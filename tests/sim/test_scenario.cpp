@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "sim/simulation.hpp"
 #include "test_helpers.hpp"
 
 using namespace ipbench;
@@ -183,4 +184,42 @@ TEST(Scenario, NonFiniteNumbersAreRejectedWhereInfinityMeansNothing) {
   EXPECT_TRUE(std::isinf(s.disturbances.items()[0].end_s));
   EXPECT_TRUE(std::isinf(s.disturbances.items()[1].end_s));
   EXPECT_TRUE(std::isfinite(s.disturbances.force_N(3.0)));
+}
+
+// The harness's memory for one run (trace and metrics, sim::run_memory_bytes) is sized when the scenario is loaded:
+// over control.trace_memory_MiB is bad input, one line naming duration_s, plant.timestep_s and the limit with the
+// numbers, not an allocation of gigabytes or a run that fails late as the controller's fault.
+TEST(Scenario, ARunWhoseTraceOutgrowsTraceMemoryIsRefusedAtLoad) {
+  const std::string yaml = "name: long\nduration_s: 1200\ncontrollers: {lqr: {}}\n";
+  const sim::Scenario s = scenario_from(yaml, {}, "long.yaml");  // the default (2048 MiB) takes it
+  EXPECT_DOUBLE_EQ(s.limits.trace_memory_MiB, 2048.0);
+  EXPECT_DOUBLE_EQ(s.resolved["control"]["trace_memory_MiB"].as<double>(), 2048.0);
+  EXPECT_EQ(sim::run_steps(s.duration_s, *s.plant.timestep_s), 1200000u);
+  EXPECT_EQ(sim::run_memory_bytes(s), 3u * 1200000u * (10u + 6u) * 8u);  // 440 MiB
+  const std::string expected =
+      ": 1200 s at plant.timestep_s = 0.001 s is 1200000 trace rows; their trace and metrics need 440 MiB, "
+      "over control.trace_memory_MiB = 256 MiB (shorten duration_s, raise plant.timestep_s or raise "
+      "control.trace_memory_MiB)";
+  // A lower limit refuses what the default takes, from the file or from --set.
+  EXPECT_EQ(error_of("name: long\nduration_s: 1200\ncontrol: {trace_memory_MiB: 256}\ncontrollers: {lqr: {}}\n"),
+            "bad.yaml:2: duration_s" + expected);
+  sim::ScenarioOverrides o;
+  o.set = {"control.trace_memory_MiB=256"};
+  EXPECT_EQ(error_of(yaml, o), "bad.yaml:2: duration_s" + expected);
+  o.set = {"duration_s=1200", "control.trace_memory_MiB=256"};
+  EXPECT_EQ(error_of("name: long\ncontrollers: {lqr: {}}\n", o), "--set duration_s" + expected);
+  // A physics step of 10 us over the longest duration: 360 million rows, refused by the default in milliseconds.
+  const std::string fine = error_of("duration_s: 3600\nplant: {timestep_s: 1.0e-5}\ncontrollers: {lqr: {}}\n");
+  EXPECT_EQ(fine.rfind("bad.yaml:1: duration_s: 3600 s at plant.timestep_s = 1e-05 s is 360000000 trace rows; ", 0), 0u)
+      << fine;
+  EXPECT_NE(fine.find("need 131836 MiB, over control.trace_memory_MiB = 2048 MiB"), std::string::npos) << fine;
+  // Whatever runs at the default physics step fits the default: the longest duration with all four outputs.
+  const sim::Scenario longest =
+      scenario_from("duration_s: 3600\nsensors: {outputs: [x, x_dot, theta, theta_dot]}\ncontrollers: {lqr: {}}\n");
+  EXPECT_LT(static_cast<double>(sim::run_memory_bytes(longest)) / 1048576.0, 2048.0);
+  // The trace is kept at the physics rate: output.trace_period_s thins trace.csv, not the memory.
+  const sim::Scenario thinned = scenario_from("duration_s: 1200\noutput: {trace_period_s: 1.0}\ncontrollers: {lqr: {}}\n");
+  EXPECT_EQ(sim::run_memory_bytes(thinned), sim::run_memory_bytes(s));
+  EXPECT_NE(error_of("control: {trace_memory_MiB: 0}\ncontrollers: {lqr: {}}\n").find("control.trace_memory_MiB: expected"),
+            std::string::npos);
 }
