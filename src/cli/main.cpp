@@ -42,7 +42,7 @@ void add_tuned(CLI::App* cmd, std::string& dir) {
 }
 
 void add_overrides(CLI::App* cmd, ipbench::sim::ScenarioOverrides& o, std::string& preset) {
-  cmd->add_option("--preset", preset, "plant preset, overrides the scenario's")->check(CLI::IsMember({"paper", "ctms"}));
+  cmd->add_option("--preset", preset, "plant preset, overrides the scenario's")->check(CLI::IsMember({"paper", "ctms", "ip02"}));
   cmd->add_option("--set", o.set, "override a scenario key, e.g. --set plant.pole_mass_kg=0.25 (repeatable)");
 }
 
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   ipbench::commands::Table4Options table;
   std::string table_preset = "all", shard;
   auto* table_cmd = app.add_subcommand("table4", "regenerate the paper's Table 4 and figures on one plant");
-  table_cmd->add_option("--preset", table_preset, "plant preset")->check(CLI::IsMember({"paper", "ctms", "all"}));
+  table_cmd->add_option("--preset", table_preset, "plant preset")->check(CLI::IsMember({"paper", "ctms", "ip02", "all"}));
   table_cmd->add_option("--out", table.out_dir, "output folder (default results/table4)");
   table_cmd->add_option("--jobs", table.jobs, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   table_cmd->add_option("--shard", shard, "run only slice K of N of the work list and write a partial result (K/N)");

@@ -15,7 +15,7 @@ namespace ipbench::commands {
 
 struct Table4Options {
   std::string spec_path;    ///< relative to the current folder; "" = scenarios/table4.yaml of the data folder
-  std::vector<std::string> presets{"paper", "ctms"};
+  std::vector<std::string> presets{"paper", "ctms", "ip02"};
   std::string out_dir = "results/table4";
   int jobs = 0;             ///< 0: all cores
   int shard_index = 0;      ///< 1-based K of --shard K/N; 0 = no sharding

@@ -132,13 +132,23 @@ control::CartPoleParameters preset_parameters(const std::string& preset) {
     p.pole_inertia_kgm2 = 0.3;  // Table 2 as printed
   } else if (preset == "ctms") {
     p.pole_inertia_kgm2 = 0.006;  // uniform 0.6 m rod of 0.2 kg about its centre (CTMS example)
+  } else if (preset == "ip02") {
+    // Quanser IP02 cart and long pendulum, as models/quanser_ip02.xml carries them (docs/plants.md cites each).
+    p.cart_mass_kg = 0.57;
+    p.pole_mass_kg = 0.230;
+    p.pole_com_length_m = 0.3302;
+    p.pole_inertia_kgm2 = 0.230 * 0.6413 * 0.6413 / 12.0;  // uniform rod of length 0.6413 m about its centre
+    p.cart_damping_Nspm = 4.3;
+    p.gravity_mps2 = 9.81;
   } else {
-    throw PlantError("unknown plant preset '" + preset + "'; valid presets: paper, ctms");
+    throw PlantError("unknown plant preset '" + preset + "'; valid presets: paper, ctms, ip02");
   }
   return p;
 }
 
 std::string builtin_model_path() { return std::string(IPBENCH_MODELS_DIR) + "/cartpole.xml"; }
+
+std::string ip02_model_path() { return std::string(IPBENCH_MODELS_DIR) + "/quanser_ip02.xml"; }
 
 CartPoleModel::~CartPoleModel() {
   if (model_) mj_deleteModel(model_);
@@ -156,8 +166,9 @@ CartPoleModel::CartPoleModel(CartPoleModel&& o) noexcept
       rail_max_m_(o.rail_max_m_),
       upright_hinge_qpos_rad_(o.upright_hinge_qpos_rad_),
       actuator_id_(o.actuator_id_),
-      actuator_ctrl_per_N_(o.actuator_ctrl_per_N_),
-      actuator_u_max_N_(o.actuator_u_max_N_) {}
+      actuator_ctrl_per_u_(o.actuator_ctrl_per_u_),
+      actuator_u_max_(o.actuator_u_max_),
+      u_is_ctrl_(o.u_is_ctrl_) {}
 
 CartPoleModel& CartPoleModel::operator=(CartPoleModel&& o) noexcept {
   if (this != &o) {
@@ -173,8 +184,9 @@ CartPoleModel& CartPoleModel::operator=(CartPoleModel&& o) noexcept {
     rail_max_m_ = o.rail_max_m_;
     upright_hinge_qpos_rad_ = o.upright_hinge_qpos_rad_;
     actuator_id_ = o.actuator_id_;
-    actuator_ctrl_per_N_ = o.actuator_ctrl_per_N_;
-    actuator_u_max_N_ = o.actuator_u_max_N_;
+    actuator_ctrl_per_u_ = o.actuator_ctrl_per_u_;
+    actuator_u_max_ = o.actuator_u_max_;
+    u_is_ctrl_ = o.u_is_ctrl_;
   }
   return *this;
 }
@@ -200,6 +212,9 @@ CartPoleModel CartPoleModel::load(const PlantOptions& options) {
   check(options.pole_com_length_m, "pole_com_length_m", false);
   check(options.cart_damping_Nspm, "cart_damping_Nspm", true);
   check(options.gravity_mps2, "gravity_mps2", true);
+  check(options.cart_friction_N, "cart_friction_N", true);
+  check(options.hinge_friction_Nm, "hinge_friction_Nm", true);
+  check(options.hinge_damping_Nmsprad, "hinge_damping_Nmsprad", true);
   check(options.timestep_s, "timestep_s", false);
   std::optional<int> integrator;
   if (options.integrator) {
@@ -290,6 +305,9 @@ CartPoleModel CartPoleModel::load(const PlantOptions& options) {
       }
   }
   if (options.cart_damping_Nspm) m->dof_damping[model.slide_dof_] = *options.cart_damping_Nspm;
+  if (options.cart_friction_N) m->dof_frictionloss[model.slide_dof_] = *options.cart_friction_N;
+  if (options.hinge_friction_Nm) m->dof_frictionloss[model.hinge_dof_] = *options.hinge_friction_Nm;
+  if (options.hinge_damping_Nmsprad) m->dof_damping[model.hinge_dof_] = *options.hinge_damping_Nmsprad;
   if (options.gravity_mps2) {
     m->opt.gravity[0] = 0;
     m->opt.gravity[1] = 0;
@@ -368,7 +386,13 @@ CartPoleModel CartPoleModel::load(const PlantOptions& options) {
   d->qpos[model.hinge_qpos_] = model.upright_hinge_qpos_rad_;
   mj_forward(m, d.get());
 
-  // The actuator u goes through, if asked: a force motor on the slide joint, so that u [N] maps to one ctrl.
+  // The actuator u goes through, if asked. Input "force": a force motor on the slide joint, so that u [N] maps to one
+  // ctrl. Input "actuator": any fixed-gain actuator on the slide joint whose bias depends on velocity only (a DC
+  // motor's back-EMF), u being its ctrl.
+  if (options.input != "force" && options.input != "actuator")
+    throw error("plant.input: '" + options.input + "': expected force or actuator");
+  if (options.input == "actuator" && !options.actuator)
+    throw error("plant.input: actuator needs plant.actuator, the MJCF actuator whose ctrl u is");
   if (options.actuator) {
     const std::string& name = *options.actuator;
     const int a = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
@@ -379,28 +403,41 @@ CartPoleModel CartPoleModel::load(const PlantOptions& options) {
       throw error(act + " does not transmit to the slide joint '" + options.slide_joint + "'");
     const double gear = m->actuator_gear[6 * a];
     if (!(gear != 0.0) || !std::isfinite(gear)) throw error(act + " has gear[0] = 0: it moves nothing");
-    if (m->actuator_dyntype[a] != mjDYN_NONE || m->actuator_gaintype[a] != mjGAIN_FIXED ||
-        m->actuator_biastype[a] != mjBIAS_NONE || !(m->actuator_gainprm[10 * a] != 0.0))
-      throw error(act + " is not a force motor (dynamics none, fixed gain != 0, no bias), so u [N] has no one ctrl");
-    // Force on the slide dof = gear * gain * ctrl.
+    const bool as_ctrl = options.input == "actuator";
+    if (m->actuator_dyntype[a] != mjDYN_NONE)
+      throw error(act + " has actuator dynamics (dyntype): not supported yet, the design model has the plant's 4 states");
+    if (m->actuator_gaintype[a] != mjGAIN_FIXED || !(m->actuator_gainprm[10 * a] != 0.0))
+      throw error(act + " has no fixed gain != 0 (gaintype fixed), so u has no one ctrl");
+    if (!as_ctrl && m->actuator_biastype[a] != mjBIAS_NONE)
+      throw error(act + " has a bias (a motor's back-EMF?), so u [N] has no one ctrl; with plant.input: actuator u is "
+                  "its ctrl (e.g. volts)");
+    if (as_ctrl && m->actuator_biastype[a] == mjBIAS_AFFINE &&
+        (m->actuator_biasprm[10 * a] != 0.0 || m->actuator_biasprm[10 * a + 1] != 0.0))
+      throw error(act + ": its affine bias has a constant or position term (biasprm[0], biasprm[1] != 0), which "
+                  "moves the upright equilibrium; only a velocity term (back-EMF, biasprm[2]) is supported");
+    if (as_ctrl && m->actuator_biastype[a] != mjBIAS_NONE && m->actuator_biastype[a] != mjBIAS_AFFINE)
+      throw error(act + " has a bias other than affine");
+    // Force on the slide dof = gear * (gain * ctrl + bias).
     const double newton_per_ctrl = gear * m->actuator_gainprm[10 * a];
+    const double u_per_ctrl = as_ctrl ? 1.0 : newton_per_ctrl;
     double u_max = std::numeric_limits<double>::infinity();
     if (m->actuator_ctrllimited[a]) {
       const double lo = m->actuator_ctrlrange[2 * a], hi = m->actuator_ctrlrange[2 * a + 1];
-      u_max = std::min(u_max, std::min(-lo, hi) * std::abs(newton_per_ctrl));
+      u_max = std::min(u_max, std::min(-lo, hi) * std::abs(u_per_ctrl));
     }
-    if (m->actuator_forcelimited[a]) {
+    if (m->actuator_forcelimited[a] && !as_ctrl) {
       const double lo = m->actuator_forcerange[2 * a], hi = m->actuator_forcerange[2 * a + 1];
       u_max = std::min(u_max, std::min(-lo, hi) * std::abs(gear));
     }
     if (!(u_max > 0.0)) {
       std::ostringstream s;
-      s << act << ": its ctrlrange/forcerange leaves no force of both signs (|u| <= " << u_max << " N)";
+      s << act << ": its ctrlrange/forcerange leaves no input of both signs (|u| <= " << u_max << ")";
       throw error(s.str());
     }
     model.actuator_id_ = a;
-    model.actuator_ctrl_per_N_ = 1.0 / newton_per_ctrl;
-    model.actuator_u_max_N_ = u_max;
+    model.actuator_ctrl_per_u_ = 1.0 / u_per_ctrl;
+    model.actuator_u_max_ = u_max;
+    model.u_is_ctrl_ = as_ctrl;
   }
 
   // Sign, at the equilibrium: a positive cart force must make theta_ddot > 0 (the convention of the whole project).
@@ -441,6 +478,9 @@ control::StateSpace CartPoleModel::linearize() const {
   if (!m) throw PlantError(path_ + ": mujoco: could not copy the model for linearization");
   m->opt.integrator = mjINT_RK4;
   m->opt.timestep = kLinearizeStep;
+  // Dry friction is a nonsmooth constraint at rest (MuJoCo's frictionloss): no derivative there, so the design model
+  // leaves it out, as a textbook model does.
+  for (int i = 0; i < m->nv; ++i) m->dof_frictionloss[i] = 0;
   DataPtr d(mj_makeData(m.get()));
   if (!d) throw PlantError(path_ + ": mujoco: could not allocate mjData for linearization");
   const int nv = m->nv, nq = m->nq;  // 2 and 2: one slide and one hinge joint (checked at load)
@@ -483,10 +523,10 @@ control::StateSpace CartPoleModel::linearize() const {
   // generalized force on the slide dof), so B is per newton of u either way. The step stays inside the
   // actuator's range, where MuJoCo does not clamp ctrl.
   at_equilibrium();
-  const double du = std::min(kForceEps, 0.5 * actuator_u_max_N_);
+  const double du = std::min(kForceEps, 0.5 * actuator_u_max_);
   auto set_u = [&](double u) {
     if (actuator_id_ >= 0)
-      d->ctrl[actuator_id_] = u * actuator_ctrl_per_N_;
+      d->ctrl[actuator_id_] = u * actuator_ctrl_per_u_;
     else
       d->qfrc_applied[slide_dof_] = u;
   };
@@ -544,13 +584,13 @@ void CartPoleData::reset(const std::array<double, 4>& state) {
 
 void CartPoleData::set_cart_force(double force_N) { data_->qfrc_applied[model_->slide_dof()] = force_N; }
 
-void CartPoleData::set_forces(double u_N, double disturbance_N) {
+void CartPoleData::set_forces(double u, double disturbance_N) {
   const int a = model_->actuator_id();
   if (a < 0) {
-    data_->qfrc_applied[model_->slide_dof()] = u_N + disturbance_N;
+    data_->qfrc_applied[model_->slide_dof()] = u + disturbance_N;
     return;
   }
-  data_->ctrl[a] = u_N * model_->actuator_ctrl_per_N();
+  data_->ctrl[a] = u * model_->actuator_ctrl_per_u();
   data_->qfrc_applied[model_->slide_dof()] = disturbance_N;
 }
 

@@ -26,6 +26,8 @@ control::CartPoleParameters preset_parameters(const std::string& preset);
 
 /// Path of the built-in MJCF (models/cartpole.xml in the source tree).
 std::string builtin_model_path();
+/// Path of the Quanser IP02 MJCF of preset "ip02" (models/quanser_ip02.xml).
+std::string ip02_model_path();
 
 /// How to load and adjust a cart-pole MJCF.
 struct PlantOptions {
@@ -33,12 +35,19 @@ struct PlantOptions {
   std::string slide_joint = "cart_slide"; ///< name of the cart's slide joint
   std::string hinge_joint = "pole_hinge"; ///< name of the pole's hinge joint
   int hinge_sign = 1;                     ///< theta = hinge_sign * (qpos[hinge] - upright qpos); +1 or -1
-  /// MJCF actuator that u goes through (ctrl = u / (gear gain)); unset: u is written to qfrc_applied of the slide dof.
+  /// MJCF actuator that u goes through; unset: u is written to qfrc_applied of the slide dof.
   std::optional<std::string> actuator;
+  /// What u is: "force", a force on the cart [N] (through `actuator` when set: ctrl = u / (gear gain), a force
+  /// motor); or "actuator", the actuator's own ctrl in its unit (a DC motor's volts: the force is then
+  /// gear (gain ctrl + bias), back-EMF included, and the linearization is per unit of that ctrl).
+  std::string input = "force";
   /// Parameter overrides written straight into the loaded mjModel (body_mass, body_inertia, body_ipos,
   /// dof_damping, opt.gravity). Unset fields keep the MJCF's values.
   std::optional<double> cart_mass_kg, pole_mass_kg, pole_inertia_kgm2, pole_com_length_m,
       cart_damping_Nspm, gravity_mps2;
+  /// Dry (Coulomb) friction, MuJoCo's dof_frictionloss: on the slide [N] and on the hinge [N m]; and the hinge's
+  /// viscous damping dof_damping [N m s/rad]. Unset keeps the MJCF's.
+  std::optional<double> cart_friction_N, hinge_friction_Nm, hinge_damping_Nmsprad;
   std::optional<double> timestep_s;       ///< physics step; unset keeps the MJCF's <option timestep>
   std::optional<std::string> integrator;  ///< "Euler" or "RK4"; unset keeps the MJCF's
 };
@@ -68,10 +77,14 @@ class CartPoleModel {
   double upright_hinge_qpos_rad() const { return upright_hinge_qpos_rad_; }
   /// Actuator that u goes through (mjModel id), or -1: u goes to qfrc_applied of the slide dof.
   int actuator_id() const { return actuator_id_; }
-  /// ctrl per newton of u [1/N] for the actuator (1 / (gear gain)); 0 without one.
-  double actuator_ctrl_per_N() const { return actuator_ctrl_per_N_; }
-  /// Largest |u| [N] the actuator can deliver (its ctrlrange and forcerange times gear); inf without limits or actuator.
-  double actuator_u_max_N() const { return actuator_u_max_N_; }
+  /// ctrl per unit of u for the actuator: 1 / (gear gain) [1/N] for input "force", 1 for input "actuator"; 0
+  /// without an actuator.
+  double actuator_ctrl_per_u() const { return actuator_ctrl_per_u_; }
+  /// Largest |u| the actuator takes, in u's unit: for input "force" its ctrlrange and forcerange as a force [N],
+  /// for input "actuator" its ctrlrange (a motor's voltage limit [V]); inf without limits or actuator.
+  double actuator_u_max() const { return actuator_u_max_; }
+  /// True when u is the actuator's ctrl (PlantOptions::input "actuator"), false when u is a force [N].
+  bool u_is_actuator_ctrl() const { return u_is_ctrl_; }
   /// Travel limits of the slide joint [m]; (-inf, inf) if the joint is not limited.
   double rail_min_m() const { return rail_min_m_; }
   double rail_max_m() const { return rail_max_m_; }
@@ -86,7 +99,7 @@ class CartPoleModel {
   /// scratch copy (RK4, small step) by centred differences of mj_step (what mjd_transitionFD computes; its
   /// MuJoCo 2.2.2 version is wrong under RK4), converted to continuous time by the matrix logarithm; B from
   /// the response of qacc to u (the actuator's ctrl when there is one, else a generalized force on the slide dof),
-  /// per newton of u. State order
+  /// per unit of u (newton, or the actuator's ctrl unit). State order
   /// x, x_dot, theta, theta_dot with the hinge sign applied; C = I4, D = 0.
   control::StateSpace linearize() const;
 
@@ -98,7 +111,8 @@ class CartPoleModel {
   double rail_min_m_ = 0, rail_max_m_ = 0;
   double upright_hinge_qpos_rad_ = 0;
   int actuator_id_ = -1;
-  double actuator_ctrl_per_N_ = 0, actuator_u_max_N_ = std::numeric_limits<double>::infinity();
+  double actuator_ctrl_per_u_ = 0, actuator_u_max_ = std::numeric_limits<double>::infinity();
+  bool u_is_ctrl_ = false;
 };
 
 /// Per-run workspace: owns one mjData for a CartPoleModel (which must outlive it). Move-only.
@@ -116,10 +130,10 @@ class CartPoleData {
   /// Sets the total horizontal force on the cart [N] (control + disturbance), held until changed.
   /// Written to qfrc_applied of the slide dof, which MuJoCo never clears.
   void set_cart_force(double force_N);
-  /// Sets the control u [N] and the disturbance [N], held until changed. u goes through the model's actuator when
-  /// it has one (ctrl = u / (gear gain); MuJoCo clamps ctrl to ctrlrange), else it is added to the disturbance;
-  /// the disturbance always goes to qfrc_applied of the slide dof.
-  void set_forces(double u_N, double disturbance_N);
+  /// Sets the control u (in u's unit: N, or the actuator's ctrl unit) and the disturbance [N], held until changed.
+  /// u goes through the model's actuator when it has one (ctrl = u * actuator_ctrl_per_u(); MuJoCo clamps ctrl to
+  /// ctrlrange), else it is added to the disturbance; the disturbance always goes to qfrc_applied of the slide dof.
+  void set_forces(double u, double disturbance_N);
   /// Applies an ideal impulse on the cart [N s] now: qvel += M^{-1} e_slide * impulse (mj_solveM), then mj_forward.
   void apply_cart_impulse(double impulse_Ns);
   /// One physics step (mj_step). Returns false if MuJoCo reported a warning that invalidates the state

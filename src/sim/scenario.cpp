@@ -33,9 +33,18 @@ void parse_plant(ConfigBlock plant_block, const ScenarioOverrides& overrides, Sc
   if (!s.builtin_model && !fs::exists(s.plant.model_path))
     plant_block.fail("model", "'builtin' or the path of an existing MJCF file (relative to the scenario)");
   // A computed default (~ in scenario_defaults.yaml): a custom MJCF keeps its own values unless asked.
-  std::string preset = plant_block.get_string("preset", s.builtin_model ? "paper" : "none", {"paper", "ctms", "none"});
+  std::string preset =
+      plant_block.get_string("preset", s.builtin_model ? "paper" : "none", {"paper", "ctms", "ip02", "none"});
   if (overrides.preset) preset = *overrides.preset;
   s.preset = preset;
+  // The lab preset is a model of its own (the IP02's MJCF, driven in volts), not parameters of the built-in one.
+  const bool lab = preset == "ip02";
+  if (lab) {
+    if (!s.builtin_model)
+      plant_block.fail("model", "builtin with plant.preset ip02 (the preset brings its own MJCF, models/quanser_ip02.xml)");
+    s.builtin_model = false;
+    s.plant.model_path = plant::ip02_model_path();
+  }
   control::CartPoleParameters base;
   bool have_base = false;
   if (preset != "none") {
@@ -56,20 +65,60 @@ void parse_plant(ConfigBlock plant_block, const ScenarioOverrides& overrides, Sc
   param("gravity_mps2", base.gravity_mps2, s.plant.gravity_mps2, Range::non_negative().finite());
   s.plant.slide_joint = plant_block.get_string("slide_joint");
   s.plant.hinge_joint = plant_block.get_string("hinge_joint");
-  // ~ (null, the default): no actuator, u is a generalized force on the slide dof.
+  // ~ (null, the default): no actuator, u is a generalized force on the slide dof; the IP02 preset's is its motor.
   const YAML::Node actuator = plant_block.raw("actuator");
   if (actuator.IsDefined() && !actuator.IsNull()) {
     s.plant.actuator = plant_block.get_string("actuator");
     if (s.plant.actuator->empty()) plant_block.fail("actuator", "the name of an actuator of the MJCF, or ~ for none");
+  } else if (lab) {
+    s.plant.actuator = "motor";
+    plant_block.resolved()["actuator"] = "motor";
   } else {
     plant_block.resolved()["actuator"] = YAML::Node(YAML::NodeType::Null);
   }
+  // What u is, and its unit (~: N for a force, V for the IP02 preset; a user's actuator names its own).
+  s.plant.input = plant_block.get_string("input", lab ? "actuator" : "force", {"force", "actuator"});
+  if (s.plant.input == "actuator" && !s.plant.actuator)
+    plant_block.fail("input", "force, or actuator with plant.actuator naming the MJCF actuator whose ctrl u is");
+  const YAML::Node unit = plant_block.raw("input_unit");
+  if (unit.IsDefined() && !unit.IsNull()) {
+    s.input_unit = plant_block.get_string("input_unit");
+    if (s.plant.input == "force" && s.input_unit != "N")
+      plant_block.fail("input_unit", "N (or ~) with plant.input: force");
+    if (s.input_unit.empty() || s.input_unit.size() > 16 ||
+        s.input_unit.find_first_of(" ,\"\n") != std::string::npos)
+      plant_block.fail("input_unit", "a short unit name without spaces or commas, e.g. V");
+  } else if (s.plant.input == "force") {
+    s.input_unit = "N";
+    plant_block.resolved()["input_unit"] = "N";
+  } else if (lab) {
+    s.input_unit = "V";
+    plant_block.resolved()["input_unit"] = "V";
+  } else {
+    plant_block.fail("input_unit", "the unit of the actuator's ctrl with plant.input: actuator (e.g. V)");
+  }
+  // Dry friction and hinge damping, MuJoCo's frictionloss and damping of the joints (~: the MJCF's).
+  auto optional_param = [&](const char* key, std::optional<double>& out) {
+    const YAML::Node n = plant_block.raw(key);
+    if (n.IsDefined() && !n.IsNull())
+      out = plant_block.get_double(key, Range::non_negative().finite());
+    else
+      plant_block.resolved()[key] = YAML::Node(YAML::NodeType::Null);
+  };
+  optional_param("cart_friction_N", s.plant.cart_friction_N);
+  optional_param("hinge_friction_Nm", s.plant.hinge_friction_Nm);
+  optional_param("hinge_damping_Nmsprad", s.plant.hinge_damping_Nmsprad);
   s.plant.hinge_sign = plant_block.get_int("hinge_sign", Range::closed(-1, 1));
   if (s.plant.hinge_sign == 0) plant_block.fail("hinge_sign", "+1 or -1");
   s.plant.timestep_s = plant_block.get_double("timestep_s", Range::closed(1e-6, 0.1));
   s.plant.integrator = plant_block.get_string("integrator", std::vector<std::string>{"RK4", "Euler"});
   const std::string design = plant_block.get_string("design_model", {"auto", "analytic", "mujoco"});
   s.design_model = design == "auto" ? (s.builtin_model ? "analytic" : "mujoco") : design;
+  if (s.design_model == "analytic" && s.plant.input == "actuator")
+    plant_block.fail("design_model", "mujoco (or auto) with plant.input: actuator: the analytic model knows only a force "
+                     "on the cart, not the actuator's gain and back-EMF");
+  if (s.design_model == "analytic" && lab)
+    plant_block.fail("design_model", "mujoco (or auto) with plant.preset ip02 (its motor and rotor inertia are in the MJCF)");
   ConfigBlock init = plant_block.child("initial_state");
   for (int i = 0; i < control::kStateSize; ++i)
     s.initial_state[i] = init.get_double(std::string(control::kStateNames[i]), Range::any_finite());
@@ -349,7 +398,7 @@ plant::CartPoleModel load_plant(const Scenario& s) {
 }
 
 double effective_u_max_N(const Scenario& s, const plant::CartPoleModel& model) {
-  return std::min(s.u_max_N, model.actuator_u_max_N());
+  return std::min(s.u_max_N, model.actuator_u_max());
 }
 
 }  // namespace ipbench::sim

@@ -84,7 +84,8 @@ struct Scenario {
   std::uint64_t seed = 0;
   plant::PlantOptions plant;
   bool builtin_model = true;
-  std::string preset;        ///< "paper", "ctms", or "none"
+  std::string preset;        ///< "paper", "ctms", "ip02" or "none"
+  std::string input_unit = "N";  ///< unit of u (plant.input_unit): N for a force, the actuator's (V) otherwise
   std::string design_model;  ///< "analytic" or "mujoco" (resolved from "auto")
   std::array<double, 4> initial_state{0, 0, 0, 0};
   double control_period_s = 0.0;

@@ -9,11 +9,16 @@ duration_s: 6.0                  # simulated time [s]
 seed: 1                          # seed of the sensor noise and the stochastic forces (the same for every controller)
 plant:
   model: builtin                 # builtin, or the path of a cart-pole MJCF file (relative to the scenario)
-  preset: ~                      # paper (Table 2), ctms or none (keep the MJCF's values); ~: paper for builtin, else none
+  preset: ~                      # paper (Table 2), ctms, ip02 (Quanser IP02 in volts, its own MJCF) or none (keep the MJCF's values); ~: paper for builtin, else none
   slide_joint: cart_slide        # name of the cart's slide joint in the MJCF
   hinge_joint: pole_hinge        # name of the pole's hinge joint in the MJCF
   hinge_sign: 1                  # theta = hinge_sign * (qpos[hinge] - q0), q0 the upright hinge qpos (+1 or -1)
-  actuator: ~                    # MJCF actuator u goes through (ctrl = u / gear; ctrlrange x gear saturates u); ~: none, u is a force on the slide dof
+  actuator: ~                    # MJCF actuator u goes through (ctrl = u / gear; ctrlrange x gear saturates u); ~: none, u is a force on the slide dof (ip02: motor)
+  input: ~                       # what u is: force (on the cart [N]) or actuator (plant.actuator's ctrl, e.g. a motor's volts); ~: actuator for ip02, else force
+  input_unit: ~                  # unit of u in keys' docs, captions and metrics; ~: N for a force, V for ip02
+  cart_friction_N: ~             # dry (Coulomb) friction of the cart, MuJoCo's frictionloss of the slide [N]; ~: the MJCF's
+  hinge_friction_Nm: ~           # dry friction of the hinge, frictionloss [N m]; ~: the MJCF's
+  hinge_damping_Nmsprad: ~       # viscous damping of the hinge [N m s/rad]; ~: the MJCF's
   timestep_s: 0.001              # physics step [s]
   integrator: RK4                # MuJoCo integrator: RK4 or Euler
   design_model: auto             # design model: analytic, mujoco, or auto (analytic for builtin, else mujoco)

@@ -172,7 +172,7 @@ struct Found {
   std::vector<fs::path> runs, tunings, sweeps, videos;      ///< folders (videos: the .mp4 files)
 };
 
-const std::vector<std::string> kPresetOrder = {"paper", "ctms"};
+const std::vector<std::string> kPresetOrder = {"paper", "ctms", "ip02"};
 
 // Sort key of a preset folder: the paper's presets first, in the paper's order.
 std::pair<int, std::string> preset_key(const fs::path& p) {

@@ -186,7 +186,7 @@ SweepSpec load_sweep(const std::string& path) {
   const fs::path dir = fs::path(path).parent_path();
   const std::string base = b.get_string("base_scenario");
   s.base_scenario = fs::path(base).is_absolute() ? base : (dir / base).lexically_normal().string();
-  if (b.user_has("preset")) s.preset = b.get_string("preset", std::vector<std::string>{"paper", "ctms"});
+  if (b.user_has("preset")) s.preset = b.get_string("preset", std::vector<std::string>{"paper", "ctms", "ip02"});
   else b.raw("preset");
   s.controllers = b.get_string_list("controllers", {});
   if (b.user_has("seeds")) {

@@ -1,3 +1,3 @@
-add_executable(test_plant test_cartpole_plant.cpp test_foreign_models.cpp)
+add_executable(test_plant test_cartpole_plant.cpp test_foreign_models.cpp test_ip02.cpp)
 target_link_libraries(test_plant PRIVATE ipbench_plant GTest::gtest_main ipbench_test_alloc_counter)
 gtest_discover_tests(test_plant)

@@ -228,10 +228,10 @@ TEST(Actuator, GearScalesUAndTheTrajectoryEqualsTheForcePath) {
   o.actuator = "cart_motor";
   const auto motor = CartPoleModel::load(o);
   EXPECT_EQ(force_path.actuator_id(), -1);
-  EXPECT_EQ(force_path.actuator_u_max_N(), INFINITY);
+  EXPECT_EQ(force_path.actuator_u_max(), INFINITY);
   EXPECT_EQ(motor.actuator_id(), mj_name2id(motor.mj(), mjOBJ_ACTUATOR, "cart_motor"));
-  EXPECT_DOUBLE_EQ(motor.actuator_ctrl_per_N(), 1.0 / 25.0);
-  EXPECT_EQ(motor.actuator_u_max_N(), 50.0);
+  EXPECT_DOUBLE_EQ(motor.actuator_ctrl_per_u(), 1.0 / 25.0);
+  EXPECT_EQ(motor.actuator_u_max(), 50.0);
   CartPoleData a(force_path), b(motor);
   a.reset({0, 0, 0.02, 0});
   b.reset({0, 0, 0.02, 0});
@@ -272,9 +272,9 @@ TEST(Actuator, SaturationComesFromCtrlrangeAndForcerange) {
   }
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(a.state()[i], b.state()[i], 1e-12) << "state " << i;
   o.actuator = "force_limited";
-  EXPECT_EQ(CartPoleModel::load(o).actuator_u_max_N(), 1.5 * 25.0);
+  EXPECT_EQ(CartPoleModel::load(o).actuator_u_max(), 1.5 * 25.0);
   o.actuator = "free_motor";
-  EXPECT_EQ(CartPoleModel::load(o).actuator_u_max_N(), INFINITY);
+  EXPECT_EQ(CartPoleModel::load(o).actuator_u_max(), INFINITY);
 }
 
 TEST(Actuator, ShippedModelsReportTheirMotors) {
@@ -284,16 +284,16 @@ TEST(Actuator, ShippedModelsReportTheirMotors) {
   dm.hinge_sign = -1;
   dm.actuator = "slide";
   const auto d = CartPoleModel::load(dm);
-  EXPECT_EQ(d.actuator_u_max_N(), 10.0);
-  EXPECT_DOUBLE_EQ(d.actuator_ctrl_per_N(), 0.1);
+  EXPECT_EQ(d.actuator_u_max(), 10.0);
+  EXPECT_DOUBLE_EQ(d.actuator_ctrl_per_u(), 0.1);
   PlantOptions gym = options_for(third_party("gymnasium/inverted_pendulum.xml"));
   gym.slide_joint = "slider";
   gym.hinge_joint = "hinge";
   gym.hinge_sign = -1;
   gym.actuator = "slide";
   const auto g = CartPoleModel::load(gym);
-  EXPECT_EQ(g.actuator_u_max_N(), 300.0);
-  EXPECT_DOUBLE_EQ(g.actuator_ctrl_per_N(), 0.01);
+  EXPECT_EQ(g.actuator_u_max(), 300.0);
+  EXPECT_DOUBLE_EQ(g.actuator_ctrl_per_u(), 0.01);
 }
 
 TEST(Actuator, BadActuatorsAreRefusedNamingTheKey) {
@@ -306,8 +306,8 @@ TEST(Actuator, BadActuatorsAreRefusedNamingTheKey) {
   expect_refused("nope", "no actuator named 'nope' (actuators in the model: cart_motor, free_motor, force_limited, ");
   expect_refused("hinge_motor", "'hinge_motor' does not transmit to the slide joint 'cart_slide'");
   expect_refused("no_gear", "'no_gear' has gear[0] = 0");
-  expect_refused("servo", "'servo' is not a force motor");
-  expect_refused("one_sided", "'one_sided': its ctrlrange/forcerange leaves no force of both signs");
+  expect_refused("servo", "'servo' has a bias");
+  expect_refused("one_sided", "'one_sided': its ctrlrange/forcerange leaves no input of both signs");
   PlantOptions builtin;
   builtin.actuator = "slide";
   expect_plant_error([&] { CartPoleModel::load(builtin); },
