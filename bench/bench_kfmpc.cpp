@@ -91,12 +91,12 @@ void BM_KfmpcStep(benchmark::State& state, const std::string& preset, std::vecto
 void BM_KfmpcStep_Unconstrained(benchmark::State& state) { BM_KfmpcStep(state, "ctms", {}); }
 // Bounds at the first sample only (the default constraint times): du/dt is clipped by a 2-row QP.
 void BM_KfmpcStep_ConstrainedFirstSample(benchmark::State& state) {
-  BM_KfmpcStep(state, "ctms", {"controllers.kfmpc.constraints={enabled: true, u_max_N: 0.3, du_max_Nps: 5}"});
+  BM_KfmpcStep(state, "ctms", {"controllers.kfmpc.constraints={enabled: true, u_max: 0.3, du_max_per_s: 5}"});
 }
 // Bounds at 0, 0.1, 0.2, 0.4 s: a 14-row QP, active on most samples here (the worst case of the three).
 void BM_KfmpcStep_ConstrainedFourPoints(benchmark::State& state) {
   BM_KfmpcStep(state, "ctms",
-               {"controllers.kfmpc.constraints={enabled: true, u_max_N: 0.3, du_max_Nps: 5, points_s: [0, 0.1, 0.2, 0.4]}"});
+               {"controllers.kfmpc.constraints={enabled: true, u_max: 0.3, du_max_per_s: 5, points_s: [0, 0.1, 0.2, 0.4]}"});
 }
 
 // Reference preview over the 2 s horizon (201 samples): eta gains G r_s, du/dt gains k_preview^T r_s.

@@ -18,5 +18,5 @@ disturbances:
   - {type: pulse, start_s: 1.0, duration_s: 0.1, amplitude_N: 1.0}
 controllers:
   kfmpc:
-    constraints: {enabled: true, u_max_N: 0.8, du_max_Nps: 8.0, points_s: [0.0]}
+    constraints: {enabled: true, u_max: 0.8, du_max_per_s: 8.0, points_s: [0.0]}
   kfmpc_unconstrained: {type: kfmpc}

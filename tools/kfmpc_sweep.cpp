@@ -107,7 +107,7 @@ Row evaluate(const Point& p, bool simulate = true) {
     row.imp_settled = m.settled;
     row.imp_settling = m.settling_time_s;
     row.imp_ss_theta = m.steady_state_error_rad;
-    row.imp_max_u = m.max_abs_u_N;
+    row.imp_max_u = m.max_abs_u;
     row.imp_max_x = m.max_abs_x_m;
     const sim::Metrics t = run("track_step_0p2m.yaml", p, &row.trk_failed);
     row.trk_ss_err_pct = 100.0 * t.steady_state_error_x_m / 0.2;
@@ -126,7 +126,7 @@ std::string csv_header(const std::vector<std::string>& keys) {
   for (const auto& k : keys) h += "," + k;
   return h + ",design_ok,pass,design_ms,K_mpc,lqr_gap,cond_Omega,quadrature_error_K,quadrature_intervals,"
              "eq30_discrepancy,sampled_spectral_radius,max_real_closed_loop_pole,impulse_failed,impulse_max_abs_theta_rad,"
-             "impulse_settled,impulse_settling_time_s,impulse_steady_state_theta_rad,impulse_max_abs_u_N,"
+             "impulse_settled,impulse_settling_time_s,impulse_steady_state_theta_rad,impulse_max_abs_u,"
              "impulse_max_abs_x_m,track_failed,track_steady_state_error_pct,track_max_abs_theta_rad,error\n";
 }
 

@@ -27,8 +27,8 @@ quadrature:
   prediction: exponential  # exponential (block matrix exponential) | recursion (eq. 30, the paper's way)
 constraints:             # Hildreth's QP on eta each sample (Wang ch. 7); off by default, like the paper
   enabled: false
-  u_max_N: .inf          # |u| bound [N]
-  du_max_Nps: .inf       # |du/dt| bound [N/s]
+  u_max: .inf            # |u| bound [in the input's unit, plant.input_unit: N or V]
+  du_max_per_s: .inf     # |du/dt| bound [input unit per second]
   points_s: [0.0]        # times in the horizon at which the bounds are imposed [s]; later ones: see README.md
   max_iterations: 100
   tolerance: 1.0e-6      # Hildreth stops when no multiplier moves by more than this (relative)

@@ -117,8 +117,8 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
 
   ConfigBlock con = block.child("constraints");
   constrained_ = con.get_bool("enabled", false);
-  bound_u_N_ = con.get_double("u_max_N", std::numeric_limits<double>::infinity(), Range::positive().allowing_infinity());
-  bound_du_Nps_ = con.get_double("du_max_Nps", std::numeric_limits<double>::infinity(), Range::positive().allowing_infinity());
+  bound_u_N_ = con.get_double("u_max", std::numeric_limits<double>::infinity(), Range::positive().allowing_infinity());
+  bound_du_Nps_ = con.get_double("du_max_per_s", std::numeric_limits<double>::infinity(), Range::positive().allowing_infinity());
   points_s_.clear();
   for (const auto& text : con.get_string_list("points_s", {"0"})) {
     try {
@@ -147,7 +147,7 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
     preview_samples_ = needed;
   }
   if (constrained_ && !std::isfinite(bound_u_N_) && !std::isfinite(bound_du_Nps_))
-    con.fail("enabled", "u_max_N or du_max_Nps finite when constraints are enabled");
+    con.fail("enabled", "u_max or du_max_per_s finite when constraints are enabled");
   const int rows = (std::isfinite(bound_u_N_) ? 2 : 0) + (std::isfinite(bound_du_Nps_) ? 2 : 0);
   int total_rows = 0;
   for (double t : points_s_) total_rows += t == 0.0 ? 2 : rows;
@@ -281,8 +281,8 @@ void KfmpcController::configure(ConfigBlock& block, const ControllerContext& con
   if (preview) parameters_["reference_preview_samples"] = preview_samples_;
   parameters_["constraints"]["enabled"] = constrained_;
   if (constrained_) {
-    parameters_["constraints"]["u_max_N"] = bound_u_N_;
-    parameters_["constraints"]["du_max_Nps"] = bound_du_Nps_;
+    parameters_["constraints"]["u_max"] = bound_u_N_;
+    parameters_["constraints"]["du_max_per_s"] = bound_du_Nps_;
     YAML::Node pts(YAML::NodeType::Sequence);
     for (double t : points_s_) pts.push_back(t);
     parameters_["constraints"]["points_s"] = pts;

@@ -15,7 +15,7 @@ cart_loop:
   kp: 0.0148197                 # [rad/m]
   kd: 0.0609852                 # [rad s/m]
   derivative_filter_s: 2.06886
-anti_windup:                     # acts on the integral when control.u_max_N is finite
+anti_windup:                     # acts on the integral when control.u_max is finite
   method: back_calculation       # back_calculation, clamping (conditional integration) or none
   tracking_time_s: 0.0           # back-calculation time constant; 0 = sqrt(kd / ki) (Astrom & Hagglund)
 tunables:   # what `ipbench tune` may change (docs/tuning.md): the values above are its first candidate

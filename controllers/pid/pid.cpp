@@ -148,7 +148,7 @@ DesignReport PidController::design_report() const {
   r.state_space = from_y_;
   r.warnings = warnings_;
   if (std::isfinite(u_max_N_) && g.ki > 0.0 && anti_windup_ == AntiWindup::none)
-    r.warnings.push_back("anti_windup: none with a finite control.u_max_N: the integral winds up in saturation");
+    r.warnings.push_back("anti_windup: none with a finite control.u_max: the integral winds up in saturation");
   return r;
 }
 

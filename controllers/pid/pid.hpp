@@ -12,7 +12,7 @@ namespace ipbench::controllers {
 
 /// The cascade of pid_law.hpp, run as the exact zero-order-hold discretization of its continuous form at the
 /// control period (measurements held over the period), with back-calculation or clamping anti-windup on the
-/// integral action when the scenario sets control.u_max_N.
+/// integral action when the scenario sets control.u_max.
 class PidController final : public Controller {
  public:
   enum class AntiWindup { none, back_calculation, clamping };

@@ -12,7 +12,7 @@ import lqr_numpy
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 COLUMNS = [("max_abs_theta_rad", "peak |theta| [rad]"), ("settling_time_s", "settling [s]"),
-           ("max_abs_u_N", "peak |u| [N]"), ("control_energy_N2s", "energy [N^2 s]")]
+           ("max_abs_u", "peak |u| [N]"), ("control_energy", "energy [N^2 s]")]
 
 
 def main():

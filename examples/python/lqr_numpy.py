@@ -50,7 +50,7 @@ class NumpyLqr(ipbench.Controller):
         M[:n, n:] = np.hstack([B, L]) * context.control_period_s
         E = expm(M)
         self.Phi, self.Gamma_u, self.Gamma_y = E[:n, :n], E[:n, n], E[:n, n + 1:]
-        self.L, self.u_max_N = L, context.u_max_N
+        self.L, self.u_max = L, context.u_max
         self.x_hat = np.zeros(4)
 
     def reset(self):
@@ -61,7 +61,7 @@ class NumpyLqr(ipbench.Controller):
         e[0] -= step.x_ref_m
         u = -float(self.K @ e)
         # The estimate advances with the force the actuator applies, as in the C++ filter.
-        applied = min(max(u, -self.u_max_N), self.u_max_N)
+        applied = min(max(u, -self.u_max), self.u_max)
         self.x_hat = self.Phi @ self.x_hat + self.Gamma_y @ step.y + self.Gamma_u * applied
         return u
 

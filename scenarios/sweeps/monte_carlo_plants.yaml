@@ -16,4 +16,4 @@ samples:
     plant.cart_mass_kg: {distribution: uniform, low: 0.35, high: 0.65}
     plant.cart_damping_Nspm: {distribution: uniform, low: 0.07, high: 0.13}
 summary:
-  metrics: [max_abs_theta_rad, settling_time_s, control_energy_N2s]
+  metrics: [max_abs_theta_rad, settling_time_s, control_energy]

@@ -28,7 +28,8 @@ struct ControllerContext {
   Eigen::MatrixXd output_matrix;          ///< q x n: y = output_matrix * state (+ noise)
   std::vector<double> noise_std;          ///< per measured output, absolute std of the sensor noise
   double control_period_s = 0.01;         ///< compute() is called every control period, u held in between
-  double u_max_N = std::numeric_limits<double>::infinity();  ///< actuator saturation (inf = none)
+  double u_max_N = std::numeric_limits<double>::infinity();  ///< actuator saturation (inf = none), in input_unit
+  std::string input_unit = "N";  ///< unit of u (plant.input_unit): N for a force on the cart, V for a motor's voltage
   std::string preset;                     ///< plant preset ("paper", "ctms", "ip02") or "" for a custom model
   /// How far ahead the runner shows the cart reference (scenario `control.reference_preview_s`, 0 = not at all):
   /// StepInput::x_ref_preview_m then holds x_ref_preview_samples values, one per control period from t.

@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
   table_cmd->add_flag("!--no-figures", table.figures, "skip the figures");
   table_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   table_cmd->add_option("--set", table.sets,
-                        "override a key of the base scenario, e.g. --set control.u_max_N=20 or "
+                        "override a key of the base scenario, e.g. --set control.u_max=20 or "
                         "--set controllers.lqr.Q={diag: [10, 1, 100, 1]} (repeatable)");
   table_cmd->add_option("--controller", table.controllers, "only this controller's column (repeatable)");
   table_cmd->add_flag("--resume", table.resume,

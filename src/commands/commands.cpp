@@ -56,6 +56,7 @@ RunOutput run_scenario(const RunOptions& o, std::ostream& log, bool write) {
              {"scenario_file", s.file},
              {"description", s.description},
              {"preset", s.preset},
+             {"input_unit", s.input_unit},
              {"seed", s.seed},
              {"disturbance", s.disturbances.describe()},
              {"reference", s.reference.describe()},
@@ -74,7 +75,7 @@ RunOutput run_scenario(const RunOptions& o, std::ostream& log, bool write) {
     result.timing_csv += fmt::format("{},{}\n", c.entry.name, r.metrics.step_cost_ns);
     result.any_failed = result.any_failed || r.failure != sim::FailureReason::none;
     resolved_blocks.push_back(c.resolved_block);
-    log << run_summary_line(c.entry.name, r) << "\n";
+    log << run_summary_line(c.entry.name, r, s.input_unit) << "\n";
     result.types.push_back(c.entry.type);
     result.runs.emplace_back(c.entry.name, std::move(c.run));
   }
@@ -168,7 +169,7 @@ int command_design(const RunOptions& o, const std::string& controller, bool json
   } else {
     out << "controller " << name << " (" << type << ")\n";
     out << "  plant: upright hinge qpos = " << j["plant"]["upright_hinge_qpos_rad"].dump() << " rad, actuator "
-        << j["plant"]["actuator"].dump() << ", u_max_N = " << j["plant"]["u_max_N"].dump() << "\n";
+        << j["plant"]["actuator"].dump() << ", u_max = " << j["plant"]["u_max"].dump() << " " << j["plant"]["input_unit"].get<std::string>() << "\n";
     for (const auto& [k, v] : j["gains"].items()) out << "  " << k << " = " << v.dump() << "\n";
     if (j.value("closed_loop_poles_plane", "s") == "z")  // a discrete controller: z-plane poles, stable in |z| < 1
       out << "  closed-loop poles (z, period " << j["state_space_time_base"]["period_s"].dump()

@@ -63,7 +63,7 @@ int command_render(const RenderOptions& o, std::ostream& log) {
   for (const engine::ControllerOutcome& c : outcomes) {
     metrics[c.entry.name] = outputs::controller_metrics_json(c.run, c.entry.type);
     any_failed = any_failed || c.run.failure != sim::FailureReason::none;
-    log << outputs::run_summary_line(c.entry.name, c.run) << "\n";
+    log << outputs::run_summary_line(c.entry.name, c.run, s.input_unit) << "\n";
   }
   std::vector<Track> tracks;
   for (const engine::ControllerOutcome& c : outcomes) tracks.push_back({c.entry.name, &c.run});

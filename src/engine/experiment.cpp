@@ -64,7 +64,8 @@ ControllerContext make_context(const sim::Scenario& s, const plant::CartPoleMode
   c.output_matrix = control::output_matrix(s.sensors.outputs);
   c.noise_std = s.sensors.noise_std;
   c.control_period_s = s.control_period_s;
-  c.u_max_N = sim::effective_u_max_N(s, model);  // the actuator's bound too: designs see the loop's saturation
+  c.u_max_N = sim::effective_u_max_N(s, model);
+  c.input_unit = s.input_unit;  // the actuator's bound too: designs see the loop's saturation
   c.reference_preview_s = s.reference_preview_s;
   c.x_ref_preview_samples = sim::preview_samples(s);
   c.preset = s.preset == "none" ? "" : s.preset;

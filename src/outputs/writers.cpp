@@ -123,14 +123,14 @@ nlohmann::json metrics_json(const sim::RunResult& r) {
   return j;
 }
 
-std::string run_summary_line(const std::string& name, const sim::RunResult& r) {
+std::string run_summary_line(const std::string& name, const sim::RunResult& r, const std::string& input_unit) {
   if (r.failure != sim::FailureReason::none)
     return fmt::format("{}: FAILED{}: {}{}", name,
                        std::isfinite(r.failure_time_s) ? fmt::format(" at t = {:.3f} s", r.failure_time_s) : "",
                        sim::failure_reason_name(r.failure), r.failure_detail.empty() ? "" : " (" + r.failure_detail + ")");
-  return fmt::format("{}: max |theta| = {:.4f} rad, settling {}, max |u| = {:.3f} N", name, r.metrics.max_abs_theta_rad,
+  return fmt::format("{}: max |theta| = {:.4f} rad, settling {}, max |u| = {:.3f} {}", name, r.metrics.max_abs_theta_rad,
                      r.metrics.settled ? fmt::format("{:.3f} s", r.metrics.settling_time_s) : "not settled",
-                     r.metrics.max_abs_u_N);
+                     r.metrics.max_abs_u, input_unit);
 }
 
 std::string yaml_text(const YAML::Node& node) {
@@ -155,7 +155,8 @@ nlohmann::json plant_json(const sim::Scenario& s, const plant::CartPoleModel& mo
   const double u_max = sim::effective_u_max_N(s, model);
   return {{"upright_hinge_qpos_rad", model.upright_hinge_qpos_rad()},
           {"actuator", s.plant.actuator ? nlohmann::json(*s.plant.actuator) : nlohmann::json(nullptr)},
-          {"u_max_N", std::isfinite(u_max) ? nlohmann::json(u_max) : nlohmann::json(nullptr)}};
+          {"u_max", std::isfinite(u_max) ? nlohmann::json(u_max) : nlohmann::json(nullptr)},
+          {"input_unit", s.input_unit}};
 }
 
 nlohmann::json design_json(const engine::Experiment& ex, const engine::ConfiguredController& cc) {

@@ -50,7 +50,7 @@ std::vector<std::string> override_words(const sim::ScenarioOverrides& overrides,
 std::string version_line();
 
 /// One log line about a finished run: its peak angle, settling and peak force, or why and when it failed.
-std::string run_summary_line(const std::string& controller, const sim::RunResult& result);
+std::string run_summary_line(const std::string& controller, const sim::RunResult& result, const std::string& input_unit = "N");
 
 /// A YAML tree as block-style text with a final newline.
 std::string yaml_text(const YAML::Node& node);

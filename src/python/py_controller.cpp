@@ -194,7 +194,8 @@ class PyController final : public Controller {
     ctx["output_names"] = py::cast(context.output_names);
     ctx["noise_std"] = py::array_t<double>(static_cast<py::ssize_t>(context.noise_std.size()), context.noise_std.data());
     ctx["control_period_s"] = context.control_period_s;
-    ctx["u_max_N"] = context.u_max_N;
+    ctx["u_max"] = context.u_max_N;
+    ctx["input_unit"] = context.input_unit;
     ctx["preset"] = context.preset;
     ctx["design_model"] = context.design_model;
     ctx["reference_preview_s"] = context.reference_preview_s;

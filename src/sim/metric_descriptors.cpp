@@ -42,15 +42,15 @@ constexpr std::array<MetricDescriptor, 16> kMetrics{{
     {MetricId::max_abs_x_m, "max_abs_x_m", "m", "peak abs(x)", "max abs(x)",
      "largest abs(x) over the whole run", lower, true, true,
      [](const RunResult& r) { return number(r.metrics.max_abs_x_m); }},
-    {MetricId::max_abs_u_N, "max_abs_u_N", "N", "peak abs(u)", "max abs(u)",
+    {MetricId::max_abs_u, "max_abs_u", "N", "peak abs(u)", "max abs(u)",
      "largest abs(u) over the whole run, u as applied (after saturation)", lower, true, true,
-     [](const RunResult& r) { return number(r.metrics.max_abs_u_N); }},
-    {MetricId::control_energy_N2s, "control_energy_N2s", "N^2 s", "control effort, integral of u^2", "energy",
+     [](const RunResult& r) { return number(r.metrics.max_abs_u); }, 1},
+    {MetricId::control_energy, "control_energy", "N^2 s", "control effort, integral of u^2", "energy",
      "integral of u^2 over the run", lower, true, true,
-     [](const RunResult& r) { return number(r.metrics.control_energy_N2s); }},
-    {MetricId::total_variation_u_N, "total_variation_u_N", "N", "total variation of u", "total variation of u",
+     [](const RunResult& r) { return number(r.metrics.control_energy); }, 2},
+    {MetricId::total_variation_u, "total_variation_u", "N", "total variation of u", "total variation of u",
      "sum of abs(u[k] - u[k-1]) over physics steps: chattering", lower, true, true,
-     [](const RunResult& r) { return number(r.metrics.total_variation_u_N); }},
+     [](const RunResult& r) { return number(r.metrics.total_variation_u); }, 1},
     {MetricId::failed, "failed", "", "failed", "failed",
      "the run ended early (see Failure below)", none, false, true,
      [](const RunResult& r) { return MetricValue(run_failed(r)); }},
@@ -86,9 +86,16 @@ const MetricDescriptor* find_metric(std::string_view name) {
   return nullptr;
 }
 
-std::string metric_heading(const MetricDescriptor& d) {
+std::string metric_unit(const MetricDescriptor& d, std::string_view input_unit) {
+  if (d.input_power == 1) return std::string(input_unit);
+  if (d.input_power == 2) return std::string(input_unit) + "^2 s";
+  return std::string(d.unit);
+}
+
+std::string metric_heading(const MetricDescriptor& d, std::string_view input_unit) {
   std::string h(d.heading);
-  if (!d.unit.empty()) h += " [" + std::string(d.unit) + "]";
+  const std::string unit = metric_unit(d, input_unit);
+  if (!unit.empty()) h += " [" + unit + "]";
   return h;
 }
 

@@ -29,9 +29,9 @@ enum class MetricId {
   steady_state_error_rad,
   steady_state_error_x_m,
   max_abs_x_m,
-  max_abs_u_N,
-  control_energy_N2s,
-  total_variation_u_N,
+  max_abs_u,
+  control_energy,
+  total_variation_u,
   failed,
   failure_reason,
   failure_time_s,
@@ -49,6 +49,9 @@ struct MetricDescriptor {
   bool from_trace;  ///< computed from the trace (sim::Metrics): a run without a trace has no value
   bool tabular;     ///< a column of runs.csv (false: free text, kept to metrics.json)
   MetricValue (*value)(const RunResult&);  ///< the run's value; null where the metric has none
+  /// u's unit to this power is the metric's unit (1: abs(u), N or V; 2: u^2 s); 0: `unit` as written. `unit` then
+  /// holds the force-driven plant's (N, N^2 s): metric_unit() writes the plant's own.
+  int input_power = 0;
 };
 
 /// Every metric, in MetricId order.
@@ -58,7 +61,11 @@ const MetricDescriptor& metric(MetricId id);
 /// The descriptor named `name`, or null.
 const MetricDescriptor* find_metric(std::string_view name);
 
+/// The metric's unit on a plant whose input u is in `input_unit` (plant.input_unit: "N", or "V" on a motor-driven
+/// one): "V^2 s" for control_energy there.
+std::string metric_unit(const MetricDescriptor& d, std::string_view input_unit = "N");
+
 /// `heading` with its unit in brackets ("settling [s]"; "failed" for a metric without a unit).
-std::string metric_heading(const MetricDescriptor& d);
+std::string metric_heading(const MetricDescriptor& d, std::string_view input_unit = "N");
 
 }  // namespace ipbench::sim

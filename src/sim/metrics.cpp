@@ -15,9 +15,9 @@ Metrics compute_metrics(const TraceView& tr, double onset_s, double x_ref_m, con
   for (size_t k = 0; k < tr.n; ++k) {
     m.max_abs_theta_rad = std::max(m.max_abs_theta_rad, std::abs(tr.theta[k]));
     m.max_abs_x_m = std::max(m.max_abs_x_m, std::abs(tr.x[k]));
-    m.max_abs_u_N = std::max(m.max_abs_u_N, std::abs(tr.u[k]));
-    m.control_energy_N2s += tr.u[k] * tr.u[k] * tr.dt_s;
-    m.total_variation_u_N += std::abs(tr.u[k] - prev_u);
+    m.max_abs_u = std::max(m.max_abs_u, std::abs(tr.u[k]));
+    m.control_energy += tr.u[k] * tr.u[k] * tr.dt_s;
+    m.total_variation_u += std::abs(tr.u[k] - prev_u);
     prev_u = tr.u[k];
   }
   double peak = 0.0;

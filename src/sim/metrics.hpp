@@ -18,9 +18,9 @@ struct Metrics {
   double steady_state_error_x_m = 0.0; ///< mean |x - r(t)| over the last steady window
   double max_abs_theta_rad = 0.0;
   double max_abs_x_m = 0.0;
-  double max_abs_u_N = 0.0;
-  double control_energy_N2s = 0.0;     ///< integral of u^2 dt (u as applied, held over each step)
-  double total_variation_u_N = 0.0;    ///< sum |u[k] - u[k-1]| over control updates (chattering)
+  double max_abs_u = 0.0;
+  double control_energy = 0.0;     ///< integral of u^2 dt (u as applied, held over each step)
+  double total_variation_u = 0.0;    ///< sum |u[k] - u[k-1]| over control updates (chattering)
   double step_cost_ns = 0.0;           ///< median wall time of one controller compute() call
 };
 

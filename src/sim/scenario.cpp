@@ -290,7 +290,10 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
   if (std::abs(steps_per_control - std::round(steps_per_control)) > 1e-9 * steps_per_control ||
       std::round(steps_per_control) < 1)
     control_block.fail("period_s", "a whole multiple of plant.timestep_s = " + std::to_string(*s.plant.timestep_s));
-  s.u_max_N = control_block.get_double("u_max_N", Range::positive().allowing_infinity());  // .inf: unsaturated
+  if (control_block.user_has("u_max_N"))
+    control_block.fail("u_max_N", "control.u_max: the key was renamed, its value is in the input's unit (plant.input_unit, "
+                                  "N or V)");
+  s.u_max_N = control_block.get_double("u_max", Range::positive().allowing_infinity());  // .inf: unsaturated
   s.reference_preview_s = control_block.get_double("reference_preview_s", Range::closed(0.0, 60.0));  // 0: no preview
   s.limits.step_deadline_s = control_block.get_double("step_deadline_s", Range::positive().allowing_infinity());
   s.limits.run_deadline_s = control_block.get_double("run_deadline_s", Range::positive().allowing_infinity());

@@ -89,7 +89,7 @@ struct Scenario {
   std::string design_model;  ///< "analytic" or "mujoco" (resolved from "auto")
   std::array<double, 4> initial_state{0, 0, 0, 0};
   double control_period_s = 0.0;
-  double u_max_N = 0.0;      ///< control.u_max_N, inf when unsaturated (effective_u_max_N adds the actuator's bound)
+  double u_max_N = 0.0;      ///< control.u_max, inf when unsaturated (effective_u_max_N adds the actuator's bound)
   double reference_preview_s = 0.0;  ///< how far ahead controllers see r(t) [s] (0 = only r(t) itself)
   WorkerLimits limits;
   SensorOptions sensors;
@@ -145,7 +145,7 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
 /// The plant of a scenario; throws ConfigError naming the plant keys when the model cannot be loaded.
 plant::CartPoleModel load_plant(const Scenario& scenario);
 
-/// The saturation |u| <= this [N] that runs and designs use: control.u_max_N or the bound of plant.actuator's
+/// The saturation |u| <= this [N] that runs and designs use: control.u_max or the bound of plant.actuator's
 /// ctrlrange/forcerange, whichever is smaller (inf when neither limits u).
 double effective_u_max_N(const Scenario& scenario, const plant::CartPoleModel& model);
 

@@ -29,7 +29,7 @@ plant:
     theta_dot: 0.0               # pole angular velocity [rad/s]
 control:
   period_s: 0.01                 # control period [s], a whole multiple of plant.timestep_s; u is held in between
-  u_max_N: .inf                  # actuator saturation abs(u) <= u_max_N [N]; .inf: unsaturated
+  u_max: .inf                    # actuator saturation abs(u) <= u_max [plant.input_unit: N, or V on ip02]; .inf: unsaturated
   reference_preview_s: 0.0       # controllers see r(t + k period_s) up to this far ahead [s]; 0: r(t) only
   step_deadline_s: 1.0           # wall-clock limit of one compute() call in a worker process [s]; over it: controller_timeout
   run_deadline_s: 600.0          # wall-clock limit of one closed-loop run in a worker process [s]; over it: controller_timeout

@@ -84,7 +84,7 @@ class ClosedLoop {
   AddressSpaceReservation reserve_;    // the grant's part the buffers do not use yet, held while the controller runs
   double dt_s_ = 0.0;
   double u_hold_N_ = 0.0;
-  double u_max_N_ = 0.0;               // effective saturation: control.u_max_N and the actuator's, the smaller
+  double u_max_N_ = 0.0;               // effective saturation: control.u_max and the actuator's, the smaller
   std::vector<double> y_;              // measured outputs of the last tick
   std::vector<double> x_ref_preview_;  // r(t + k T), k = 0 .. preview_samples - 1 (empty without preview)
   std::vector<int> output_state_index_;

@@ -521,8 +521,8 @@ std::string trace_js(const fs::path& csv) {
 }
 
 // The number columns of a run's metrics table, one per controller row, before its failed and reason columns.
-constexpr MetricId kRunColumns[] = {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy_N2s,
-                                    MetricId::max_abs_u_N};
+constexpr MetricId kRunColumns[] = {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy,
+                                    MetricId::max_abs_u};
 
 void run_section(Site& site, const std::vector<fs::path>& runs) {
   if (runs.empty()) return;
@@ -563,14 +563,16 @@ void run_section(Site& site, const std::vector<fs::path>& runs) {
     site.html += fmt::format("<p class=\"caption\">{} Disturbance: {}.</p>\n", esc(text_of(at(m, {"description"}))),
                              esc(text_of(at(m, {"disturbance"}))));
     std::string head = "<th>controller</th><th>type</th>";
-    for (const MetricId column : kRunColumns) head += "<th>" + esc(sim::metric_heading(sim::metric(column))) + "</th>";
+    const std::string input_unit = text_of(at(m, {"input_unit"}), "N");  // runs before the unit was recorded: forces
+    for (const MetricId column : kRunColumns)
+      head += "<th>" + esc(sim::metric_heading(sim::metric(column), input_unit)) + "</th>";
     for (const MetricId column : {MetricId::failed, MetricId::failure_reason})
       head += "<th>" + esc(sim::metric_heading(sim::metric(column))) + "</th>";
     site.html += "<details><summary>Metrics</summary><div class=\"table-wrap\"><table class=\"metrics\"><thead><tr>" + head +
                  "</tr></thead>\n<tbody>\n" + rows + "</tbody></table></div></details>\n";
     site.html += "<div class=\"charts\">\n";
     for (const auto& [signal, axis] : std::vector<std::pair<std::string, std::string>>{
-             {"theta", "theta [rad]"}, {"x", "x [m]"}, {"u", "u [N]"}}) {
+             {"theta", "theta [rad]"}, {"x", "x [m]"}, {"u", "u [" + input_unit + "]"}}) {
       site.html += fmt::format(
           "<div class=\"chart\"><canvas class=\"ipbench-chart\" id=\"{0}-{1}\" data-kind=\"trace\" data-source=\"{0}\" "
           "data-signal=\"{1}\" data-axis=\"{2}\" aria-label=\"{2} against time\"></canvas></div>\n",
@@ -620,7 +622,7 @@ int video_section(Site& site, const std::vector<fs::path>& videos) {
 // Tuning.
 
 // The metric columns of the tuning table, each with its default and its tuned value (test-seed means).
-constexpr MetricId kTuningColumns[] = {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy_N2s};
+constexpr MetricId kTuningColumns[] = {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy};
 
 void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figure_count) {
   if (tunings.empty()) return;
@@ -629,6 +631,7 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
   int index = 0;
   for (const auto& dir : tunings) {
     const json t = read_json(dir / "tuning.json");
+    const std::string tuning_unit = text_of(at(t, {"input_unit"}), "N");
     const std::string id = fmt::format("tuning-{}", index++);
     site.html += fmt::format("<div class=\"tuning\" id=\"{}\">\n<h3>{}, preset {} <span class=\"folder\">({})</span></h3>\n", id,
                              esc(text_of(at(t, {"scenario"}), "?")), esc(text_of(at(t, {"preset"}), "?")), esc(site.shown(dir)));
@@ -642,7 +645,7 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
       // The peak is "peak" here: the table is wide.
       const std::string word = column == MetricId::max_abs_theta_rad ? std::string("peak") : std::string(d.heading);
       for (const char* which : {"default", "tuned"})
-        head += "<th>" + esc(word + " " + which + (d.unit.empty() ? "" : " [" + std::string(d.unit) + "]")) + "</th>";
+        head += "<th>" + esc(word + " " + which + (d.unit.empty() ? "" : " [" + sim::metric_unit(d, tuning_unit) + "]")) + "</th>";
     }
     for (const char* which : {"default", "tuned"})
       head += "<th>" + esc(std::string(sim::metric(MetricId::failed).heading) + " " + which) + "</th>";
@@ -664,13 +667,13 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
       std::string points;
       if (c.contains("front") && at(c, {"front"}).is_array())
         for (const auto& p : at(c, {"front"})) {
-          const json& e = at(p, {"test", key(MetricId::control_energy_N2s)});
+          const json& e = at(p, {"test", key(MetricId::control_energy)});
           const json& pk = at(p, {"test", key(MetricId::max_abs_theta_rad)});
           if (e.is_number() && pk.is_number())
             points += fmt::format("{}[{},{}]", points.empty() ? "" : ",", num(e.get<double>()), num(pk.get<double>()));
         }
       std::string defaults;
-      const json& de = at(d, {key(MetricId::control_energy_N2s)});
+      const json& de = at(d, {key(MetricId::control_energy)});
       const json& dpk = at(d, {key(MetricId::max_abs_theta_rad)});
       if (de.is_number() && dpk.is_number()) defaults = fmt::format("[{},{}]", num(de.get<double>()), num(dpk.get<double>()));
       data += fmt::format("{}\"{}\":{{\"front\":[{}],\"default\":{}}}", first ? "" : ",", name, points,

@@ -14,7 +14,7 @@ samples:                # points drawn at random, combined with every grid point
   keys: {}              # KEY: {distribution: uniform, low: A, high: B} | {distribution: loguniform, low, high}
                         #      | {distribution: normal, mean: M, std: S}
 summary:
-  metrics: [max_abs_theta_rad, settling_time_s, max_abs_u_N, control_energy_N2s]
+  metrics: [max_abs_theta_rad, settling_time_s, max_abs_u, control_energy]
   quantiles: [0.05, 0.5, 0.95]   # per controller and point, over the runs that did not fail
 plot:
   metric: max_abs_theta_rad      # drawn against a 1-D axis (with the quantile band) or as a heat map of 2 axes

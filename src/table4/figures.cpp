@@ -97,7 +97,8 @@ void write_figures(const FigureInputs& in) {
     mglGraph gr(0, 1200, 600);
     std::vector<Series> s;
     for (size_t k = 0; k < runs.size(); ++k) s.push_back(column(runs[k], kU, in.controllers[k]));
-    panel(gr, s, "Fig. 6: control force u(t)" + pre, "t [s]", "u [N]", true);
+    panel(gr, s, (in.context.input_unit == "N" ? "Fig. 6: control force u(t)" : "Fig. 6: control input u(t)") + pre,
+          "t [s]", "u [" + in.context.input_unit + "]", true);
     save(gr, in, "fig6_control.png");
   }
   {  // Fig. 7: KFMPC (or the first controller) under a range of pulse amplitudes.

@@ -145,7 +145,7 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
   auto add_metric = [&](std::string key, MetricId id, std::string paper_key, Task t, int i, std::string label = "",
                         std::string definition = "") {
     const sim::MetricDescriptor& d = sim::metric(id);
-    add(std::move(key), label.empty() ? std::string(d.label) : std::move(label), std::string(d.unit), std::move(paper_key),
+    add(std::move(key), label.empty() ? std::string(d.label) : std::move(label), sim::metric_unit(d, base.input_unit), std::move(paper_key),
         metric(t, i, id));
     define(better_of(d.better), definition.empty() ? "base scenario: " + std::string(d.meaning) : std::move(definition));
   };
@@ -262,8 +262,8 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
   add("max_initial_angle_rad", "largest initial angle brought back (nonlinear plant)", "rad", "",
       [&](const std::string& c) { return get(c, Task::angle, 0)["largest_passing"]; });
   define(Better::higher, "bisection on theta(0), no disturbance, no noise: the largest the nonlinear plant is brought back from (settled, within the rail)");
-  add_metric(name_of(MetricId::control_energy_N2s), MetricId::control_energy_N2s, "", Task::nominal, 0);
-  add_metric(name_of(MetricId::max_abs_u_N), MetricId::max_abs_u_N, "", Task::nominal, 0, "",
+  add_metric(name_of(MetricId::control_energy), MetricId::control_energy, "", Task::nominal, 0);
+  add_metric(name_of(MetricId::max_abs_u), MetricId::max_abs_u, "", Task::nominal, 0, "",
              "base scenario: the largest abs(u) the controller commanded");
   return rows;
 }

@@ -148,7 +148,7 @@ EpisodeScore score_episode(const sim::RunResult& r, const sim::Scenario& s, cons
       const double ex = row[cx] - (cr >= 0 ? row[cr] : 0.0);
       e.state_cost += (w.theta_weight * row[cth] * row[cth] + w.x_weight * ex * ex) * dt;
       e.energy_N2s += row[cu] * row[cu] * dt;
-      e.max_abs_u_N = std::max(e.max_abs_u_N, std::abs(row[cu]));
+      e.max_abs_u = std::max(e.max_abs_u, std::abs(row[cu]));
     }
   }
   e.input_cost = w.u_weight * e.energy_N2s;
@@ -233,7 +233,7 @@ class Evaluator {
       const EpisodeScore e = score_episode(r, s, spec_.cost);
       c.cost += (e.state_cost + e.input_cost + e.penalty) / K;
       c.front_cost += (e.state_cost + e.penalty) / K;
-      c.effort += ((spec_.front.effort_is_energy ? e.energy_N2s : e.max_abs_u_N) + e.penalty) / K;
+      c.effort += ((spec_.front.effort_is_energy ? e.energy_N2s : e.max_abs_u) + e.penalty) / K;
       c.peak_rad += r.metrics.max_abs_theta_rad / K;
       c.settling_s += (r.metrics.settled && !e.failed ? r.metrics.settling_time_s : std::nan("")) / K;
       if (e.failed) {
@@ -355,7 +355,7 @@ namespace {
 // The metrics of a test episode's row, as metrics.json has them (test_summary() reads them back).
 constexpr sim::MetricId kTestMetrics[] = {sim::MetricId::failed,          sim::MetricId::max_abs_theta_rad,
                                           sim::MetricId::settled,         sim::MetricId::settling_time_s,
-                                          sim::MetricId::control_energy_N2s, sim::MetricId::max_abs_u_N,
+                                          sim::MetricId::control_energy, sim::MetricId::max_abs_u,
                                           sim::MetricId::max_abs_x_m};
 
 // Test-episode metrics of one block, per episode.
@@ -537,7 +537,7 @@ int finish_study(const TuneOptions& o, const TuneStudy& p, const study::Records&
   out.commit();
   bool any_failed = false;
   for (const ControllerTuning& r : results) {
-    log << tuned_summary_line(r) << "\n";
+    log << tuned_summary_line(r, s.input_unit) << "\n";
     any_failed = any_failed || !r.failures.empty() || !r.best;
   }
   log << "wrote " << p.out_dir << "/tuning.json\n";

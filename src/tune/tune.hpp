@@ -78,7 +78,7 @@ struct EpisodeScore {
   double input_cost = 0.0;   ///< int w_u u^2 dt
   double penalty = 0.0;      ///< failure penalty (0 when the episode did not fail)
   double energy_N2s = 0.0;   ///< int u^2 dt
-  double max_abs_u_N = 0.0;
+  double max_abs_u = 0.0;
   bool failed = false;
 };
 /// Scores a finished run against the weights (its trace has one row per physics step; u is held over each).

@@ -37,8 +37,8 @@ json test_json(const TestSummary& t, bool per_seed = true) {
           {"cost", t.cost},
           {key(MetricId::max_abs_theta_rad), t.max_abs_theta_rad},
           {key(MetricId::settling_time_s), std::isfinite(t.settling_time_s) ? json(t.settling_time_s) : json(nullptr)},
-          {key(MetricId::control_energy_N2s), t.control_energy_N2s},
-          {key(MetricId::max_abs_u_N), t.max_abs_u_N},
+          {key(MetricId::control_energy), t.control_energy},
+          {key(MetricId::max_abs_u), t.max_abs_u},
           {"first_failure", t.first_failure},
           {"per_seed", per_seed ? t.per_seed : json(nullptr)}};
 }
@@ -49,14 +49,16 @@ json values_json(const std::vector<Tunable>& tunables, const std::vector<double>
   return j;
 }
 
-std::string effort_name(const TuningSpec& spec) {
-  return sim::metric_heading(sim::metric(spec.front.effort_is_energy ? MetricId::control_energy_N2s : MetricId::max_abs_u_N));
+std::string effort_name(const TuningSpec& spec, const std::string& input_unit) {
+  return sim::metric_heading(sim::metric(spec.front.effort_is_energy ? MetricId::control_energy : MetricId::max_abs_u),
+                             input_unit);
 }
 
 // "settling default [s]": the column of a metric's default-setting value, beside its "tuned" column.
-std::string default_heading(MetricId id) {
+std::string default_heading(MetricId id, const std::string& input_unit) {
   const sim::MetricDescriptor& d = sim::metric(id);
-  return std::string(d.heading) + " default" + (d.unit.empty() ? "" : " [" + std::string(d.unit) + "]");
+  const std::string unit = sim::metric_unit(d, input_unit);
+  return std::string(d.heading) + " default" + (unit.empty() ? "" : " [" + unit + "]");
 }
 
 }  // namespace
@@ -67,7 +69,7 @@ TestSummary test_summary(const json& rows) {
   if (!rows.is_array()) {  // the worker failed
     t.first_failure = rows.value("worker_failure", std::string("worker failed")) + ": " + rows.value("detail", std::string());
     t.failed = t.episodes = 1;
-    t.max_abs_theta_rad = t.settling_time_s = t.control_energy_N2s = t.max_abs_u_N = t.cost = kNaN;
+    t.max_abs_theta_rad = t.settling_time_s = t.control_energy = t.max_abs_u = t.cost = kNaN;
     return t;
   }
   double settling = 0.0;
@@ -81,13 +83,13 @@ TestSummary test_summary(const json& rows) {
                                       r.value("reason", std::string()));
     }
     if (!r.contains(key(MetricId::max_abs_theta_rad))) {  // the design failed: no run
-      t.cost = t.max_abs_theta_rad = t.control_energy_N2s = t.max_abs_u_N = kNaN;
+      t.cost = t.max_abs_theta_rad = t.control_energy = t.max_abs_u = kNaN;
       continue;
     }
     t.cost += r["cost"].get<double>();
     t.max_abs_theta_rad += r[key(MetricId::max_abs_theta_rad)].get<double>();
-    t.control_energy_N2s += r[key(MetricId::control_energy_N2s)].get<double>();
-    t.max_abs_u_N += r[key(MetricId::max_abs_u_N)].get<double>();
+    t.control_energy += r[key(MetricId::control_energy)].get<double>();
+    t.max_abs_u += r[key(MetricId::max_abs_u)].get<double>();
     if (r.value(key(MetricId::settled), false) && !failed) {
       ++t.settled;
       settling += r[key(MetricId::settling_time_s)].get<double>();
@@ -96,8 +98,8 @@ TestSummary test_summary(const json& rows) {
   const double n = std::max(1, t.episodes);
   t.cost /= n;
   t.max_abs_theta_rad /= n;
-  t.control_energy_N2s /= n;
-  t.max_abs_u_N /= n;
+  t.control_energy /= n;
+  t.max_abs_u /= n;
   t.settling_time_s = t.settled > 0 ? settling / t.settled : kNaN;
   return t;
 }
@@ -173,14 +175,14 @@ void summarize(ControllerTuning& r, const TuningSpec& spec) {
     r.front.push_back({(*source[i])["values"].get<std::vector<double>>(), points[i][0], points[i][1], {}});
 }
 
-std::string tuned_summary_line(const ControllerTuning& r) {
+std::string tuned_summary_line(const ControllerTuning& r, const std::string& input_unit) {
   if (!r.best) return fmt::format("{}: not tuned: {}", r.name, r.failures.empty() ? "no candidate" : r.failures.front());
   const TestSummary& d = r.default_test;
   const TestSummary& t = r.best->test;
   return fmt::format("{}: cost {} -> {} (tuning seeds); test seeds: peak {} -> {} rad, settling {} -> {} s, "
-                     "energy {} -> {} N^2 s, failed {} -> {} of {}{}",
+                     "energy {} -> {} {}^2 s, failed {} -> {} of {}{}",
                      r.name, num(r.default_cost), num(r.best->cost), num(d.max_abs_theta_rad), num(t.max_abs_theta_rad),
-                     num(d.settling_time_s), num(t.settling_time_s), num(d.control_energy_N2s), num(t.control_energy_N2s),
+                     num(d.settling_time_s), num(t.settling_time_s), num(d.control_energy), num(t.control_energy), input_unit,
                      d.failed, t.failed, t.episodes, r.failures.empty() ? "" : " (" + r.failures.front() + ")");
 }
 
@@ -238,7 +240,7 @@ void write_front_figure(const TuneReportInputs& in) {
     for (std::size_t c = 0; c < in.results.size(); ++c) {
       const ControllerTuning& r = in.results[c];
       const std::string color = plot::plot_color(c);
-      auto effort = [&](const TestSummary& t) { return in.spec.front.effort_is_energy ? t.control_energy_N2s : t.max_abs_u_N; };
+      auto effort = [&](const TestSummary& t) { return in.spec.front.effort_is_energy ? t.control_energy : t.max_abs_u; };
       auto metric = [&](const TestSummary& t) { return panel == 0 ? t.max_abs_theta_rad : t.settling_time_s; };
       plot::Series line;
       line.label = r.name;
@@ -256,7 +258,7 @@ void write_front_figure(const TuneReportInputs& in) {
       series.push_back(std::move(marker));
     }
     gr.SubPlot(2, 1, panel);
-    plot::panel(gr, series, fmt::format("Fronts, {}", in.scenario.preset), effort_name(in.spec) + ", x: default",
+    plot::panel(gr, series, fmt::format("Fronts, {}", in.scenario.preset), effort_name(in.spec, in.scenario.input_unit) + ", x: default",
                   ylabels[panel], panel == 0, true, "", -1.2, true);
   }
   in.out->write("front.png", png(gr));
@@ -266,9 +268,9 @@ std::string tuned_table_md(const TuneReportInputs& in) {
   std::string md = fmt::format("# Tuned beside default: {} (preset {})\n\n{}\n\n", in.scenario.name, in.scenario.preset, how_made(in));
   md += "Test-seed means; settling over the settled seeds. `-`: not reached.\n\n";
   md += "| controller | J default | J tuned |";
-  for (MetricId id : {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy_N2s,
-                      MetricId::max_abs_u_N, MetricId::failed})
-    md += " " + default_heading(id) + " | tuned |";
+  for (MetricId id : {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy,
+                      MetricId::max_abs_u, MetricId::failed})
+    md += " " + default_heading(id, in.scenario.input_unit) + " | tuned |";
   md += "\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ControllerTuning& r : in.results) {
@@ -276,8 +278,8 @@ std::string tuned_table_md(const TuneReportInputs& in) {
     const TestSummary t = r.best ? r.best->test : TestSummary{};
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{} | {} |\n", r.name, num(d.cost),
                       r.best ? num(t.cost) : "not tuned", num(d.max_abs_theta_rad), num(t.max_abs_theta_rad),
-                      num(d.settling_time_s), num(t.settling_time_s), num(d.control_energy_N2s), num(t.control_energy_N2s),
-                      num(d.max_abs_u_N), num(t.max_abs_u_N), d.failed, d.episodes,
+                      num(d.settling_time_s), num(t.settling_time_s), num(d.control_energy), num(t.control_energy),
+                      num(d.max_abs_u), num(t.max_abs_u), d.failed, d.episodes,
                       r.best ? fmt::format("{}/{}", t.failed, t.episodes) : "-");
   }
   bool any = false;
@@ -293,7 +295,7 @@ std::string tuned_table_md(const TuneReportInputs& in) {
 std::string tuned_table_csv(const ControllerTuning& r, const std::string& which, const TestSummary& t, double tuning_cost) {
   return fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.name, which, tuning_cost, t.cost, t.max_abs_theta_rad,
                      std::isfinite(t.settling_time_s) ? fmt::format("{}", t.settling_time_s) : "", t.settled,
-                     t.control_energy_N2s, t.max_abs_u_N, t.failed, t.episodes);
+                     t.control_energy, t.max_abs_u, t.failed, t.episodes);
 }
 
 std::string front_md(const TuneReportInputs& in) {
@@ -304,8 +306,8 @@ std::string front_md(const TuneReportInputs& in) {
       "the tuning seeds, among every candidate that failed no tuning episode, and reported on the test seeds "
       "(means; the effort column is the test-seed effort of that candidate). The two may be different "
       "candidates: the front between them is in front.png and front/<controller>.csv.\n\n",
-      in.scenario.name, in.scenario.preset, how_made(in), effort_name(in.spec));
-  auto eff = [&](const TestSummary& t) { return in.spec.front.effort_is_energy ? t.control_energy_N2s : t.max_abs_u_N; };
+      in.scenario.name, in.scenario.preset, how_made(in), effort_name(in.spec, in.scenario.input_unit));
+  auto eff = [&](const TestSummary& t) { return in.spec.front.effort_is_energy ? t.control_energy : t.max_abs_u; };
   md += "| controller | default: effort | peak [rad] | settling [s] |";
   for (double l : in.spec.front.levels)
     md += fmt::format(" <= {}: best peak [rad] | its effort | best settling [s] | its effort |", l);
@@ -335,14 +337,14 @@ std::string front_md(const TuneReportInputs& in) {
 std::string front_csv(const ControllerTuning& r) {
   std::string csv = "front_cost,effort";
   for (const Tunable& t : r.tunables) csv += "," + t.key;
-  csv += ",test_cost,test_max_abs_theta_rad,test_settling_time_s,test_settled,test_control_energy_N2s,test_max_abs_u_N,"
+  csv += ",test_cost,test_max_abs_theta_rad,test_settling_time_s,test_settled,test_control_energy,test_max_abs_u,"
          "test_failed,test_episodes\n";
   for (const FrontPoint& p : r.front) {
     csv += fmt::format("{},{}", p.front_cost, p.effort);
     for (double v : p.values) csv += fmt::format(",{}", v);
     csv += fmt::format(",{},{},{},{},{},{},{},{}\n", p.test.cost, p.test.max_abs_theta_rad,
                        std::isfinite(p.test.settling_time_s) ? fmt::format("{}", p.test.settling_time_s) : "", p.test.settled,
-                       p.test.control_energy_N2s, p.test.max_abs_u_N, p.test.failed, p.test.episodes);
+                       p.test.control_energy, p.test.max_abs_u, p.test.failed, p.test.episodes);
   }
   return csv;
 }
@@ -353,7 +355,7 @@ void write_tune_report(const TuneReportInputs& in) {
   const TuningSpec& spec = in.spec;
   json controllers = json::object();
   std::string csv = "controller,block,tuning_cost,test_cost,test_max_abs_theta_rad,test_settling_time_s,test_settled,"
-                    "test_control_energy_N2s,test_max_abs_u_N,test_failed,test_episodes\n";
+                    "test_control_energy,test_max_abs_u,test_failed,test_episodes\n";
   for (const ControllerTuning& r : in.results) {
     json tunables = json::array();
     for (const Tunable& t : r.tunables) {
@@ -406,6 +408,7 @@ void write_tune_report(const TuneReportInputs& in) {
   json j = {{"scenario", in.scenario.name},
             {"scenario_file", in.scenario.file},
             {"preset", in.scenario.preset},
+            {"input_unit", in.scenario.input_unit},
             {"objective", outputs::yaml_json(spec.resolved)},
             {"budget_episodes", spec.budget_episodes},
             {"episodes_used_per_controller", spec.episodes_used()},

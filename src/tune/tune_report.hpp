@@ -23,8 +23,8 @@ struct TestSummary {
   double cost = 0.0;               ///< mean objective on the test seeds
   double max_abs_theta_rad = 0.0;  ///< mean over seeds of the peak
   double settling_time_s = 0.0;    ///< mean over the settled seeds (NaN when none settled)
-  double control_energy_N2s = 0.0;
-  double max_abs_u_N = 0.0;
+  double control_energy = 0.0;
+  double max_abs_u = 0.0;
   std::string first_failure;       ///< "seed S: reason" of the first failed seed
   nlohmann::json per_seed;         ///< the raw per-seed rows
 };
@@ -93,6 +93,6 @@ struct TuneReportInputs {
 void write_tune_report(const TuneReportInputs& in);
 
 /// One log line per controller: tuned cost against default, test peak and settling.
-std::string tuned_summary_line(const ControllerTuning& r);
+std::string tuned_summary_line(const ControllerTuning& r, const std::string& input_unit = "N");
 
 }  // namespace ipbench::tune

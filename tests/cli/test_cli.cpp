@@ -61,7 +61,7 @@ TEST(Cli, RunWritesMetricsTraceAndResolvedScenario) {
     EXPECT_EQ(m["preset"], preset);
     const auto& lqr = m["controllers"]["lqr"];
     for (const char* key : {"settling_time_s", "overshoot_rad", "undershoot_rad", "steady_state_error_rad",
-                            "max_abs_theta_rad", "max_abs_x_m", "max_abs_u_N", "control_energy_N2s", "failed",
+                            "max_abs_theta_rad", "max_abs_x_m", "max_abs_u", "control_energy", "failed",
                             "failure_reason"})
       EXPECT_TRUE(lqr.contains(key)) << key;
     EXPECT_FALSE(lqr["failed"].get<bool>());
@@ -173,7 +173,7 @@ TEST(Cli, DuplicateKeysAndNonFiniteNumbersExitTwoWithOneLineAndWriteNothing) {
   EXPECT_NE(set.out.find("--set disturbances[0].start_s: duplicate key"), std::string::npos) << set.out;
   EXPECT_EQ(std::count(set.out.begin(), set.out.end(), '\n'), 1) << set.out;
   EXPECT_FALSE(fs::exists(dir / "o_set"));
-  const Result inf = run("run " + scenario("impulse_1N.yaml") + " --set control.u_max_N=.inf --set duration_s=1.5 --out " +
+  const Result inf = run("run " + scenario("impulse_1N.yaml") + " --set control.u_max=.inf --set duration_s=1.5 --out " +
                          (dir / "o_inf").string());
   EXPECT_EQ(inf.code, 0) << inf.out;
 }

@@ -54,7 +54,7 @@ TEST(TuneCli, ImprovesOnTheDefaultsAndRunTunedReproducesTheTestSeeds) {
   const nlohmann::json m = read_json(run_out / "metrics.json");
   EXPECT_EQ(m["tuned_from"], out.string());
   EXPECT_EQ(m["controllers"]["lqr"]["max_abs_theta_rad"].get<double>(), lqr_test["max_abs_theta_rad"].get<double>());
-  EXPECT_EQ(m["controllers"]["lqr"]["control_energy_N2s"].get<double>(), lqr_test["control_energy_N2s"].get<double>());
+  EXPECT_EQ(m["controllers"]["lqr"]["control_energy"].get<double>(), lqr_test["control_energy"].get<double>());
   // A block tuned for ctms is refused on the paper preset: one line, exit 2.
   const auto wrong = run_ipbench("run " + kScenario + " --preset paper --controller lqr --tuned " + out.string() +
                                  " --out " + tmp_dir("tune_wrong_preset").string());
@@ -86,7 +86,7 @@ TEST(TuneCli, ByteIdenticalForAnyJobsAndIsolation) {
   // A shard of another --set is refused: exit 2, one line, nothing written.
   const fs::path other = tmp_dir("tune_det_other"), none = tmp_dir("tune_det_none");
   fs::remove_all(none);
-  ASSERT_EQ(run_ipbench(tune_args(other.string(), what + " --set control.u_max_N=40 --shard 3/3")).code, 0);
+  ASSERT_EQ(run_ipbench(tune_args(other.string(), what + " --set control.u_max=40 --shard 3/3")).code, 0);
   fs::copy_file(other / "shard-3-of-3.json", shards / "shard-3-of-3.json", fs::copy_options::overwrite_existing);
   const auto mixed = run_ipbench("merge " + shards.string() + " --out " + none.string());
   EXPECT_EQ(mixed.code, 2) << mixed.out;

@@ -13,7 +13,7 @@
 namespace ipbench::test {
 
 /// Configures controller `type` (instance name = type) from a YAML block on a preset plant.
-/// `scenario_extra` is YAML merged at the top of the scenario (e.g. "control: {u_max_N: 1}").
+/// `scenario_extra` is YAML merged at the top of the scenario (e.g. "control: {u_max: 1}").
 inline TestController configure(const std::string& type, const std::string& preset, const std::string& block_yaml = "{}",
                                 std::vector<std::string> sets = {}, const std::string& scenario_extra = "") {
   sim::ScenarioOverrides o;

@@ -154,7 +154,7 @@ void numeric_keys(const YAML::Node& n, const std::string& path, std::vector<std:
 // .inf and .nan on every numeric key of every built-in's default block: refused before anything runs, naming the
 // key (exit 2 on the command line), except the keys where infinity has a documented meaning; NaN everywhere.
 TEST(ConfigHostile, EveryNumericKeyOfEveryBuiltinRefusesNonFiniteValues) {
-  const std::set<std::string> infinity_means_none = {"kfmpc.constraints.u_max_N", "kfmpc.constraints.du_max_Nps"};
+  const std::set<std::string> infinity_means_none = {"kfmpc.constraints.u_max", "kfmpc.constraints.du_max_per_s"};
   std::set<std::string> accepted;
   std::size_t tried = 0;
   for (const auto& factory : host::controller_catalog({})) {
@@ -187,12 +187,12 @@ TEST(ConfigHostile, EveryNumericKeyOfEveryBuiltinRefusesNonFiniteValues) {
 TEST(ConfigHostile, ScenarioKeysWhereInfinityMeansNoneTakeIt) {
   sim::ScenarioOverrides o;
   o.controllers = {"lqr"};
-  o.set = {"control.u_max_N=.inf", "control.step_deadline_s=.inf", "control.run_deadline_s=.inf",
+  o.set = {"control.u_max=.inf", "control.step_deadline_s=.inf", "control.run_deadline_s=.inf",
            "control.configure_deadline_s=.inf",
            "disturbances=[{type: sine, amplitude_N: 0.1, frequency_Hz: 1, end_s: .inf}, "
            "{type: stochastic, intensity_N2ps: 0.01, end_s: .inf}]"};
   EXPECT_NO_THROW((void)host::load_experiment(kImpulse, o));
-  for (const char* set : {"control.u_max_N=.nan", "control.u_max_N=-.inf", "plant.cart_mass_kg=.inf",
+  for (const char* set : {"control.u_max=.nan", "control.u_max=-.inf", "plant.cart_mass_kg=.inf",
                           "control.worker_memory_MiB=.inf", "duration_s=.inf",
                           "disturbances=[{type: pulse, start_s: 1, duration_s: .inf, amplitude_N: 1}]"}) {
     sim::ScenarioOverrides bad;

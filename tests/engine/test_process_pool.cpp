@@ -168,7 +168,7 @@ TEST(ProcessPool, RunResultsCrossTheBoundaryUnchanged) {
   r.rows = 2;
   r.metrics.settled = true;
   r.metrics.settling_time_s = 0.397;
-  r.metrics.max_abs_u_N = 0.911;
+  r.metrics.max_abs_u = 0.911;
   r.failure = sim::FailureReason::controller_nan;
   r.failure_time_s = 2.5;
   r.failure_detail = "compute() returned u = nan N";
@@ -178,7 +178,7 @@ TEST(ProcessPool, RunResultsCrossTheBoundaryUnchanged) {
   EXPECT_EQ(back.data, r.data);
   EXPECT_EQ(back.rows, r.rows);
   EXPECT_EQ(back.metrics.settling_time_s, r.metrics.settling_time_s);
-  EXPECT_EQ(back.metrics.max_abs_u_N, r.metrics.max_abs_u_N);
+  EXPECT_EQ(back.metrics.max_abs_u, r.metrics.max_abs_u);
   EXPECT_TRUE(back.metrics.settled);
   EXPECT_EQ(back.failure, r.failure);
   EXPECT_EQ(back.failure_time_s, r.failure_time_s);

@@ -212,7 +212,7 @@ TEST(Render, FramesAndMetricsComeFromTheSameRunsAsIpbenchRun) {
   ASSERT_EQ(rr.code, 0) << rr.out;
   const nlohmann::json side = read_json(dir / "v.json"), run_metrics = read_json(dir / "run" / "metrics.json");
   for (const char* c : {"lqr", "lqr_soft"})
-    for (const char* key : {"max_abs_theta_rad", "max_abs_x_m", "settling_time_s", "control_energy_N2s"})
+    for (const char* key : {"max_abs_theta_rad", "max_abs_x_m", "settling_time_s", "control_energy"})
       EXPECT_EQ(side["controllers"][c][key], run_metrics["controllers"][c][key]) << c << " " << key;
 }
 

@@ -145,11 +145,11 @@ TEST(ClosedLoop, CartAtTheRailEndFails) {
 
 TEST(ClosedLoop, SaturationLimitsTheAppliedForce) {
   sim::ScenarioOverrides o;
-  o.set = {"control.u_max_N=2.0"};
+  o.set = {"control.u_max=2.0"};
   const sim::Scenario s = scenario_from(ipbench::test::kImpulseYaml, o);
   ConstantController push(5.0);
   const sim::RunResult r = run_with(s, push);
-  EXPECT_NEAR(r.metrics.max_abs_u_N, 2.0, 1e-12);
+  EXPECT_NEAR(r.metrics.max_abs_u, 2.0, 1e-12);
 }
 
 TEST(ClosedLoop, EveryControllerSeesTheSameNoiseAndRunsAreRepeatable) {

@@ -51,14 +51,14 @@ TEST(ActuatorKey, ShippedScenariosUseTheirMotorsAndTheSmallerBoundWins) {
   ASSERT_TRUE(dm.plant.actuator.has_value());
   EXPECT_EQ(*dm.plant.actuator, "slide");
   EXPECT_EQ(dm.resolved["plant"]["actuator"].as<std::string>(), "slide");
-  EXPECT_EQ(dm.u_max_N, INFINITY);  // control.u_max_N as written; the actuator's bound comes with the model
+  EXPECT_EQ(dm.u_max_N, INFINITY);  // control.u_max as written; the actuator's bound comes with the model
   const auto ex = test::prepare_file(kDmControl, only("lqr"));
   EXPECT_EQ(sim::effective_u_max_N(ex->scenario(), ex->model()), 10.0);
   EXPECT_EQ(ex->context().u_max_N, 10.0);  // designs see the loop's saturation
-  EXPECT_EQ(sim::effective_u_max_N(test::prepare_file(kDmControl, only("lqr", {"control.u_max_N=4"}))->scenario(),
+  EXPECT_EQ(sim::effective_u_max_N(test::prepare_file(kDmControl, only("lqr", {"control.u_max=4"}))->scenario(),
                                    ex->model()),
             4.0);
-  const auto wide = test::prepare_file(kDmControl, only("lqr", {"control.u_max_N=25"}));
+  const auto wide = test::prepare_file(kDmControl, only("lqr", {"control.u_max=25"}));
   EXPECT_EQ(wide->context().u_max_N, 10.0);
   const auto gym = test::prepare_file(kGymnasium, only("lqr"));
   EXPECT_EQ(gym->context().u_max_N, 300.0);
@@ -66,21 +66,21 @@ TEST(ActuatorKey, ShippedScenariosUseTheirMotorsAndTheSmallerBoundWins) {
   const nlohmann::json design = test::design_json(test::first_controller(gym));
   EXPECT_NEAR(design["plant"]["upright_hinge_qpos_rad"].get<double>(), -std::atan2(0.0005, 0.3), 1e-12);
   EXPECT_EQ(design["plant"]["actuator"], "slide");
-  EXPECT_EQ(design["plant"]["u_max_N"].get<double>(), 300.0);
+  EXPECT_EQ(design["plant"]["u_max"].get<double>(), 300.0);
   const nlohmann::json builtin = outputs::plant_json(test::scenario_from(test::kImpulseYaml),
                                                  engine::Experiment::plant_only(test::scenario_from(test::kImpulseYaml)).model());
   EXPECT_EQ(builtin["upright_hinge_qpos_rad"].get<double>(), 0.0);
   EXPECT_TRUE(builtin["actuator"].is_null());
-  EXPECT_TRUE(builtin["u_max_N"].is_null());
+  EXPECT_TRUE(builtin["u_max"].is_null());
 }
 
 TEST(ActuatorKey, ClosedLoopThroughTheMotorEqualsTheForcePathWithItsBound) {
   // dm_control's motor: gear 10, ctrlrange -1..1. The same loop with u as a force on the slide dof and
-  // control.u_max_N = 10 must give the same run; a 9 N pulse makes LQR ask for more than 10 N, so the bound binds.
+  // control.u_max = 10 must give the same run; a 9 N pulse makes LQR ask for more than 10 N, so the bound binds.
   const std::vector<std::string> pulse = {"disturbances=[{type: pulse, start_s: 1.0, duration_s: 0.1, amplitude_N: 9}]"};
   std::vector<std::string> force_sets = pulse;
   force_sets.push_back("plant.actuator=~");
-  force_sets.push_back("control.u_max_N=10");
+  force_sets.push_back("control.u_max=10");
   const auto motor = test::prepare_file(kDmControl, only("lqr", pulse));
   const auto force = test::prepare_file(kDmControl, only("lqr", force_sets));
   EXPECT_GE(motor->model().actuator_id(), 0);
@@ -91,7 +91,7 @@ TEST(ActuatorKey, ClosedLoopThroughTheMotorEqualsTheForcePathWithItsBound) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.data.size(); ++i) worst = std::max(worst, std::abs(a.data[i] - b.data[i]));
   EXPECT_LT(worst, 1e-9);
-  EXPECT_EQ(a.metrics.max_abs_u_N, 10.0);  // saturated by the actuator's bound
+  EXPECT_EQ(a.metrics.max_abs_u, 10.0);  // saturated by the actuator's bound
   EXPECT_EQ(a.failure, sim::FailureReason::none) << a.failure_detail;
 }
 

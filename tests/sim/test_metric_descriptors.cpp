@@ -33,9 +33,9 @@ sim::RunResult hand_built_run() {
   m.steady_state_error_x_m = 5e-3;
   m.max_abs_theta_rad = 0.032;
   m.max_abs_x_m = 0.07;
-  m.max_abs_u_N = 2.5;
-  m.control_energy_N2s = 0.9;
-  m.total_variation_u_N = 11.0;
+  m.max_abs_u = 2.5;
+  m.control_energy = 0.9;
+  m.total_variation_u = 11.0;
   m.step_cost_ns = 123.0;
   r.failure = sim::FailureReason::rail_end;
   r.failure_time_s = 4.5;
@@ -54,9 +54,9 @@ std::map<std::string, MetricValue> expected_values() {
           {"steady_state_error_x_m", 5e-3},
           {"max_abs_theta_rad", 0.032},
           {"max_abs_x_m", 0.07},
-          {"max_abs_u_N", 2.5},
-          {"control_energy_N2s", 0.9},
-          {"total_variation_u_N", 11.0},
+          {"max_abs_u", 2.5},
+          {"control_energy", 0.9},
+          {"total_variation_u", 11.0},
           {"failed", true},
           {"failure_reason", std::string("rail_end")},
           {"failure_time_s", 4.5},
@@ -73,7 +73,10 @@ std::string shown(const MetricValue& v) {
 std::string docs_table() {
   std::string t = "| key in metrics.json | unit | meaning |\n|---|---|---|\n";
   for (const auto& d : sim::metric_descriptors())
-    t += "| `" + std::string(d.name) + "` | " + (d.unit.empty() ? std::string("-") : std::string(d.unit)) + " | " +
+    t += "| `" + std::string(d.name) + "` | " +
+         (d.unit.empty() ? std::string("-")
+                         : d.input_power ? sim::metric_unit(d, "N") + " or " + sim::metric_unit(d, "V") : std::string(d.unit)) +
+         " | " +
          std::string(d.meaning) + " |\n";
   return t;
 }
@@ -138,8 +141,10 @@ TEST(MetricDescriptors, InIdOrderWithUniqueNamesAndAMeaning) {
     EXPECT_FALSE(d.meaning.empty()) << d.name;
     EXPECT_EQ(d.meaning.find('|'), std::string_view::npos) << d.name << ": a '|' breaks the docs' table";
     EXPECT_EQ(d.meaning.find('\n'), std::string_view::npos) << d.name << ": one line";
-    // The name ends in its unit where it has one (N^2 s is written N2s).
-    if (!d.unit.empty() && d.unit != "N^2 s") {
+    // The name ends in its unit where it has one; a metric of u has u's unit (N or V), so its name has none.
+    if (d.input_power != 0) {
+      EXPECT_FALSE(d.name.ends_with("_N")) << d.name << ": its unit is the input's, N or V";
+    } else if (!d.unit.empty()) {
       EXPECT_TRUE(d.name.ends_with("_" + std::string(d.unit))) << d.name << " [" << d.unit << "]";
     }
   }
@@ -147,9 +152,18 @@ TEST(MetricDescriptors, InIdOrderWithUniqueNamesAndAMeaning) {
   EXPECT_EQ(sim::find_metric(""), nullptr);
 }
 
+TEST(MetricDescriptors, MetricsOfUCarryTheInputsUnit) {
+  using sim::MetricId;
+  EXPECT_EQ(sim::metric_unit(sim::metric(MetricId::control_energy), "V"), "V^2 s");
+  EXPECT_EQ(sim::metric_unit(sim::metric(MetricId::control_energy)), "N^2 s");
+  EXPECT_EQ(sim::metric_heading(sim::metric(MetricId::max_abs_u), "V"), "max abs(u) [V]");
+  EXPECT_EQ(sim::metric_unit(sim::metric(MetricId::total_variation_u), "V"), "V");
+  EXPECT_EQ(sim::metric_unit(sim::metric(MetricId::settling_time_s), "V"), "s");
+}
+
 TEST(MetricDescriptors, HeadingCarriesTheUnit) {
   EXPECT_EQ(sim::metric_heading(sim::metric(MetricId::settling_time_s)), "settling [s]");
-  EXPECT_EQ(sim::metric_heading(sim::metric(MetricId::control_energy_N2s)), "energy [N^2 s]");
+  EXPECT_EQ(sim::metric_heading(sim::metric(MetricId::control_energy)), "energy [N^2 s]");
   EXPECT_EQ(sim::metric_heading(sim::metric(MetricId::failed)), "failed");
 }
 

@@ -53,8 +53,8 @@ TEST(Metrics, DampedSineOvershootUndershootSettling) {
   EXPECT_TRUE(m.settled);
   EXPECT_LE(m.settling_time_s, envelope_cross + 1e-3);
   EXPECT_GE(m.settling_time_s, envelope_cross - M_PI / w);
-  EXPECT_NEAR(m.control_energy_N2s, 4.0 * (8.0 - t0), 1e-3);  // u = 2 N from t0 on
-  EXPECT_NEAR(m.max_abs_u_N, 2.0, 1e-12);
+  EXPECT_NEAR(m.control_energy, 4.0 * (8.0 - t0), 1e-3);  // u = 2 N from t0 on
+  EXPECT_NEAR(m.max_abs_u, 2.0, 1e-12);
 }
 
 TEST(Metrics, NegativeFirstExcursionSwapsSides) {

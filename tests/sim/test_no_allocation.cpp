@@ -41,7 +41,7 @@ TEST(NoAllocation, ClosedLoopStepWithKfmpcAllocatesNothing) {
   // Bounds that bind on the paper plant's 1 N pulse, with future constraint times so the QP has a real active set.
   const sim::Scenario plain = ipbench::test::scenario_from(ipbench::test::kImpulseYaml);
   const std::string constrained =
-      "{constraints: {enabled: true, u_max_N: 0.7, du_max_Nps: 6, points_s: [0, 0.1, 0.2, 0.4]}}";
+      "{constraints: {enabled: true, u_max: 0.7, du_max_per_s: 6, points_s: [0, 0.1, 0.2, 0.4]}}";
   EXPECT_EQ(allocations_while_stepping(plain, "kfmpc", {constrained}, &failed), 0) << "constrained";
   EXPECT_FALSE(failed);
   // Reference preview (the runner fills r(t + k T) each tick), unconstrained and constrained.
@@ -51,7 +51,7 @@ TEST(NoAllocation, ClosedLoopStepWithKfmpcAllocatesNothing) {
   EXPECT_EQ(allocations_while_stepping(with_preview, "kfmpc", {"{reference_preview: true}"}, &failed), 0) << "preview";
   EXPECT_FALSE(failed);
   const std::string constrained_preview =
-      "{reference_preview: true, constraints: {enabled: true, u_max_N: 0.7, du_max_Nps: 6, points_s: [0, 0.1]}}";
+      "{reference_preview: true, constraints: {enabled: true, u_max: 0.7, du_max_per_s: 6, points_s: [0, 0.1]}}";
   EXPECT_EQ(allocations_while_stepping(with_preview, "kfmpc", {constrained_preview}, &failed), 0)
       << "constrained preview";
   EXPECT_FALSE(failed);

@@ -176,7 +176,7 @@ TEST(Scenario, NonFiniteNumbersAreRejectedWhereInfinityMeansNothing) {
   }
   // Documented infinities keep working: an unsaturated actuator and a term that lasts to the run's end.
   const sim::Scenario s = scenario_from(head +
-                                        "control: {u_max_N: .inf}\n"
+                                        "control: {u_max: .inf}\n"
                                         "disturbances: [{type: sine, amplitude_N: 1, frequency_Hz: 1, end_s: .inf},\n"
                                         "  {type: stochastic, intensity_N2ps: 0.1, end_s: .inf}]\n");
   EXPECT_TRUE(std::isinf(s.u_max_N));

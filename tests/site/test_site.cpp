@@ -315,8 +315,8 @@ TEST(Report, ARunsMetricColumnsAreTheDescriptorsHeadingsAndValues) {
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string html = slurp(dir / "site" / "index.html");
   std::string head = "<th>controller</th><th>type</th>", row = "<tr><th>lqr</th><td>lqr</td>";
-  for (MetricId id : {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy_N2s,
-                      MetricId::max_abs_u_N}) {
+  for (MetricId id : {MetricId::max_abs_theta_rad, MetricId::settling_time_s, MetricId::control_energy,
+                      MetricId::max_abs_u}) {
     const auto& d = ipbench::sim::metric(id);
     head += "<th>" + ipbench::sim::metric_heading(d) + "</th>";
     row += "<td>" + std::to_string(static_cast<int>(c[std::string(d.name)].get<double>())) + "</td>";

@@ -82,7 +82,7 @@ TEST(SweepCli, PoleMassSweepRowsEqualIpbenchRunWithTheSameSetValues) {
   const auto& h = rows[0];
   auto col = [&](const std::string& name) { return std::find(h.begin(), h.end(), name) - h.begin(); };
   ASSERT_EQ(h[1], "plant.pole_mass_kg");
-  const auto peak = col("max_abs_theta_rad"), settling = col("settling_time_s"), energy = col("control_energy_N2s");
+  const auto peak = col("max_abs_theta_rad"), settling = col("settling_time_s"), energy = col("control_energy");
 #ifdef IPBENCH_SANITIZED
   const std::vector<std::size_t> check{1, 14, 30};  // the sanitizers see the same code on three rows
 #else
@@ -96,7 +96,7 @@ TEST(SweepCli, PoleMassSweepRowsEqualIpbenchRunWithTheSameSetValues) {
                           row[1] + " --set seed=" + row[3] + " --out " + out.string()).code, 0);
     const nlohmann::json m = read_json(out / "metrics.json")["controllers"][row[2]];
     EXPECT_EQ(std::stod(row[peak]), m["max_abs_theta_rad"].get<double>()) << "row " << i;
-    EXPECT_EQ(std::stod(row[energy]), m["control_energy_N2s"].get<double>()) << "row " << i;
+    EXPECT_EQ(std::stod(row[energy]), m["control_energy"].get<double>()) << "row " << i;
     if (m["settling_time_s"].is_number()) EXPECT_EQ(std::stod(row[settling]), m["settling_time_s"].get<double>()) << "row " << i;
   }
   for (const char* f : {"runs.json", "summary.csv", "resolved_sweep.yaml", "max_abs_theta_rad.png", "pass_rate.png"})

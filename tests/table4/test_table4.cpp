@@ -97,7 +97,7 @@ TEST(Table4, EveryControllerAndThePluginHaveAColumnAndNumbersMatchIpbenchRun) {
     const char* key = metric == "overshoot_peak_rad"    ? "overshoot_rad"
                       : metric == "undershoot_peak_rad" ? "undershoot_rad"
                       : metric == "settling_time_s"     ? "settling_time_s"
-                      : metric == "control_energy_N2s"  ? "control_energy_N2s"
+                      : metric == "control_energy"  ? "control_energy"
                                                         : nullptr;
     if (!key) continue;
     for (const std::string c : {"lqr", "pole_placement"})
@@ -199,7 +199,7 @@ TEST(Table4, ShardsOfOneControllerMergeIntoTheUnshardedBytesAndShardsOfOtherSets
   fs::create_directories(mixed);
   fs::copy_file(shards / "shard-1-of-2.json", mixed / "shard-1-of-2.json");
   const fs::path other = fresh("lqr-other");
-  ASSERT_EQ(run("table4" + common + " --set control.u_max_N=50 --shard 2/2 --out " + other.string(), &out), 0) << out;
+  ASSERT_EQ(run("table4" + common + " --set control.u_max=50 --shard 2/2 --out " + other.string(), &out), 0) << out;
   fs::copy_file(other / "shard-2-of-2.json", mixed / "shard-2-of-2.json");
   EXPECT_EQ(run("merge " + mixed.string() + " --out " + nothing.string(), &out), 2) << out;
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
@@ -207,7 +207,7 @@ TEST(Table4, ShardsOfOneControllerMergeIntoTheUnshardedBytesAndShardsOfOtherSets
   EXPECT_NE(out.find("overrides.sets"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(nothing));
   // A merge's own --set must repeat what the shards recorded.
-  EXPECT_EQ(run("merge " + shards.string() + " --set control.u_max_N=50 --out " + nothing.string(), &out), 2) << out;
+  EXPECT_EQ(run("merge " + shards.string() + " --set control.u_max=50 --out " + nothing.string(), &out), 2) << out;
   EXPECT_FALSE(fs::exists(nothing));
 }
 
@@ -236,7 +236,7 @@ TEST(Table4, ResumeAfterKillsFinishesWithTheSameBytesAsAnUninterruptedRun) {
   EXPECT_FALSE(fs::exists(journal));  // a finished run leaves no journal
   // A journal of another run (here: another --set) is not silently mixed in.
   run_and_kill_after(3, " --jobs 2");
-  EXPECT_EQ(run("table4" + kCommon + " --set control.u_max_N=50 --resume --out " + killed.string(), &out), 2) << out;
+  EXPECT_EQ(run("table4" + kCommon + " --set control.u_max=50 --resume --out " + killed.string(), &out), 2) << out;
   EXPECT_NE(out.find("another table4 run"), std::string::npos) << out;
 }
 
@@ -297,8 +297,8 @@ TEST(Table4, RowsOfOneMetricTakeItsLabelUnitDirectionAndMeaning) {
       {"settling_time_s", MetricId::settling_time_s},       {"overshoot_peak_rad", MetricId::overshoot_rad},
       {"undershoot_peak_rad", MetricId::undershoot_rad},    {"steady_state_error_rad", MetricId::steady_state_error_rad},
       {"failed", MetricId::failed},                         {"peak_rad_noise_1", MetricId::max_abs_theta_rad},
-      {"settling_time_s_noise_1", MetricId::settling_time_s}, {"control_energy_N2s", MetricId::control_energy_N2s},
-      {"max_abs_u_N", MetricId::max_abs_u_N}};
+      {"settling_time_s_noise_1", MetricId::settling_time_s}, {"control_energy", MetricId::control_energy},
+      {"max_abs_u", MetricId::max_abs_u}};
   for (const auto& [key, id] : one_metric) {
     const auto& d = ipbench::sim::metric(id);
     const auto& r = row(key);
@@ -309,13 +309,13 @@ TEST(Table4, RowsOfOneMetricTakeItsLabelUnitDirectionAndMeaning) {
   }
   for (const auto& [key, id] : {std::pair<std::string, MetricId>{"overshoot_peak_rad", MetricId::overshoot_rad},
                                 {"undershoot_peak_rad", MetricId::undershoot_rad},
-                                {"control_energy_N2s", MetricId::control_energy_N2s}})
+                                {"control_energy", MetricId::control_energy}})
     EXPECT_EQ(row(key).definition, "base scenario: " + std::string(ipbench::sim::metric(id).meaning)) << key;
   // The words as Table 4 has always printed them.
   EXPECT_EQ(row("overshoot_peak_rad").label, "overshoot peak");
-  EXPECT_EQ(row("control_energy_N2s").label, "control effort, integral of u^2");
-  EXPECT_EQ(row("control_energy_N2s").unit, "N^2 s");
-  EXPECT_EQ(row("control_energy_N2s").definition, "base scenario: integral of u^2 over the run");
+  EXPECT_EQ(row("control_energy").label, "control effort, integral of u^2");
+  EXPECT_EQ(row("control_energy").unit, "N^2 s");
+  EXPECT_EQ(row("control_energy").definition, "base scenario: integral of u^2 over the run");
   EXPECT_EQ(row("peak_rad_noise_1").label, "peak abs(theta) at 1 % noise");
   EXPECT_EQ(row("steady_state_error_rad").label, "steady-state error, mean abs(theta) over the last 1 s");
 }

@@ -87,7 +87,7 @@ TEST(EpisodeScore, IntegralsMatchAConstantTraceAndThePenaltyIsGraded) {
   EXPECT_NEAR(e.state_cost, (1e4 * 1e-4 + 100.0 * 9e-4) * 2.0, 1e-9);
   EXPECT_NEAR(e.energy_N2s, 8.0, 1e-9);
   EXPECT_NEAR(e.input_cost, 8.0, 1e-9);
-  EXPECT_EQ(e.max_abs_u_N, 2.0);
+  EXPECT_EQ(e.max_abs_u, 2.0);
   EXPECT_FALSE(e.failed);
   EXPECT_EQ(e.penalty, 0.0);
   // Failing at t = 0.5 s of 2 s: P (1 + 0.75); failing later costs less.

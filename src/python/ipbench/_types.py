@@ -6,9 +6,9 @@ class Context:
     """What configure() is told about the plant and the loop (all SI units).
 
     A (n x n), B (n x 1): the continuous design model, its n states named by state_names (x [m], x_dot [m/s],
-    theta [rad], theta_dot [rad/s] for the cart-pole), input the cart force [N]; C (q x n): y = C x (+ noise); output_names: the q measured outputs, in the order of step.y;
+    theta [rad], theta_dot [rad/s] for the cart-pole), input u in input_unit (the cart force [N], or a motor voltage [V]); C (q x n): y = C x (+ noise); output_names: the q measured outputs, in the order of step.y;
     noise_std: their sensor noise std; control_period_s: compute() is called every period, u held between calls;
-    u_max_N: the actuator's saturation (inf: none); preset: "paper", "ctms" or "" (a custom model);
+    u_max: the actuator's saturation in input_unit (inf: none); input_unit: "N" or "V"; preset: "paper", "ctms", "ip02" or "" (a custom model);
     design_model: "analytic" or "mujoco"; reference_preview_s, x_ref_preview_samples: the cart reference preview.
     """
 

@@ -116,7 +116,7 @@ TEST(FsmcController, FuzzySchedulerReducesChattering) {
     const sim::RunResult fz = ipbench::test::run_scenario("impulse_1N.yaml", "fsmc", preset);
     const sim::RunResult plain = ipbench::test::run_scenario("impulse_1N.yaml", "fsmc", preset,
                                                              {"controllers.fsmc.switching.fuzzy_gain=false"});
-    EXPECT_LT(fz.metrics.total_variation_u_N, plain.metrics.total_variation_u_N) << preset;
+    EXPECT_LT(fz.metrics.total_variation_u, plain.metrics.total_variation_u) << preset;
     EXPECT_EQ(plain.failure, sim::FailureReason::none);
   }
 }

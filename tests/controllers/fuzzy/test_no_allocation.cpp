@@ -15,7 +15,7 @@ TEST_P(NoAllocation, ClosedLoopStepsAllocateNothing) {
     o.preset = preset;
     o.controllers = {GetParam()};
     // Two pulses that drive u into the limit exercise the anti-windup, the switching term and the saturated rules.
-    o.set = {std::string("control.u_max_N=") + (preset == "paper" ? "1.0" : "2.0"),
+    o.set = {std::string("control.u_max=") + (preset == "paper" ? "1.0" : "2.0"),
              "disturbances=[{type: pulse, start_s: 0.5, duration_s: 0.1, amplitude_N: 1.0}, "
              "{type: pulse, start_s: 2.0, duration_s: 0.1, amplitude_N: -1.5}]"};
     const auto ex = test::prepare_file(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/impulse_1N.yaml", o);

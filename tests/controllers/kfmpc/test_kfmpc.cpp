@@ -171,8 +171,8 @@ TEST(KfmpcController, ConstrainedControllerNeverExceedsItsBoundsWhenTheyBind) {
   };
   for (const Case& c : cases) {
     Loaded l = load(c.file, c.preset,
-                    {"controllers.kfmpc.constraints={enabled: true, u_max_N: " + std::to_string(c.u_max) +
-                     ", du_max_Nps: " + std::to_string(c.du_max) + ", points_s: " + c.points + "}"});
+                    {"controllers.kfmpc.constraints={enabled: true, u_max: " + std::to_string(c.u_max) +
+                     ", du_max_per_s: " + std::to_string(c.du_max) + ", points_s: " + c.points + "}"});
     const sim::RunResult r = run(l);
     SCOPED_TRACE(c.preset + " " + c.file + " " + c.points);
     EXPECT_EQ(r.failure, sim::FailureReason::none);
@@ -259,7 +259,7 @@ TEST(KfmpcController, DefaultsAreEchoedAndBadBlocksRejected) {
   EXPECT_NE(config_error("paper", {"controllers.kfmpc.extra=1"}).find("extra"), std::string::npos);
   EXPECT_NE(config_error("paper", {"controllers.kfmpc.constraints.enabled=true"}).find("constraints"),
             std::string::npos);
-  EXPECT_NE(config_error("paper", {"controllers.kfmpc.constraints={enabled: true, u_max_N: 1, points_s: [5]}"})
+  EXPECT_NE(config_error("paper", {"controllers.kfmpc.constraints={enabled: true, u_max: 1, points_s: [5]}"})
                 .find("points_s"),
             std::string::npos);
   // An impossible design is bad input too, with the reason: eq. 20 has no process noise for the filter.

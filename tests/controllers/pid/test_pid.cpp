@@ -155,7 +155,7 @@ TEST(PidController, ThetaOnlyLoopKeepsTheCartIntegrator) {
 TEST(PidController, BackCalculationHoldsTheIntegralAtItsSaturatedFixedPoint) {
   // Saturated with a constant error e: v' = ki e + (u_sat - u) / Tt, u = kp e + v (theta constant, no D),
   // so v -> u_sat + ki Tt e - kp e. Without anti-windup v grows like ki e t.
-  const std::string extra = "control: {u_max_N: 0.5}";
+  const std::string extra = "control: {u_max: 0.5}";
   auto aw = configure("pid", "paper", gains_yaml(false), {}, extra);
   auto none = configure("pid", "paper", gains_yaml(false, "none"), {}, extra);
   const double kp = 40, ki = 25, kd = 3, th = -0.05, e = -th;  // u = kp e + ... wants +2 N > 0.5 N
@@ -185,7 +185,7 @@ TEST(PidController, ClampingStopsIntegratingIntoTheLimit) {
   auto cc = configure("pid", "paper",
                       "{cascade: false, theta_loop: {kp: 40, ki: 25, kd: 0, derivative_filter_s: 0.05}, "
                       "anti_windup: {method: clamping}}",
-                      {}, "control: {u_max_N: 0.5}");
+                      {}, "control: {u_max: 0.5}");
   for (int k = 0; k < 500; ++k) EXPECT_DOUBLE_EQ(step(cc, 0, -0.05), 0.5);
   EXPECT_EQ(pid(cc).integral_action(), 0.0);  // never integrated further into the limit
   // Unsaturated, it integrates again: v' = ki e.

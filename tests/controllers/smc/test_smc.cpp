@@ -161,7 +161,7 @@ TEST(SmcController, KeepsThetaInTheStableRangeThroughImpulse1NAndTheLayerCutsCha
         "smc", preset,
         {"controllers.smc.boundary_layer.noise_sigmas=0", "controllers.smc.boundary_layer.sample_factor=0",
          "controllers.smc.boundary_layer.min_width=1.0e-9"});
-    EXPECT_GT(bare.metrics.total_variation_u_N, 2.0 * r.metrics.total_variation_u_N) << preset;
+    EXPECT_GT(bare.metrics.total_variation_u, 2.0 * r.metrics.total_variation_u) << preset;
   }
 }
 
