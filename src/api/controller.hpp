@@ -34,6 +34,15 @@ struct ControllerContext {
   /// StepInput::x_ref_preview_m then holds x_ref_preview_samples values, one per control period from t.
   double reference_preview_s = 0.0;
   int x_ref_preview_samples = 0;
+  /// What sits between controller and plant (docs/plants.md "Between controller and plant"), all 0/false by
+  /// default. The u computed at t_k reaches the plant after input_delay_s .. input_delay_max_s (equal: no jitter),
+  /// plus control_period_s with computation_delay; y_i at t is the state of t - measurement_delay_s[i], + noise,
+  /// rounded to a whole multiple of resolution[i] (0: not quantized). Whole numbers of physics steps [s].
+  double input_delay_s = 0.0;
+  double input_delay_max_s = 0.0;
+  bool computation_delay = false;
+  std::vector<double> measurement_delay_s;  ///< per measured output [s]
+  std::vector<double> resolution;           ///< per measured output, in the output's unit (0 = none)
 };
 
 /// Throws ConfigError "PATH: this controller needs the 4-state cart-pole model (x, x_dot, theta, theta_dot); the
@@ -51,6 +60,10 @@ struct DesignReport {
   /// the plant discretized by a zero-order hold at that period and judges stability by |z| < 1).
   TimeBase time_base;
   bool reads_true_state = false;
+  /// The design accounts for the context's input, computation and measurement delays (a delay-augmented model, a
+  /// predictor). When false and the scenario delays anything, the engine adds a warning saying so
+  /// ("designed without compensating the 20 ms input delay ...", engine::watched_design_report).
+  bool compensates_delays = false;
   std::vector<std::string> warnings;
   /// Structured, controller-specific report (e.g. `parameters`, a rank report), as YAML so the API stays free of
   /// JSON; each top-level key becomes a key of `ipbench design --json`. Null when a controller has none.

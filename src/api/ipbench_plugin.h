@@ -22,10 +22,13 @@
 #include <stdint.h>
 
 #define IPBENCH_PLUGIN_ABI_MAJOR 2
-#define IPBENCH_PLUGIN_ABI_MINOR 1
+#define IPBENCH_PLUGIN_ABI_MINOR 2
 /* What each minor added (a field read only when the other side's struct_size covers it):
  *   2.1: ipbench_plugin::capabilities (IPBENCH_CAPABILITY_*); ipbench_controller_context::num_states, state_names,
- *        A_n, B_n, output_matrix_n (a design model of any size). */
+ *        A_n, B_n, output_matrix_n (a design model of any size).
+ *   2.2: ipbench_controller_context::input_delay_s, input_delay_max_s, computation_delay, measurement_delay_s,
+ *        resolution (what sits between controller and plant, docs/plants.md); the design report's
+ *        compensates_delays key. */
 /** The entry symbol of ABI 2 and later (read its table's abi_major to tell which). */
 #define IPBENCH_PLUGIN_ENTRY_SYMBOL "ipbench_plugin_entry"
 /** The entry symbol of the retired C++ ABI 1 (a C++ Controller* crossed the boundary); ipbench refuses it. */
@@ -130,6 +133,15 @@ typedef struct ipbench_controller_context {
   const double* A_n;                /**< n x n row-major: x' = A x + B u */
   const double* B_n;                /**< n x 1 */
   const double* output_matrix_n;    /**< q x n row-major: y = output_matrix_n * state (+ noise) */
+  /* ABI 2.2: what sits between controller and plant (docs/plants.md), whole numbers of physics steps [s]. The u
+   * computed at t_k reaches the plant after a delay in [input_delay_s, input_delay_max_s] (equal: no jitter), one
+   * control period more when computation_delay is non-zero; y_i at t is the state of t - measurement_delay_s[i]
+   * (+ noise), rounded to a whole multiple of resolution[i] (0: not quantized). */
+  double input_delay_s;             /**< transport delay of u, the shortest [s] */
+  double input_delay_max_s;         /**< the longest (jitter); = input_delay_s without jitter [s] */
+  int32_t computation_delay;        /**< 1: u from y at t_k is applied at t_k + control_period_s, 0: at t_k */
+  const double* measurement_delay_s;/**< q measurement delays, output_names order [s] */
+  const double* resolution;         /**< q quantization steps in the outputs' units (0 = none) */
 } ipbench_controller_context;
 
 /** One compute() call. Preallocated by the host; valid during the call only. */

@@ -178,6 +178,15 @@ struct ControllerContext {
   /// StepInput::x_ref_preview_m then holds x_ref_preview_samples values, one per control period from t.
   double reference_preview_s = 0.0;
   int x_ref_preview_samples = 0;
+  /// What sits between controller and plant (ABI 2.2; docs/plants.md), 0/false from an older host. The u computed
+  /// at t_k reaches the plant after input_delay_s .. input_delay_max_s (equal: no jitter), plus control_period_s
+  /// with computation_delay; y_i at t is the state of t - measurement_delay_s[i], + noise, rounded to a whole
+  /// multiple of resolution[i] (0: not quantized).
+  double input_delay_s = 0.0;
+  double input_delay_max_s = 0.0;
+  bool computation_delay = false;
+  std::vector<double> measurement_delay_s;  ///< per measured output [s]
+  std::vector<double> resolution;           ///< per measured output, in the output's unit (0 = none)
 };
 
 /// Everything `ipbench design` prints about a configured controller.
@@ -191,6 +200,9 @@ struct DesignReport {
   /// the plant discretized by a zero-order hold at that period and judges stability by |z| < 1).
   TimeBase time_base;
   bool reads_true_state = false;
+  /// The design accounts for the context's input, computation and measurement delays; when false and the scenario
+  /// delays anything, ipbench adds a warning saying so (ABI 2.2: the report's compensates_delays key).
+  bool compensates_delays = false;
   std::vector<std::string> warnings;
   /// Structured, controller-specific report (e.g. `parameters`, a rank report), as YAML text (a mapping; empty:
   /// none); each top-level key becomes a key of `ipbench design --json`.
@@ -306,6 +318,7 @@ inline std::string design_report_yaml(const DesignReport& r) {
   }
   out += "\nreads_true_state: ";
   out += r.reads_true_state ? "true" : "false";
+  if (r.compensates_delays) out += "\ncompensates_delays: true";  // ABI 2.2 (an older host ignores the key)
   out += "\nwarnings: [";
   for (std::size_t i = 0; i < r.warnings.size(); ++i) {
     if (i) out += ", ";
@@ -361,6 +374,18 @@ inline ControllerContext to_context(const ipbench_controller_context& c) {
   ctx.preset = c.preset ? c.preset : "";
   ctx.reference_preview_s = c.reference_preview_s;
   ctx.x_ref_preview_samples = c.x_ref_preview_samples;
+  // ABI 2.2: an older host's context ends before these (they keep their defaults: nothing delayed or quantized).
+  ctx.measurement_delay_s.assign(static_cast<std::size_t>(q), 0.0);
+  ctx.resolution.assign(static_cast<std::size_t>(q), 0.0);
+  if (IPBENCH_PLUGIN_HAS_FIELD(&c, ipbench_controller_context, resolution)) {
+    ctx.input_delay_s = c.input_delay_s;
+    ctx.input_delay_max_s = c.input_delay_max_s;
+    ctx.computation_delay = c.computation_delay != 0;
+    for (int i = 0; i < q; ++i) {
+      if (c.measurement_delay_s) ctx.measurement_delay_s[static_cast<std::size_t>(i)] = c.measurement_delay_s[i];
+      if (c.resolution) ctx.resolution[static_cast<std::size_t>(i)] = c.resolution[i];
+    }
+  }
   return ctx;
 }
 

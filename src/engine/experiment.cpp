@@ -5,6 +5,8 @@
 #include <complex>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "control/lti.hpp"
 
 #include "sim/run_watch.hpp"
@@ -68,6 +70,11 @@ ControllerContext make_context(const sim::Scenario& s, const plant::CartPoleMode
   c.reference_preview_s = s.reference_preview_s;
   c.x_ref_preview_samples = sim::preview_samples(s);
   c.preset = s.preset == "none" ? "" : s.preset;
+  c.input_delay_s = s.input_chain.input_delay_s;
+  c.input_delay_max_s = s.input_chain.input_delay_max_s;
+  c.computation_delay = s.input_chain.computation_delay;
+  c.measurement_delay_s = s.sensors.delay_s;
+  c.resolution = s.sensors.resolution;
   return c;
 }
 
@@ -172,9 +179,32 @@ YAML::Node Experiment::resolved_with(const std::vector<YAML::Node>& blocks) cons
   return resolved;
 }
 
+std::string uncompensated_delays(const sim::Scenario& s) {
+  auto ms = [](double v) { return fmt::format("{:g} ms", v * 1e3); };
+  std::vector<std::string> parts;
+  const sim::InputChain& c = s.input_chain;
+  if (c.input_delay_max_s > c.input_delay_s)
+    parts.push_back(ms(c.input_delay_s) + " to " + ms(c.input_delay_max_s) + " (jittered) input delay");
+  else if (c.input_delay_s > 0.0)
+    parts.push_back(ms(c.input_delay_s) + " input delay");
+  if (c.computation_delay) parts.push_back("one-period (" + ms(s.control_period_s) + ") computation delay");
+  for (std::size_t i = 0; i < s.sensors.delay_s.size() && i < s.sensors.outputs.size(); ++i)
+    if (s.sensors.delay_s[i] > 0.0) parts.push_back(ms(s.sensors.delay_s[i]) + " measurement delay of " + s.sensors.outputs[i]);
+  if (parts.empty()) return "";
+  std::string text = "designed without compensating the ";
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    text += (i == 0 ? "" : i + 1 == parts.size() ? " and the " : ", the ") + parts[i];
+  return text + " (docs/plants.md)";
+}
+
 DesignReport watched_design_report(const Controller& controller, const sim::Scenario& scenario) {
   const sim::WatchedCall watched(sim::RunWatch::reporting, scenario.limits.configure_deadline_s);
-  return controller.design_report();
+  DesignReport r = controller.design_report();
+  // The chain between controller and plant is the scenario's; a report that does not say it compensates it gets
+  // a warning naming what it left out.
+  if (!r.compensates_delays)
+    if (std::string w = uncompensated_delays(scenario); !w.empty()) r.warnings.push_back(std::move(w));
+  return r;
 }
 
 sim::RunResult Experiment::run(Controller& controller, const sim::Scenario& scenario, const plant::CartPoleModel& model) {

@@ -101,8 +101,12 @@ class Experiment {
 };
 
 /// A configured controller's design_report(), published as a watched call (control.configure_deadline_s) for a
-/// supervising process: plugin code, so it may hang like configure().
+/// supervising process: plugin code, so it may hang like configure(). When the scenario delays u or a measurement
+/// and the report does not declare compensates_delays, a warning uncompensated_delays(scenario) is appended.
 DesignReport watched_design_report(const Controller& controller, const sim::Scenario& scenario);
+/// "designed without compensating the 20 ms input delay (docs/plants.md)": the delays of the scenario's chain
+/// between controller and plant, in one line; "" when nothing is delayed (quantization is not a delay).
+std::string uncompensated_delays(const sim::Scenario& scenario);
 
 /// The uncontrolled plant (u = 0): a controller with no design, for open-loop runs and tests.
 class ZeroController final : public Controller {

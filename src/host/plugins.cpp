@@ -224,6 +224,7 @@ DesignReport parse_design_report(const std::string& text, const std::string& sou
       }
     }
     if (root["reads_true_state"]) r.reads_true_state = root["reads_true_state"].as<bool>();
+    if (root["compensates_delays"]) r.compensates_delays = root["compensates_delays"].as<bool>();  // ABI 2.2
     for (const auto& w : root["warnings"]) r.warnings.push_back(w.as<std::string>());
     if (root["details"]) r.details = load_yaml_string(root["details"].as<std::string>(), source + ": details");
   } catch (const YAML::Exception& e) {
@@ -293,6 +294,17 @@ class PluginController final : public Controller {
     c.preset = context.preset.c_str();
     c.reference_preview_s = context.reference_preview_s;
     c.x_ref_preview_samples = context.x_ref_preview_samples;
+    // ABI 2.2: the chain between controller and plant (an older plugin's struct ends before these: it never reads them).
+    std::vector<double> measurement_delay(static_cast<std::size_t>(q), 0.0), resolution(static_cast<std::size_t>(q), 0.0);
+    for (std::size_t i = 0; i < measurement_delay.size(); ++i) {
+      if (i < context.measurement_delay_s.size()) measurement_delay[i] = context.measurement_delay_s[i];
+      if (i < context.resolution.size()) resolution[i] = context.resolution[i];
+    }
+    c.input_delay_s = context.input_delay_s;
+    c.input_delay_max_s = context.input_delay_max_s;
+    c.computation_delay = context.computation_delay ? 1 : 0;
+    c.measurement_delay_s = measurement_delay.data();
+    c.resolution = resolution.data();
 
     ConfigSession session{BlockHandle{&block, nullptr, {}}, {}, {}, {}};
     session.root.session = &session;

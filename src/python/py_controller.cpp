@@ -199,6 +199,12 @@ class PyController final : public Controller {
     ctx["design_model"] = context.design_model;
     ctx["reference_preview_s"] = context.reference_preview_s;
     ctx["x_ref_preview_samples"] = context.x_ref_preview_samples;
+    ctx["input_delay_s"] = context.input_delay_s;
+    ctx["input_delay_max_s"] = context.input_delay_max_s;
+    ctx["computation_delay"] = context.computation_delay;
+    ctx["measurement_delay_s"] =
+        py::array_t<double>(static_cast<py::ssize_t>(context.measurement_delay_s.size()), context.measurement_delay_s.data());
+    ctx["resolution"] = py::array_t<double>(static_cast<py::ssize_t>(context.resolution.size()), context.resolution.data());
     const py::object context_obj = ipb.attr("Context")(**ctx);
 
     num_outputs_ = static_cast<int>(context.output_names.size());
@@ -339,6 +345,7 @@ class PyController final : public Controller {
       }
     }
     if (d.contains("reads_true_state")) r.reads_true_state = d["reads_true_state"].cast<bool>();
+    if (d.contains("compensates_delays")) r.compensates_delays = d["compensates_delays"].cast<bool>();
     if (d.contains("warnings"))
       for (const auto& w : d["warnings"]) r.warnings.push_back(py::str(w));
     return r;

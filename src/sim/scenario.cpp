@@ -77,6 +77,17 @@ void parse_plant(ConfigBlock plant_block, const ScenarioOverrides& overrides, Sc
   plant_block.finish();
 }
 
+// A delay of the signal chain [s] (read with or without a fallback): at most the longest run (3600 s) and a whole
+// number of physics steps, within 1e-9 of one; refused otherwise, as control.period_s is, never rounded silently.
+double whole_step_delay(ConfigBlock& b, const std::string& key, double timestep_s, const double* fallback = nullptr) {
+  const Range range = Range::closed(0.0, 3600.0);
+  const double d = fallback ? b.get_double(key, *fallback, range) : b.get_double(key, range);
+  const double steps = d / timestep_s;
+  if (std::abs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))
+    b.fail(key, "a whole number of plant.timestep_s = " + std::to_string(timestep_s) + " s");
+  return d;
+}
+
 void parse_sensors(ConfigBlock b, Scenario& s) {
   SensorOptions& so = s.sensors;
   so.outputs = b.get_string_list("outputs", {}, {"x", "x_dot", "theta", "theta_dot"});
@@ -101,6 +112,15 @@ void parse_sensors(ConfigBlock b, Scenario& s) {
     so.noise_percent = b.get_double("noise_percent", Range::closed(0.0, 1000.0));
     for (size_t i = 0; i < so.outputs.size(); ++i) so.noise_std[i] = *so.noise_percent / 100.0 * so.full_scale[i];
   }
+  // Between plant and controller (docs/plants.md): per output a measurement delay and a quantization step.
+  ConfigBlock db = b.child("delay_s");
+  so.delay_s.clear();
+  for (const auto& o : so.outputs) so.delay_s.push_back(whole_step_delay(db, o, *s.plant.timestep_s));
+  db.finish();
+  ConfigBlock rb = b.child("resolution");
+  so.resolution.clear();
+  for (const auto& o : so.outputs) so.resolution.push_back(rb.get_double(o, Range::non_negative().finite()));
+  rb.finish();
   b.finish();
 }
 
@@ -248,6 +268,13 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
   s.limits.configure_deadline_s = control_block.get_double("configure_deadline_s", Range::positive().allowing_infinity());
   s.limits.worker_memory_MiB = control_block.get_double("worker_memory_MiB", Range{16.0, 1e9}.finite());
   s.limits.trace_memory_MiB = control_block.get_double("trace_memory_MiB", Range{1.0, 1e9}.finite());
+  // Between controller and plant (docs/plants.md): transport delay of u, its jitter, and the computation delay.
+  s.input_chain.input_delay_s = whole_step_delay(control_block, "input_delay_s", *s.plant.timestep_s);
+  s.input_chain.input_delay_max_s =  // a computed default (~): input_delay_s, no jitter
+      whole_step_delay(control_block, "input_delay_max_s", *s.plant.timestep_s, &s.input_chain.input_delay_s);
+  if (s.input_chain.input_delay_max_s < s.input_chain.input_delay_s)
+    control_block.fail("input_delay_max_s", "at least control.input_delay_s = " + std::to_string(s.input_chain.input_delay_s) + " s (or ~ for no jitter)");
+  s.input_chain.computation_delay = control_block.get_bool("computation_delay", false);
   control_block.finish();
 
   parse_sensors(top.child("sensors"), s);

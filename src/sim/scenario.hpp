@@ -42,6 +42,18 @@ struct SensorOptions {
   std::vector<double> noise_std;   ///< absolute std per output (resolved from percent when given that way)
   std::optional<double> noise_percent;
   std::vector<double> full_scale;  ///< per output, the scale that noise_percent refers to
+  std::vector<double> delay_s;     ///< per output, measurement delay (sensors.delay_s), a whole number of physics steps [s]
+  std::vector<double> resolution;  ///< per output, quantization step in the output's unit (sensors.resolution; 0 = none)
+};
+
+/// What happens to u between the controller and the plant (docs/plants.md "Between controller and plant"):
+/// control.input_delay_s, input_delay_max_s, computation_delay. Delays are whole numbers of physics steps.
+struct InputChain {
+  double input_delay_s = 0.0;      ///< transport delay of the applied u [s]
+  double input_delay_max_s = 0.0;  ///< with jitter, each tick's delay is drawn in [input_delay_s, this] [s]; = input_delay_s: none
+  bool computation_delay = false;  ///< u computed from y at t_k is applied at t_k + control.period_s (adds to the delay)
+  /// Whether u reaches the plant later than it is computed (any delay above).
+  bool delayed() const { return input_delay_max_s > 0.0 || computation_delay; }
 };
 
 /// Cart position reference r(t) [m] (`reference:` in a scenario). constant: r = x_m; step: initial_m before
@@ -91,6 +103,7 @@ struct Scenario {
   double u_max_N = 0.0;      ///< control.u_max_N, inf when unsaturated (effective_u_max_N adds the actuator's bound)
   double reference_preview_s = 0.0;  ///< how far ahead controllers see r(t) [s] (0 = only r(t) itself)
   WorkerLimits limits;
+  InputChain input_chain;    ///< control.input_delay_s, input_delay_max_s, computation_delay
   SensorOptions sensors;
   DisturbanceSet disturbances;
   FailureLimits failure;

@@ -6,7 +6,7 @@
 name: ~                          # scenario name, results go to results/<name>/; ~: the file name without .yaml
 description: ""                  # free text for captions and metrics.json
 duration_s: 6.0                  # simulated time [s]
-seed: 1                          # seed of the sensor noise and the stochastic forces (the same for every controller)
+seed: 1                          # seed of the sensor noise, the stochastic forces and the input-delay jitter (the same for every controller)
 plant:
   model: builtin                 # builtin, or the path of a cart-pole MJCF file (relative to the scenario)
   preset: ~                      # paper (Table 2), ctms or none (keep the MJCF's values); ~: paper for builtin, else none
@@ -31,6 +31,9 @@ control:
   configure_deadline_s: 120.0    # wall-clock limit of one configure() (the design) in a worker process [s]
   worker_memory_MiB: 4096        # address space a worker may add to what it starts with for the controller's own allocations (the harness's control.trace_memory_MiB is added on top) [MiB]; over it: controller_out_of_memory
   trace_memory_MiB: 2048         # memory the harness may use for one run's trace and metrics, beside control.worker_memory_MiB [MiB]; a run that needs more is refused at load
+  input_delay_s: 0.0             # transport delay of the applied u, a whole number of plant.timestep_s [s] (docs/plants.md); 0: none
+  input_delay_max_s: ~           # jitter: each tick's u gets a delay drawn uniformly among the whole-step delays in [input_delay_s, input_delay_max_s] [s]; ~: input_delay_s (no jitter)
+  computation_delay: false       # true: u computed from y at t_k is applied at t_k + period_s (adds to input_delay_s)
 sensors:
   outputs: [x, theta]            # measured states, in the order controllers receive them
   full_scale:                    # the scale noise_percent refers to, per output
@@ -44,6 +47,16 @@ sensors:
     x_dot: 0.0                   # noise std of x_dot [m/s]
     theta: 0.0                   # noise std of theta [rad]
     theta_dot: 0.0               # noise std of theta_dot [rad/s]
+  delay_s:                       # measurement delay per output, a whole number of plant.timestep_s: at t the controller sees the state of t - delay (docs/plants.md)
+    x: 0.0                       # delay of x [s]
+    x_dot: 0.0                   # delay of x_dot [s]
+    theta: 0.0                   # delay of theta [s]
+    theta_dot: 0.0               # delay of theta_dot [s]
+  resolution:                    # quantization step per output: y is rounded to the nearest whole number of steps, after the noise; 0: none
+    x: 0.0                       # resolution of x [m]
+    x_dot: 0.0                   # resolution of x_dot [m/s]
+    theta: 0.0                   # resolution of theta [rad] (2 pi / 4096 for a 4096-count encoder)
+    theta_dot: 0.0               # resolution of theta_dot [rad/s]
 disturbance:                     # optional keys of an item of `disturbances:` (the list itself defaults to none)
   sine:
     start_s: 0.0                 # onset [s]

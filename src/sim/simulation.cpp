@@ -1,5 +1,6 @@
 #include "sim/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -54,8 +55,51 @@ std::size_t run_memory_bytes(std::size_t steps, std::size_t columns) {
   return static_cast<std::size_t>(bytes);
 }
 
+namespace {
+
+// Physics steps of a whole-step delay (the scenario checked it is one within 1e-9).
+std::size_t delay_steps(double delay_s, double timestep_s) {
+  return delay_s > 0.0 ? static_cast<std::size_t>(std::llround(delay_s / timestep_s)) : 0;
+}
+
+std::size_t steps_per_control(const Scenario& s, double timestep_s) {
+  const auto n = static_cast<std::size_t>(std::llround(s.control_period_s / timestep_s));
+  return n < 1 ? 1 : n;
+}
+
+// Rows of the true-state history the measurement delays need: the longest delay + 1, at most the run's steps + 1
+// (a delay longer than the run reads only the initial state); 0 without measurement delay.
+std::size_t history_rows(const Scenario& s, double timestep_s, std::size_t total_steps) {
+  std::size_t longest = 0;
+  for (const double d : s.sensors.delay_s) longest = std::max(longest, delay_steps(d, timestep_s));
+  return longest == 0 ? 0 : std::min(longest, total_steps) + 1;
+}
+
+// Slots of the queue of computed inputs: the ticks of the longest delay, + 2; 0 when u is not delayed.
+std::size_t pending_slots(const Scenario& s, double timestep_s, std::size_t total_steps) {
+  if (!s.input_chain.delayed()) return 0;
+  const std::size_t spc = steps_per_control(s, timestep_s);
+  const std::size_t longest = delay_steps(s.input_chain.input_delay_max_s, timestep_s) + (s.input_chain.computation_delay ? spc : 0);
+  return std::min(longest / spc, total_steps / spc + 1) + 2;
+}
+
+// Mixed into the run's seed for the stream of the input-delay jitter, so the noise stream stays as it was.
+constexpr std::uint64_t kJitterSeedMix = 0x6a09e667f3bcc909ULL;
+
+}  // namespace
+
+std::size_t chain_memory_bytes(const Scenario& s) {
+  const double dt = s.plant.timestep_s.value_or(0.0);
+  if (!(dt > 0.0)) return 0;
+  const std::size_t steps = run_steps(s.duration_s, dt);
+  if (steps == std::numeric_limits<std::size_t>::max()) return 0;  // refused by the trace's own check
+  return history_rows(s, dt, steps) * 4 * sizeof(double) + pending_slots(s, dt, steps) * 2 * sizeof(double);
+}
+
 std::size_t run_memory_bytes(const Scenario& s) {
-  return run_memory_bytes(run_steps(s.duration_s, s.plant.timestep_s.value_or(0.0)), trace_columns(s.sensors.outputs.size()));
+  const std::size_t trace = run_memory_bytes(run_steps(s.duration_s, s.plant.timestep_s.value_or(0.0)), trace_columns(s));
+  const std::size_t chain = chain_memory_bytes(s);
+  return trace > std::numeric_limits<std::size_t>::max() - chain ? std::numeric_limits<std::size_t>::max() : trace + chain;
 }
 
 ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenario, Controller& controller)
@@ -63,18 +107,25 @@ ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenar
   dt_s_ = model.timestep_s();
   u_max_N_ = effective_u_max_N(scenario, model);
   total_steps_ = run_steps(scenario.duration_s, dt_s_);
-  steps_per_control_ = static_cast<std::size_t>(std::llround(scenario.control_period_s / dt_s_));
-  if (steps_per_control_ < 1) steps_per_control_ = 1;
+  steps_per_control_ = steps_per_control(scenario, dt_s_);
   for (const auto& name : scenario.sensors.outputs) output_state_index_.push_back(control::state_index(name));
   y_.assign(output_state_index_.size(), 0.0);
   x_ref_preview_.assign(static_cast<std::size_t>(preview_samples(scenario)), 0.0);
-  columns_ = trace_columns(y_.size());  // ..., y_<output>..., x_ref
+  columns_ = trace_columns(scenario);  // ..., y_<output>..., x_ref[, u_cmd]
+  input_delayed_ = scenario.input_chain.delayed();
+  const std::size_t computation_steps = scenario.input_chain.computation_delay ? steps_per_control_ : 0;
+  delay_min_steps_ = delay_steps(scenario.input_chain.input_delay_s, dt_s_) + computation_steps;
+  delay_max_steps_ = delay_steps(scenario.input_chain.input_delay_max_s, dt_s_) + computation_steps;
+  for (std::size_t i = 0; i < y_.size(); ++i)
+    measurement_delay_steps_.push_back(i < scenario.sensors.delay_s.size() ? delay_steps(scenario.sensors.delay_s[i], dt_s_) : 0);
   // In an isolated worker, the limit grows by what the harness is about to take before it takes it: the trace is the
   // harness's memory, not the controller's (control.worker_memory_MiB).
-  memory_bytes_ = run_memory_bytes(total_steps_, columns_);
+  memory_bytes_ = run_memory_bytes(total_steps_, columns_) + chain_memory_bytes(scenario);
   memory_granted_ = grant_run_memory(memory_bytes_);
   trace_.assign(total_steps_ * columns_, 0.0);
   step_cost_ns_.assign(total_steps_ / steps_per_control_ + 1, 0.0);
+  history_.assign(history_rows(scenario, dt_s_, total_steps_), std::array<double, 4>{});
+  pending_.assign(pending_slots(scenario, dt_s_, total_steps_), PendingInput{0.0, 0});
 }
 
 void ClosedLoop::reset() {
@@ -82,7 +133,8 @@ void ClosedLoop::reset() {
     // While the controller runs, the part of the grant the buffers do not use yet is held back as address space, so
     // the controller's own allocations still meet the limit at control.worker_memory_MiB. finish() lets it go just
     // before it allocates the result.
-    const std::size_t held = (trace_.capacity() + step_cost_ns_.capacity()) * sizeof(double);
+    const std::size_t held = (trace_.capacity() + step_cost_ns_.capacity()) * sizeof(double) +
+                             history_.capacity() * sizeof(history_[0]) + pending_.capacity() * sizeof(PendingInput);
     reserve_.hold(memory_bytes_ > held ? memory_bytes_ - held : 0);
   }
   // The run's deadline covers the controller's reset() too.
@@ -101,6 +153,10 @@ void ClosedLoop::reset() {
   pass_true_state_ = controller_.reads_true_state();
   noise_rng_.seed(scenario_.seed);
   normal_.reset();
+  jitter_rng_.seed(scenario_.seed ^ kJitterSeedMix);
+  pending_head_ = 0;
+  pending_count_ = 0;
+  u_cmd_N_ = 0.0;
   u_hold_N_ = 0.0;
   step_ = 0;
   ticks_ = 0;
@@ -126,9 +182,18 @@ bool ClosedLoop::step() {
   // Time from the step index, not by accumulation, so event times are exact across runs.
   const double t = static_cast<double>(step_) * dt_s_;
   const std::array<double, 4> s = data_.state();
+  if (!history_.empty()) history_[step_ % history_.size()] = s;
   if (step_ % steps_per_control_ == 0) {
-    for (std::size_t i = 0; i < y_.size(); ++i)
-      y_[i] = s[output_state_index_[i]] + scenario_.sensors.noise_std[i] * normal_(noise_rng_);
+    // Measurement: the true state `delay` steps ago (the state at t = 0 before that), + noise, quantized to the
+    // nearest whole count (halves away from zero). With the defaults this is s + noise, exactly as before.
+    for (std::size_t i = 0; i < y_.size(); ++i) {
+      const std::size_t d = measurement_delay_steps_[i];
+      const double truth = d == 0 ? s[output_state_index_[i]]
+                                  : history_[(step_ >= d ? step_ - d : 0) % history_.size()][output_state_index_[i]];
+      y_[i] = truth + scenario_.sensors.noise_std[i] * normal_(noise_rng_);
+      const double q = scenario_.sensors.resolution.empty() ? 0.0 : scenario_.sensors.resolution[i];
+      if (q > 0.0) y_[i] = q * std::round(y_[i] / q);
+    }
     StepInput in;
     in.t_s = t;
     in.y = y_.data();
@@ -174,7 +239,33 @@ bool ClosedLoop::step() {
       fail(FailureReason::controller_nan, "compute() returned u = %g N", u);
       return false;
     }
-    u_hold_N_ = saturate_force_N(u, u_max_N_);
+    u_cmd_N_ = saturate_force_N(u, u_max_N_);
+    if (!input_delayed_) {
+      u_hold_N_ = u_cmd_N_;
+    } else {
+      // Into the queue with its arrival step: the input delay, a uniform whole-step draw from the jitter stream
+      // when input_delay_max_s > input_delay_s, and one period more with computation_delay.
+      std::size_t d = delay_min_steps_;
+      if (delay_max_steps_ > delay_min_steps_) d += static_cast<std::size_t>(jitter_rng_() % (delay_max_steps_ - delay_min_steps_ + 1));
+      if (pending_count_ == pending_.size()) {  // cannot happen (sized for the longest delay); keep the newest
+        pending_head_ = (pending_head_ + 1) % pending_.size();
+        --pending_count_;
+      }
+      pending_[(pending_head_ + pending_count_) % pending_.size()] = PendingInput{u_cmd_N_, step_ + d};
+      ++pending_count_;
+    }
+  }
+  if (input_delayed_) {
+    // The plant gets the most recently computed input that has arrived; older ones still in the queue were
+    // overtaken and are dropped with it (never applied after a newer one). Until the first arrives, u = 0.
+    std::size_t newest = pending_count_;
+    for (std::size_t k = 0; k < pending_count_; ++k)
+      if (pending_[(pending_head_ + k) % pending_.size()].arrival_step <= step_) newest = k;
+    if (newest < pending_count_) {
+      u_hold_N_ = pending_[(pending_head_ + newest) % pending_.size()].u_N;
+      pending_head_ = (pending_head_ + newest + 1) % pending_.size();
+      pending_count_ -= newest + 1;
+    }
   }
   // Disturbance force at the step's midpoint: robust to rounding at pulse edges, exact for a held pulse.
   const double F = scenario_.disturbances.force_N(t + 0.5 * dt_s_);
@@ -188,6 +279,7 @@ bool ClosedLoop::step() {
   row[6] = F + J / dt_s_;  // an ideal impulse is shown as its mean force over the step
   for (std::size_t i = 0; i < y_.size(); ++i) row[7 + i] = y_[i];
   row[7 + y_.size()] = scenario_.reference.at(t);
+  if (input_delayed_) row[8 + y_.size()] = u_cmd_N_;  // u_cmd: computed, before the delay
   data_.set_forces(u_hold_N_, F);  // u through plant.actuator when set, F always as a force on the cart
   const bool ok = data_.step();
   ++step_;
@@ -221,6 +313,7 @@ RunResult ClosedLoop::finish() {
   r.columns = {"t", "x", "x_dot", "theta", "theta_dot", "u", "F"};
   for (const auto& o : scenario_.sensors.outputs) r.columns.push_back("y_" + o);
   r.columns.push_back("x_ref");
+  if (input_delayed_) r.columns.push_back("u_cmd");
   r.rows = step_;
   r.data.assign(trace_.begin(), trace_.begin() + static_cast<std::ptrdiff_t>(step_ * columns_));
   std::vector<double> t(step_), x(step_), th(step_), u(step_), ref(step_);
@@ -229,7 +322,7 @@ RunResult ClosedLoop::finish() {
     x[k] = r.data[k * columns_ + 1];
     th[k] = r.data[k * columns_ + 3];
     u[k] = r.data[k * columns_ + 5];
-    ref[k] = r.data[k * columns_ + columns_ - 1];
+    ref[k] = r.data[k * columns_ + 7 + y_.size()];
   }
   r.metrics = compute_metrics({t.data(), x.data(), th.data(), u.data(), step_, dt_s_, ref.data()},
                               scenario_.disturbances.onset_s(), 0.0, scenario_.metrics);

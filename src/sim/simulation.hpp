@@ -1,6 +1,8 @@
 #pragma once
 // The closed loop: MuJoCo plant + disturbance + seeded sensor noise + controller, with zero-order hold of u
-// between control ticks. All buffers are allocated at construction; step() allocates nothing.
+// between control ticks, and what sits between controller and plant (measurement delay, quantization, input and
+// computation delay with seeded jitter: docs/plants.md). All buffers are allocated at construction; step()
+// allocates nothing.
 #include <array>
 #include <cstdint>
 #include <random>
@@ -21,13 +23,23 @@ namespace ipbench::sim {
 std::size_t run_steps(double duration_s, double timestep_s);
 /// Columns of the trace: t, x, x_dot, theta, theta_dot, u, F, y_<output>..., x_ref.
 inline std::size_t trace_columns(std::size_t outputs) { return 8 + outputs; }
+/// Whether a scenario's trace ends with a u_cmd column (the u the controller computed, before the input and
+/// computation delay; `u` is the one the plant got): only when u is delayed (InputChain::delayed()).
+inline bool has_u_cmd_column(const Scenario& s) { return s.input_chain.delayed(); }
+/// Columns of a scenario's trace: trace_columns(outputs), + 1 for u_cmd when has_u_cmd_column.
+inline std::size_t trace_columns(const Scenario& s) {
+  return trace_columns(s.sensors.outputs.size()) + (has_u_cmd_column(s) ? 1 : 0);
+}
+/// The buffers of the signal chain between controller and plant [bytes] (0 with every key at its default): the
+/// true-state history for the measurement delays and the queue of computed inputs for the input delay.
+std::size_t chain_memory_bytes(const Scenario& s);
 /// The memory the harness takes for one run of `steps` rows and `columns` columns [bytes]: the one formula that both
 /// the check at scenario load (control.trace_memory_MiB) and the worker's grant (grant_run_memory) use. Three copies
 /// of every row, each with six doubles more (the trace the loop fills, the RunResult::data that finish() copies it
 /// to, and the bytes it is encoded to for the supervisor, or decoded from them without isolation; with finish()'s five
 /// per-step metric series and the step costs): 3 x steps x (columns + 6) x 8 bytes. Saturates at SIZE_MAX.
 std::size_t run_memory_bytes(std::size_t steps, std::size_t columns);
-/// run_memory_bytes of a scenario's runs (duration_s, plant.timestep_s, sensors.outputs).
+/// run_memory_bytes of a scenario's runs (duration_s, plant.timestep_s, trace_columns(s)) + chain_memory_bytes(s).
 std::size_t run_memory_bytes(const Scenario& scenario);
 
 /// Why a run ended early; none for a run that reached duration_s.
@@ -43,7 +55,7 @@ bool is_controller_fault(FailureReason reason);
 
 /// What one run produced: the physics-rate trace and its metrics.
 struct RunResult {
-  std::vector<std::string> columns;  ///< t, x, x_dot, theta, theta_dot, u, F, y_<output>..., x_ref
+  std::vector<std::string> columns;  ///< t, x, x_dot, theta, theta_dot, u, F, y_<output>..., x_ref[, u_cmd]
   std::vector<double> data;          ///< row-major, rows() x columns.size()
   std::size_t rows = 0;
   Metrics metrics;
@@ -96,6 +108,19 @@ class ClosedLoop {
   FailureReason failure_ = FailureReason::none;
   double failure_time_s_ = 0.0;
   std::array<char, 512> failure_detail_{};  // why the run failed, one line
+  // Between controller and plant (docs/plants.md), sized at construction.
+  struct PendingInput {
+    double u_N;                // computed (saturated) u
+    std::size_t arrival_step;  // the physics step from which the plant gets it
+  };
+  std::vector<PendingInput> pending_;  // ring of computed inputs not yet applied, oldest (first computed) first
+  std::size_t pending_head_ = 0, pending_count_ = 0;
+  bool input_delayed_ = false;         // scenario_.input_chain.delayed()
+  std::size_t delay_min_steps_ = 0, delay_max_steps_ = 0;  // input delay [steps], computation delay included
+  double u_cmd_N_ = 0.0;               // the last computed u, saturated (trace column u_cmd)
+  std::vector<std::size_t> measurement_delay_steps_;  // per output
+  std::vector<std::array<double, 4>> history_;  // true state of step k at k % size (empty without measurement delay)
+  std::mt19937_64 jitter_rng_;         // its own stream: seed ^ kJitterSeedMix (the noise stream is untouched)
   bool done_ = false;
   bool pass_true_state_ = false;  // the controller reads the true state (asked at reset())
   RunWatch* watch_ = nullptr;        // published progress for a supervising process (null: none)

@@ -235,7 +235,7 @@ TEST(Cli, ExamplePluginBuiltAgainstTheInstalledSdkRunsEndToEnd) {
 TEST(Cli, BrokenPluginsAreRefusedWithAClearLine) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {BROKEN_NO_ENTRY, "not an ipbench plugin: no entry point 'ipbench_plugin_entry'"},
-      {BROKEN_WRONG_ABI, "plugin ABI 3.0 is newer than this ipbench's plugin ABI 2.1"},
+      {BROKEN_WRONG_ABI, "plugin ABI 3.0 is newer than this ipbench's plugin ABI 2.2"},
       {BROKEN_OLD_ABI, "plugin uses the old C++ plugin ABI 1 ('ipbench_plugin_entry_v1')"},
       {BROKEN_MALFORMED, "malformed plugin table: 'compute' is missing"},
       {"/nonexistent/plugin.so", "plugin file not found"},

@@ -108,3 +108,37 @@ TEST(PluginContext, CapabilitiesAreReadFromTheTable) {
   EXPECT_FALSE(host::load_plugin(C_PLUGIN).capabilities.reads_true_state);
   EXPECT_TRUE(configured(TRUE_STATE_DECLARED_PLUGIN, context_with_states(4))->reads_true_state());
 }
+
+// ABI 2.2: the chain between controller and plant crosses the boundary (the SDK's to_context reads it back), and a
+// design report's compensates_delays key reaches the host.
+TEST(PluginContext, TheSignalChainCrossesAbi22) {
+  ControllerContext ctx = context_with_states(4);
+  ctx.input_delay_s = 0.02;
+  ctx.input_delay_max_s = 0.035;
+  ctx.computation_delay = true;
+  ctx.measurement_delay_s = {0.003, 0.007};
+  ctx.resolution = {0.0001, 2.0 * M_PI / 4096.0};
+  const ControllerPtr c = configured(TRUE_STATE_DECLARED_PLUGIN, ctx);
+  const DesignReport r = c->design_report();
+  const Eigen::MatrixXd& chain = gain(r, "context_chain");
+  ASSERT_EQ(chain.cols(), 7);
+  EXPECT_EQ(chain(0, 0), 0.02);
+  EXPECT_EQ(chain(0, 1), 0.035);
+  EXPECT_EQ(chain(0, 2), 1.0);
+  EXPECT_EQ(chain(0, 3), 0.003);
+  EXPECT_EQ(chain(0, 4), 0.007);
+  EXPECT_EQ(chain(0, 5), 0.0001);
+  EXPECT_EQ(chain(0, 6), 2.0 * M_PI / 4096.0);
+  EXPECT_FALSE(r.compensates_delays);
+  // A plugin whose report declares compensation: the host reads the key.
+  const ControllerFactory f = host::load_plugin(TRUE_STATE_DECLARED_PLUGIN);
+  ControllerPtr d = f.create();
+  auto defaults_source = std::make_shared<ConfigSource>();
+  defaults_source->file = f.default_source;
+  ConfigBlock block(YAML::Load("{compensates_delays: true}"), std::make_shared<ConfigSource>(), "controllers." + f.name,
+                    load_yaml_string(f.default_yaml, f.default_source), defaults_source);
+  d->configure(block, ctx);
+  EXPECT_TRUE(d->design_report().compensates_delays);
+  // An ABI 2.0 plugin still configures with the longer context (it reads only its own fields).
+  EXPECT_NO_THROW(configured(OLD_MINOR_PLUGIN, ctx));
+}

@@ -20,6 +20,7 @@ namespace {
 const char* kDefaults = R"(
 poles: [-2.0, -3.0, -4.0, -5.0]   # closed-loop poles of the continuous full-state design [1/s]
 discrete_report: false            # report the gain as a discrete controller at the control period
+compensates_delays: false         # what its design report declares (ABI 2.2)
 )";
 
 class TrueStateFeedback final : public ipbench::Controller {
@@ -31,7 +32,18 @@ class TrueStateFeedback final : public ipbench::Controller {
   void configure(ipbench::ConfigBlock& block, const ipbench::ControllerContext& ctx) override {
     const Eigen::MatrixXd poles = block.get_matrix("poles", 1, 4);
     discrete_ = block.get_bool("discrete_report", false);
+    compensates_ = block.get_bool("compensates_delays", false);
     block.finish();
+    // ABI 2.2: the chain between controller and plant, echoed as one row [in_min, in_max, computation, delays, resolutions].
+    const int q = static_cast<int>(ctx.output_names.size());
+    chain_ = Eigen::MatrixXd::Zero(1, 3 + 2 * q);
+    chain_(0, 0) = ctx.input_delay_s;
+    chain_(0, 1) = ctx.input_delay_max_s;
+    chain_(0, 2) = ctx.computation_delay ? 1.0 : 0.0;
+    for (int i = 0; i < q; ++i) {
+      chain_(0, 3 + i) = ctx.measurement_delay_s[static_cast<std::size_t>(i)];
+      chain_(0, 3 + q + i) = ctx.resolution[static_cast<std::size_t>(i)];
+    }
     // What it was handed, echoed in the design report (the n-state context test reads it back).
     model_A_ = ctx.plant.A;
     output_matrix_ = ctx.output_matrix;
@@ -65,6 +77,8 @@ class TrueStateFeedback final : public ipbench::Controller {
     r.reads_true_state = IPBENCH_TEST_DECLARE != 0;
     r.gains.emplace_back("context_A", model_A_);
     r.gains.emplace_back("context_output_matrix", output_matrix_);
+    r.gains.emplace_back("context_chain", chain_);
+    r.compensates_delays = compensates_;
     std::string names;
     for (const auto& n : state_names_) names += (names.empty() ? "" : ", ") + n;
     r.details_yaml = "state_names: [" + names + "]\n";
@@ -75,7 +89,8 @@ class TrueStateFeedback final : public ipbench::Controller {
   Eigen::RowVector4d K_ = Eigen::RowVector4d::Zero();
   double period_s_ = 0.01;
   bool discrete_ = false;
-  Eigen::MatrixXd model_A_, output_matrix_;
+  bool compensates_ = false;
+  Eigen::MatrixXd model_A_, output_matrix_, chain_;
   std::vector<std::string> state_names_;
 };
 

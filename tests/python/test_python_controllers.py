@@ -305,3 +305,29 @@ def test_the_context_names_the_states():
     finally:
         ipbench.unregister("py_names")
     assert seen["names"] == ["x", "x_dot", "theta", "theta_dot"]
+
+
+def test_the_context_tells_the_chain_between_controller_and_plant():
+    seen = {}
+
+    class Chain(ipbench.Controller):
+        def configure(self, block, context):
+            seen.update(vars(context))
+
+        def compute(self, step):
+            return 0.0
+
+    ipbench.register("py_chain", Chain)
+    try:
+        ipbench.run(IMPULSE, preset="ctms", controllers=["py_chain"], isolation="none")
+        plain = dict(seen)
+        ipbench.run(IMPULSE, preset="ctms", controllers=["py_chain"], isolation="none",
+                    set={"control.input_delay_s": 0.02, "control.input_delay_max_s": 0.03,
+                         "control.computation_delay": True, "sensors.delay_s.theta": 0.004,
+                         "sensors.resolution.x": 0.0001})
+    finally:
+        ipbench.unregister("py_chain")
+    assert plain["input_delay_s"] == 0.0 and plain["input_delay_max_s"] == 0.0 and plain["computation_delay"] is False
+    assert list(plain["measurement_delay_s"]) == [0.0, 0.0] and list(plain["resolution"]) == [0.0, 0.0]
+    assert seen["input_delay_s"] == 0.02 and seen["input_delay_max_s"] == 0.03 and seen["computation_delay"] is True
+    assert list(seen["measurement_delay_s"]) == [0.0, 0.004] and list(seen["resolution"]) == [0.0001, 0.0]

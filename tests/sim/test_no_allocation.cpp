@@ -83,6 +83,20 @@ TEST(NoAllocation, ClosedLoopStepWithLqrAndKalmanAllocatesNothing) {
   EXPECT_EQ(probe_allocations, 1);
 }
 
+TEST(NoAllocation, ClosedLoopStepThroughTheSignalChainAllocatesNothing) {
+  // Everything between controller and plant on (docs/plants.md): jittered input delay, computation delay,
+  // per-output measurement delay and quantization, with noise; the queue and history were sized at construction.
+  sim::ScenarioOverrides o;
+  o.set = {"control.input_delay_s=0.004", "control.input_delay_max_s=0.031", "control.computation_delay=true",
+           "sensors.delay_s={x: 0.002, theta: 0.005}", "sensors.resolution={x: 0.0001, theta: 0.0015}"};
+  const sim::Scenario s = ipbench::test::scenario_from(ipbench::test::kImpulseYaml, o);
+  ASSERT_TRUE(s.input_chain.delayed());
+  bool failed = true;
+  EXPECT_EQ(allocations_while_stepping(s, "lqr", {}, &failed), 0);
+  EXPECT_FALSE(failed);
+  EXPECT_EQ(allocations_while_stepping(s, "pid", {}, &failed), 0) << "pid";
+}
+
 TEST(NoAllocation, ClosedLoopStepThroughAnMjcfActuatorAllocatesNothing) {
   // dm_control's cart-pole: u through its motor (ctrl), the pulse through qfrc_applied, theta from the upright qpos.
   sim::ScenarioOverrides o;

@@ -9,7 +9,13 @@ class Context:
     theta [rad], theta_dot [rad/s] for the cart-pole), input the cart force [N]; C (q x n): y = C x (+ noise); output_names: the q measured outputs, in the order of step.y;
     noise_std: their sensor noise std; control_period_s: compute() is called every period, u held between calls;
     u_max_N: the actuator's saturation (inf: none); preset: "paper", "ctms" or "" (a custom model);
-    design_model: "analytic" or "mujoco"; reference_preview_s, x_ref_preview_samples: the cart reference preview.
+    design_model: "analytic" or "mujoco"; reference_preview_s, x_ref_preview_samples: the cart reference preview;
+    what sits between controller and plant (docs/plants.md, all 0/False by default): input_delay_s and
+    input_delay_max_s (the u computed at t reaches the plant that much later; equal: no jitter), computation_delay
+    (True: one control period more), measurement_delay_s and resolution (per output, output_names order: y_i at t
+    is the state of t - measurement_delay_s[i], + noise, rounded to a whole multiple of resolution[i]; 0: none).
+    A design_report() that returns {"compensates_delays": True} says the design accounts for the delays (else
+    ipbench adds a warning when the scenario has any).
     """
 
     def __init__(self, **fields):
