@@ -128,9 +128,9 @@ TEST(ClosedLoop, NanAndExceptionFromControllerEndTheRunWithAReason) {
   EXPECT_NEAR(r.failure_time_s, 0.51, 0.011);
   // failure_detail says why, with the value or the message.
   EXPECT_EQ(r.failure_detail, "compute() threw: boom");
-  EXPECT_EQ(run_with(s, nan).failure_detail, "compute() returned u = nan N");
+  EXPECT_EQ(run_with(s, nan).failure_detail, "compute() returned u = nan");
   ConstantController inf(std::numeric_limits<double>::infinity());
-  EXPECT_EQ(run_with(s, inf).failure_detail, "compute() returned u = inf N");
+  EXPECT_EQ(run_with(s, inf).failure_detail, "compute() returned u = inf");
 }
 
 TEST(ClosedLoop, CartAtTheRailEndFails) {
