@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sets everything up (scripts/setup.sh --main: the runtime's Debian packages and the ipbench program only, no
 # tests or benchmarks) and runs the main job:
-#   1. the 1 N scenario's traces of every built-in controller on both presets (results/impulse_1N/, seconds);
-#   2. every built-in controller tuned by one optimizer, budget and cost, with its effort front, on both presets
+#   1. the 1 N scenario's traces of every built-in controller on the three presets (paper, ctms and the Quanser IP02
+#      driven in volts; results/impulse_1N/, seconds);
+#   2. every built-in controller tuned by one optimizer, budget and cost, with its effort front, on the three presets
 #      (results/tuned/<preset>/, about 5 minutes a preset on 2 cores);
 #   3. Table 4 and the paper's figures with the defaults, and the equal-budget tables beside them (results/table4/);
 #      the same table with the tuned blocks (results/table4_tuned/); and with the other reading of "1 N impulsive",
@@ -18,11 +19,11 @@ scripts/setup.sh --main
 stamp "set-up and build done"
 controllers=()
 for c in pid fuzzy lqr hinf fsmc blqg kfmpc smc; do controllers+=(--controller "$c"); done
-for preset in paper ctms; do
+for preset in paper ctms ip02; do
   build/ipbench run scenarios/impulse_1N.yaml --preset "$preset" "${controllers[@]}" --out "results/impulse_1N/$preset"
 done
 stamp "results/impulse_1N written"
-for preset in paper ctms; do
+for preset in paper ctms ip02; do
   build/ipbench tune scenarios/impulse_1N.yaml --preset "$preset" --front "${controllers[@]}" --out "results/tuned/$preset"
 done
 stamp "results/tuned written"
