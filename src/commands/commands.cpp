@@ -126,8 +126,16 @@ int command_linearize(const std::string& model_path, const sim::ScenarioOverride
                     {"poles", complex_json(control::sorted_eigenvalues(analytic.A))}}},
       {"mujoco", {{"A", matrix_json(numeric.A)}, {"B", matrix_json(numeric.B)},
                   {"poles", complex_json(control::sorted_eigenvalues(numeric.A))}}}};
+  // The analytic model is of a force on the cart: on a plant driven through its actuator's ctrl (the IP02's volts) it
+  // leaves out the motor's gain, back-EMF and rotor, so it is not shown as this plant's.
+  const bool force_driven = s.plant.input == "force";
+  if (!force_driven) j["analytic"] = nullptr;
   if (json) {
     out << j.dump(2) << "\n";
+  } else if (!force_driven) {
+    Eigen::IOFormat fmt(6, 0, "  ", "\n", "  [", "]");
+    out << "mujoco A:\n" << numeric.A.format(fmt) << "\nmujoco B [per " << s.input_unit << "]:\n"
+        << numeric.B.transpose().format(fmt) << "\n(no analytic model: u is the actuator's ctrl, not a force)\n";
   } else {
     Eigen::IOFormat fmt(6, 0, "  ", "\n", "  [", "]");
     out << "analytic A:\n" << analytic.A.format(fmt) << "\nanalytic B:\n" << analytic.B.transpose().format(fmt)
