@@ -15,6 +15,11 @@ plant:
   slide_joint: cart_slide
   hinge_joint: pole_hinge
   actuator: ~
+  input: force
+  input_unit: N
+  cart_friction_N: ~
+  hinge_friction_Nm: ~
+  hinge_damping_Nmsprad: ~
   hinge_sign: 1
   timestep_s: 0.001
   integrator: RK4
@@ -26,18 +31,28 @@ plant:
     theta_dot: 0
 control:
   period_s: 0.01
-  u_max_N: .inf
+  u_max: .inf
   reference_preview_s: 0
   step_deadline_s: 1
   run_deadline_s: 600
   configure_deadline_s: 120
   worker_memory_MiB: 4096
+  trace_memory_MiB: 2048
+  input_delay_s: 0
+  input_delay_max_s: 0
+  computation_delay: false
 sensors:
   outputs: [x, theta]
   full_scale:
     x: 0.10000000000000001
     theta: 0.050000000000000003
   noise_percent: 1
+  delay_s:
+    x: 0
+    theta: 0
+  resolution:
+    x: 0
+    theta: 0
 disturbances:
   - type: pulse
     start_s: 1
@@ -172,8 +187,8 @@ controllers:
       prediction: exponential
     constraints:
       enabled: false
-      u_max_N: .inf
-      du_max_Nps: .inf
+      u_max: .inf
+      du_max_per_s: .inf
       points_s: [0.0]
       max_iterations: 100
       tolerance: 9.9999999999999995e-07

@@ -9,7 +9,7 @@ samples:
   method: random
   keys: {}
 summary:
-  metrics: [max_abs_theta_rad, settling_time_s, max_abs_u_N, control_energy_N2s]
+  metrics: [max_abs_theta_rad, settling_time_s, max_abs_u, control_energy]
   quantiles: [0.05, 0.5, 0.95]
 plot:
   metric: max_abs_theta_rad

@@ -1,0 +1,9 @@
+# Tuned block of controller hinf (hinf) for scenarios/impulse_1N.yaml (preset ip02): `ipbench run|table4|render ... --tuned DIR` reads it.
+# Made by `ipbench tune scenarios/impulse_1N.yaml` (preset ip02, revision 430be909ff1a05af969d494e45268517ce0847e6). Objective: J = mean over the tuning episodes of int (w_theta theta^2 + w_x (x - r)^2 + w_u u^2) dt with w_theta = 10000, w_x = 100, w_u = 1, plus 100 x (1 + the fraction of the run not reached) per failed episode. Budget: 480 episodes per controller (480 used by each: 2 tuning seeds [1001, 1002] x 240 candidates x 1 restarts; CMA-ES, population 12, optimizer seed 1). Reported on the held-out test seeds [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008].
+Q: {diag: [1.1836521426475752, 0.00010000000000000009, 424.02412604381527, 0.0023502248434678608]}
+R: 1.0
+disturbance_intensity: 0.0010000000000000002
+noise_intensity: 6.8769647597158704e-09
+gamma_margin: 0.25913293350484617
+gamma_rel_tol: 1.0e-3
+type: hinf
