@@ -332,7 +332,7 @@ TEST(Plugins, APluginThatDiesWhileLoadingIsExitTwoWithOneLineNamingIt) {
       {HOSTILE_HANG_CTOR_PLUGIN, "the plugin did not finish loading within 10 s"},
   };
   for (const auto& c : cases) {
-    for (const std::string command : {"run " + scenario("impulse_1N.yaml") + " --controller lqr --out " +
+    for (const std::string& command : {"run " + scenario("impulse_1N.yaml") + " --controller lqr --out " +
                                           (dir / "out").string(),
                                       std::string("list")}) {
       const Result r = run(command + " --plugin " + c.plugin);
