@@ -165,7 +165,7 @@ TEST(Cli, DuplicateKeysAndNonFiniteNumbersExitTwoWithOneLineAndWriteNothing) {
        ":2: disturbances[0].duration_s: expected a finite number > 0, got '-.inf'"},
   };
   expect_bad_scenarios(dir, cases, true);
-  // A duplicate inside a --set value, and the documented infinity of u_max_N still runs.
+  // A duplicate inside a --set value, and the documented infinity of control.u_max still runs.
   const Result set = run("run " + scenario("impulse_1N.yaml") +
                          " --set 'disturbances=[{type: step, start_s: 1, start_s: 2, amplitude_N: 1}]' --out " +
                          (dir / "o_set").string());
