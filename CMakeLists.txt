@@ -212,6 +212,11 @@ add_library(ipbench_sweep STATIC src/sweep/sweep.cpp)
 target_link_libraries(ipbench_sweep PUBLIC ipbench_study ipbench_plot ipbench_stats)
 ipbench_embed_text(ipbench_sweep sweep_default_yaml ${PROJECT_SOURCE_DIR}/src/sweep/default.yaml)
 
+# Stress ladders: where each controller breaks, effect by effect, with intervals and a score.
+add_library(ipbench_stress STATIC src/stress/spec.cpp src/stress/ladder.cpp src/stress/stress.cpp src/stress/outputs.cpp)
+target_link_libraries(ipbench_stress PUBLIC ipbench_study ipbench_plot ipbench_stats)
+ipbench_embed_text(ipbench_stress stress_default_yaml ${PROJECT_SOURCE_DIR}/src/stress/default.yaml)
+
 # The report site: static HTML over the outputs the other commands wrote.
 add_library(ipbench_site STATIC src/site/site.cpp)
 target_link_libraries(ipbench_site PUBLIC ipbench_host)
@@ -225,11 +230,12 @@ add_library(ipbench_commands STATIC
   src/commands/slurm.cpp
   src/commands/tuned_inputs.cpp
   src/commands/sweep.cpp
+  src/commands/stress.cpp
   src/commands/tune.cpp
   src/commands/render.cpp
   src/commands/report.cpp
   src/commands/merge.cpp)
-target_link_libraries(ipbench_commands PUBLIC ipbench_table4 ipbench_render ipbench_tuner ipbench_sweep ipbench_site)
+target_link_libraries(ipbench_commands PUBLIC ipbench_table4 ipbench_render ipbench_tuner ipbench_sweep ipbench_stress ipbench_site)
 
 # Layer 9: the ipbench program (the command line over the commands).
 add_executable(ipbench src/cli/main.cpp)

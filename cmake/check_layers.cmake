@@ -1,6 +1,6 @@
 # Checks that layers point one way: every quoted #include "<dir>/..." in a source folder names a folder that
 # folder may depend on. Usage: cmake -DSOURCE_DIR=<repo> -P check_layers.cmake
-# The house reads top-down: cli/python -> commands -> studies (table4, sweep, tune), site, render -> study -> host ->
+# The house reads top-down: cli/python -> commands -> studies (table4, sweep, tune, stress), site, render -> study -> host ->
 # outputs -> engine -> sim -> plant/api -> control. stats and plot know none of ipbench.
 set(base engine sim plant api control)
 set(allowed_control control)
@@ -17,13 +17,14 @@ set(allowed_plot plot)
 set(allowed_table4 table4 study stats plot host outputs ${base})
 set(allowed_tune tune study stats plot host outputs ${base})
 set(allowed_sweep sweep study stats plot host outputs ${base})
+set(allowed_stress stress study stats plot host outputs ${base})
 set(allowed_render render host outputs ${base})
 set(allowed_site site host outputs ${base})
-set(allowed_commands commands table4 tune sweep render site study stats plot host outputs ${base})
-set(allowed_cli cli commands table4 tune sweep render site study stats plot host outputs ${base})
-set(allowed_python python commands table4 tune sweep render site study stats plot host outputs ${base})
+set(allowed_commands commands table4 tune sweep stress render site study stats plot host outputs ${base})
+set(allowed_cli cli commands table4 tune sweep stress render site study stats plot host outputs ${base})
+set(allowed_python python commands table4 tune sweep stress render site study stats plot host outputs ${base})
 set(failures "")
-foreach(layer control api plant controllers sim engine outputs host study stats plot table4 tune sweep render site commands cli python)
+foreach(layer control api plant controllers sim engine outputs host study stats plot table4 tune sweep stress render site commands cli python)
   if(layer STREQUAL "controllers")
     set(dir ${SOURCE_DIR}/controllers)
   else()

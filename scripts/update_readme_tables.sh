@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Copies results/table4/<preset>/table4.md into README.md between the markers
 # <!-- table4:PRESET --> and <!-- /table4:PRESET -->, and results/tuned/<preset>/tuned.md between
-# <!-- tuned:PRESET --> and <!-- /tuned:PRESET -->, so the README shows what the last run wrote.
+# <!-- tuned:PRESET --> and <!-- /tuned:PRESET -->, and results/stress/impulse_1N/<preset>/summary.md between
+# <!-- stress:PRESET --> and <!-- /stress:PRESET -->, so the README shows what the last run wrote.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 copy() {  # copy KIND PRESET FILE: the file's lines, without its title, between the KIND:PRESET markers
@@ -21,6 +22,7 @@ copy() {  # copy KIND PRESET FILE: the file's lines, without its title, between 
   mv "$tmp" README.md
 }
 for preset in paper ctms; do
+  copy stress "$preset" "results/stress/impulse_1N/$preset/summary.md"
   copy table4 "$preset" "results/table4/$preset/table4.md"
   copy tuned "$preset" "results/tuned/$preset/tuned.md"
 done

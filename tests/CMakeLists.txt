@@ -13,7 +13,7 @@ target_link_libraries(ipbench_test_common INTERFACE nlohmann_json::nlohmann_json
 # Where the SDK is installed for the tests that build plugins against it (tests/cli, tests/plugins).
 set(IPBENCH_TEST_PREFIX ${CMAKE_BINARY_DIR}/test-install)
 
-foreach(area control plant api controllers sim engine outputs host study table4 cli plugins render tune sweep site python slurm)
+foreach(area control plant api controllers sim engine outputs host study table4 cli plugins render tune sweep stress site python slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,4 +1,4 @@
-// ipbench command line: run, list, linearize, design, tune, table4, sweep, merge, slurm, render, report. Exit codes: 0 ok, 1 a run failed, 2 bad input,
+// ipbench command line: run, list, linearize, design, tune, table4, sweep, stress, merge, slurm, render, report. Exit codes: 0 ok, 1 a run failed, 2 bad input,
 // 3 an output could not be written (kExitCodes).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -15,6 +15,8 @@
 #include "study/study.hpp"
 #include "commands/report.hpp"
 #include "commands/sweep.hpp"
+#include "commands/stress.hpp"
+#include "commands/tuned_inputs.hpp"
 #include "commands/tune.hpp"
 #include "commands/commands.hpp"
 #include "outputs/output_folder.hpp"
@@ -132,6 +134,9 @@ int main(int argc, char** argv) {
                       "folder) and run only the others; the result is the same as an uninterrupted run");
   add_isolation(table_cmd, isolation);
   add_tuned(table_cmd, table.tuned_dir);
+  table_cmd->add_option("--stress", table.stress_dir,
+                        "add rows from these `ipbench stress` outputs (DIR/<preset>/stress.json): the breaking input "
+                        "delay, mass errors and score");
   table_cmd->add_option("--tuning-tables", table.tuning_tables_dir,
                         "show the equal-budget tables and fronts of these `ipbench tune` outputs (DIR/<preset>/) under "
                         "each preset's table; --tuned shows its own");
@@ -148,6 +153,26 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("!--no-figures", sweep.figures, "skip the plots");
   sweep_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
   add_isolation(sweep_cmd, isolation);
+
+  ipbench::stress::StressOptions stress;
+  std::string stress_shard, stress_preset, stress_tuned;
+  auto* stress_cmd = app.add_subcommand(
+      "stress", "where each controller breaks: ladders of plant-side effects, breaking points with intervals, scores");
+  stress_cmd->add_option("scenario", stress.scenario_path, "the base scenario (e.g. scenarios/impulse_1N.yaml)")->required();
+  stress_cmd->add_option("--spec", stress.spec_path, "stress spec YAML over the defaults (docs/stress.md; default: src/stress/default.yaml)");
+  stress_cmd->add_option("--preset", stress_preset, "plant preset, overrides the scenario's")->check(CLI::IsMember({"paper", "ctms", "ip02"}));
+  stress_cmd->add_option("--controller", stress.controllers, "stress this controller (repeatable; default: the spec's, else the scenario's)");
+  stress_cmd->add_option("--set", stress.sets, "override a key of the base scenario for every run (repeatable)");
+  add_tuned(stress_cmd, stress_tuned);
+  stress_cmd->add_option("--seeds", stress.seeds, "seeds a level (overrides seeds.count)")->check(CLI::PositiveNumber);
+  stress_cmd->add_option("--jobs", stress.jobs, "runs in parallel (default: one per core; results do not depend on it)")
+      ->check(CLI::NonNegativeNumber);
+  stress_cmd->add_option("--shard", stress_shard, "run only the ladders of slice K of N and write DIR/shard-K-of-N.json (K/N)");
+  stress_cmd->add_flag("--resume", stress.resume, "keep the runs an interrupted stress of the same study finished");
+  stress_cmd->add_option("--out", stress.out_dir, "output folder (default results/stress/<scenario>/<preset>, with --tuned results/stress_tuned/...)");
+  stress_cmd->add_flag("!--no-figures", stress.figures, "skip the figures");
+  stress_cmd->add_option("--plugin", plugins, "load a controller plugin (shared library); repeatable");
+  add_isolation(stress_cmd, isolation);
 
   std::vector<std::string> merge_dirs;
   std::string merge_sweep;
@@ -167,8 +192,8 @@ int main(int argc, char** argv) {
 
   ipbench::commands::SlurmOptions slurm;
   auto* slurm_cmd = app.add_subcommand(
-      "slurm", "run table4 or sweep as a Slurm job array (one shard per task) and a merge job, and wait for them");
-  slurm_cmd->add_option("subcommand", slurm.subcommand, "the sharded command: table4 or sweep")->required();
+      "slurm", "run table4, sweep, tune or stress as a Slurm job array (one shard per task) and a merge job, and wait for them");
+  slurm_cmd->add_option("subcommand", slurm.subcommand, "the sharded command: table4, sweep, tune or stress")->required();
   slurm_cmd->add_option("args", slurm.args,
                         "after --: the command's own arguments, e.g. -- --preset ctms (not --out, --shard, --jobs)");
   slurm_cmd->add_option("--tasks", slurm.tasks, "array tasks, one shard each")->required();
@@ -199,7 +224,8 @@ int main(int argc, char** argv) {
 
   ipbench::site::ReportOptions report;
   auto* report_cmd = app.add_subcommand(
-      "report", "a static site (no network, no server) of the results: Table 4, figures, plots, videos, tuning, sweeps");
+      "report",
+      "a static site (no network, no server) of the results: who leads, Table 4, figures, plots, videos, tuning, stress, sweeps");
   report_cmd->add_option("results", report.results_dir, "the folder the other commands wrote into (default results)");
   report_cmd->add_option("--out", report.out_dir, "the site's folder (default RESULTS/report); open DIR/index.html");
 
@@ -264,6 +290,17 @@ int main(int argc, char** argv) {
       sweep.isolation = iso;
       parse_shard(sweep_shard, sweep.shard_index, sweep.shard_count);
       return ipbench::commands::command_sweep(sweep, std::cerr);
+    }
+    if (*stress_cmd) {
+      stress.plugins = plugins;
+      stress.isolation = iso;
+      if (!stress_preset.empty()) stress.preset = stress_preset;
+      if (!stress_tuned.empty()) {
+        stress.tuned_dir = ipbench::commands::tuned_dir_for(stress_tuned, stress_preset.empty() ? "" : stress_preset);
+        stress.tuned = std::make_shared<const ipbench::sim::TunedBlocks>(ipbench::commands::load_tuned_blocks(stress.tuned_dir));
+      }
+      parse_shard(stress_shard, stress.shard_index, stress.shard_count);
+      return ipbench::commands::command_stress(stress, std::cerr);
     }
     if (*table_cmd) {
       table.plugins = plugins;

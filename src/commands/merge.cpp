@@ -1,6 +1,7 @@
 #include "commands/merge.hpp"
 
 #include "api/config.hpp"
+#include "commands/stress.hpp"
 #include "commands/sweep.hpp"
 #include "commands/table4.hpp"
 #include "commands/tune.hpp"
@@ -18,6 +19,13 @@ int command_merge(const MergeOptions& o, std::ostream& log) {
     s.isolation = o.isolation;
     s.out_dir = o.out_dir;
     return merge_sweep(shards, o.sweep_path, s, log);
+  }
+  if (shards.kind == "stress") {
+    stress::StressOptions s;
+    s.plugins = o.plugins;
+    s.isolation = o.isolation;
+    s.out_dir = o.out_dir;
+    return merge_stress(shards, s, log);
   }
   if (shards.kind == "tune") {
     tune::TuneOptions t;
@@ -37,7 +45,7 @@ int command_merge(const MergeOptions& o, std::ostream& log) {
     return merge_table4(shards, t, log);
   }
   throw ConfigError(shards.files.front().string() + ": a shard of kind '" + shards.kind +
-                    "', which this ipbench cannot merge (expected table4, sweep or tune)");
+                    "', which this ipbench cannot merge (expected table4, sweep, tune or stress)");
 }
 
 }  // namespace ipbench::commands

@@ -39,7 +39,7 @@ namespace {
 const std::set<std::string> kFlags = {"--no-figures", "--resume", "--front"};
 // Set by ipbench slurm itself for every task.
 const std::set<std::string> kOwn = {"--out", "--shard", "--jobs"};
-const std::set<std::string> kSubcommands = {"table4", "sweep", "tune"};
+const std::set<std::string> kSubcommands = {"table4", "sweep", "tune", "stress"};
 
 // One element of ARGS: an option with its value, or a positional (name empty).
 struct Arg {
@@ -95,7 +95,7 @@ void check_sbatch_path(const std::string& what, const std::string& path) {
 
 void check_options(const SlurmOptions& o) {
   if (!kSubcommands.count(o.subcommand))
-    throw ConfigError("ipbench slurm: unknown subcommand '" + o.subcommand + "': expected table4, sweep or tune");
+    throw ConfigError("ipbench slurm: unknown subcommand '" + o.subcommand + "': expected table4, sweep, tune or stress");
   if (o.tasks < 1) throw ConfigError(fmt::format("ipbench slurm: --tasks {}: expected at least 1", o.tasks));
   if (o.out_dir.empty()) throw ConfigError("ipbench slurm: --out DIR is required");
   if (o.time_limit_min < 0)
@@ -307,7 +307,7 @@ std::vector<std::string> merge_arguments(const std::string& subcommand, const st
   // The shards record their study (kind, resolved spec, every override and where the spec file is), so the merge
   // needs none of the command's options: only where controller code runs while it writes.
   if (!kSubcommands.count(subcommand))
-    throw ConfigError("ipbench slurm: unknown subcommand '" + subcommand + "': expected table4, sweep or tune");
+    throw ConfigError("ipbench slurm: unknown subcommand '" + subcommand + "': expected table4, sweep, tune or stress");
   std::vector<std::string> out;
   for (const Arg& a : split_args(args))
     if (a.name == "--isolation" && a.has_value) out.insert(out.end(), {a.name, a.value});

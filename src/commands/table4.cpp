@@ -124,7 +124,7 @@ study::StudyKey study_key(const Table4Plan& plan, const Table4Options& o) {
   key.kind = "table4";
   key.spec = outputs::yaml_text(plan.spec.resolved);
   key.overrides = {{"presets", plan.presets},   {"controllers", o.controllers},         {"sets", o.sets},
-                   {"plugins", o.plugins},       {"tuned", o.tuned_dir},                 {"tuning_tables", o.tuning_tables_dir},
+                   {"plugins", o.plugins},       {"tuned", o.tuned_dir},                 {"tuning_tables", o.tuning_tables_dir}, {"stress", o.stress_dir},
                    {"figures", o.figures}};
   key.plugins = host::plugin_fingerprints(plan.catalog);
   key.source = {{"spec_file", o.spec_path.empty() ? std::string() : fs::absolute(o.spec_path).lexically_normal().string()}};
@@ -140,6 +140,7 @@ std::vector<std::string> command_options(const Table4Options& o) {
   for (const auto& s : o.sets) words.insert(words.end(), {"--set", s});
   if (!o.tuned_dir.empty()) words.insert(words.end(), {"--tuned", o.tuned_dir});
   if (!o.tuning_tables_dir.empty()) words.insert(words.end(), {"--tuning-tables", o.tuning_tables_dir});
+  if (!o.stress_dir.empty()) words.insert(words.end(), {"--stress", o.stress_dir});
   if (!o.figures) words.emplace_back("--no-figures");
   return words;
 }
@@ -152,6 +153,7 @@ Table4Plan plan_for(const Table4Options& o) {
   Table4Plan plan = make_plan(load_table4_spec(o.spec_path), host::controller_catalog(o.plugins), o.presets, o.sets,
                               o.controllers);
   load_tuned_inputs(plan, o.tuned_dir, o.tuning_tables_dir);
+  load_stress_inputs(plan, o.stress_dir);
   plan.command_options = command_options(o);
   return plan;
 }
@@ -260,6 +262,7 @@ int merge_table4(const study::MergedShards& shards, const Table4Options& given, 
   o.plugins = r.at("plugins").get<std::vector<std::string>>();
   o.tuned_dir = r.at("tuned").get<std::string>();
   o.tuning_tables_dir = r.at("tuning_tables").get<std::string>();
+  o.stress_dir = r.value("stress", std::string());
   o.figures = r.at("figures").get<bool>();
   if (given.spec_path.empty()) o.spec_path = shards.source.value("spec_file", std::string());
   o.shard_index = o.shard_count = 0;

@@ -28,6 +28,7 @@ struct Table4Options {
   bool resume = false;                   ///< --resume: keep the finished items of an interrupted run
   std::string tuned_dir;                 ///< --tuned DIR: controller blocks written by `ipbench tune` (per preset)
   std::string tuning_tables_dir;         ///< --tuning-tables DIR: show these `ipbench tune` outputs' tables (per preset)
+  std::string stress_dir;                ///< --stress DIR: rows from these `ipbench stress` outputs (DIR/<preset>/stress.json)
 };
 
 /// Runs the table (or one shard of its work list). Returns the exit code.

@@ -1,5 +1,8 @@
 #include "commands/tuned_inputs.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +79,37 @@ void load_tuned_inputs(table4::Table4Plan& plan, const std::string& tuned_dir, c
     if (tables.empty()) continue;
     if (auto t = load_tuning_tables(tables, preset)) plan.tuning_tables[preset] = std::move(*t);
   }
+}
+
+void load_stress_inputs(table4::Table4Plan& plan, const std::string& stress_dir) {
+  if (stress_dir.empty()) return;
+  if (!fs::is_directory(stress_dir))
+    throw ConfigError("--stress " + stress_dir + ": expected a folder of `ipbench stress` outputs, DIR/<preset>/stress.json");
+  for (const auto& preset : plan.presets) {
+    const fs::path f = fs::path(stress_dir) / preset / "stress.json";
+    if (!fs::exists(f)) continue;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(read_bytes(f));
+    } catch (const std::exception& e) {
+      throw ConfigError(f.string() + ": not JSON (" + e.what() + ")");
+    }
+    if (!j.is_object() || !j.contains("breaking_points") || !j.contains("scores") || !j.contains("effects"))
+      throw ConfigError(f.string() + ": not a stress.json written by `ipbench stress` (no breaking_points, scores, effects)");
+    if (j.value("preset", std::string()) != preset)
+      throw ConfigError(f.string() + ": a stress of preset " + j.value("preset", std::string("?")) + ", not " + preset);
+    if (j.value("tuned", false) != plan.columns_tuned)
+      throw ConfigError(f.string() + (plan.columns_tuned ? ": a stress of the default blocks, where this table has the tuned ones (--tuned)"
+                                                          : ": a stress of tuned blocks, where this table has the defaults"));
+    j.erase("runs");
+    j.erase("levels");
+    plan.stress[preset] = std::move(j);
+    plan.stress_from[preset] = f.parent_path().string();
+  }
+  if (plan.stress.empty())
+    throw ConfigError("--stress " + stress_dir + ": no <preset>/stress.json for any preset of the table (" +
+                      fmt::format("{}", fmt::join(plan.presets, ", ")) + "); expected the folder `ipbench stress` wrote "
+                      "them under, e.g. results/stress/impulse_1N");
 }
 
 }  // namespace ipbench::commands

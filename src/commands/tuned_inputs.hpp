@@ -25,4 +25,8 @@ std::optional<table4::TuningTables> load_tuning_tables(const std::string& dir, c
 /// --tuning-tables DIR ("" = none).
 void load_tuned_inputs(table4::Table4Plan& plan, const std::string& tuned_dir, const std::string& tuning_tables_dir);
 
+/// Fills plan.stress / plan.stress_from from --stress DIR: DIR/<preset>/stress.json for each preset that has one;
+/// ConfigError naming the file when one is not a stress.json of this ipbench, or its preset or tuning differs.
+void load_stress_inputs(table4::Table4Plan& plan, const std::string& stress_dir);
+
 }  // namespace ipbench::commands

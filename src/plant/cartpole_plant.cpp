@@ -216,6 +216,8 @@ CartPoleModel CartPoleModel::load(const PlantOptions& options) {
   check(options.hinge_friction_Nm, "hinge_friction_Nm", true);
   check(options.hinge_damping_Nmsprad, "hinge_damping_Nmsprad", true);
   check(options.timestep_s, "timestep_s", false);
+  check(options.motor_resistance_factor, "motor_resistance_factor", false);
+  check(options.motor_constant_factor, "motor_constant_factor", false);
   std::optional<int> integrator;
   if (options.integrator) {
     if (*options.integrator == "Euler")
@@ -315,6 +317,30 @@ CartPoleModel CartPoleModel::load(const PlantOptions& options) {
   }
   if (options.timestep_s) m->opt.timestep = *options.timestep_s;
   if (integrator) m->opt.integrator = *integrator;
+  // The motor's resistance and constant, on top of the MJCF's gain Kg Kt / (Rm r) [N/V] and back-EMF bias
+  // -Kg^2 Kt Km / (Rm r^2) [N s/m] (docs/plants.md): Rm x f divides both by f; Kt = Km x c multiplies the gain by c
+  // and the bias by c^2. The rotor's inertia (the slide's armature) depends on neither. Written into the mjModel, so
+  // the run and the design model (linearize() copies it) see the same motor.
+  const bool motor_factors = options.motor_resistance_factor != 1.0 || options.motor_constant_factor != 1.0;
+  if (motor_factors) {
+    const char* key = options.motor_resistance_factor != 1.0 ? "plant.motor_resistance_factor" : "plant.motor_constant_factor";
+    const double value = options.motor_resistance_factor != 1.0 ? options.motor_resistance_factor : options.motor_constant_factor;
+    std::ostringstream head;
+    head << key << " = " << value << ": ";
+    if (!options.actuator)
+      throw error(head.str() + "needs plant.actuator, a DC motor (a general actuator with gaintype fixed and biastype "
+                  "affine) whose resistance and constant it scales; this plant has none");
+    const int a = mj_name2id(m, mjOBJ_ACTUATOR, options.actuator->c_str());
+    if (a < 0)
+      throw error("plant.actuator: no actuator named '" + *options.actuator + "' (actuators in the model: " +
+                  actuator_list(m) + ")");
+    if (m->actuator_gaintype[a] != mjGAIN_FIXED || m->actuator_biastype[a] != mjBIAS_AFFINE)
+      throw error(head.str() + "needs plant.actuator '" + *options.actuator + "' to be a DC motor, a general actuator "
+                  "with gaintype fixed and biastype affine (gain proportional to Kt / Rm, back-EMF bias to Kt Km / Rm), which it is not");
+    const double f = options.motor_resistance_factor, c = options.motor_constant_factor;
+    m->actuator_gainprm[10 * a] *= c / f;
+    m->actuator_biasprm[10 * a + 2] *= c * c / f;
+  }
 
   // Derived constants (subtree masses, invweights, stat) follow the changed fields.
   DataPtr d(mj_makeData(m));

@@ -48,6 +48,11 @@ struct PlantOptions {
   /// Dry (Coulomb) friction, MuJoCo's dof_frictionloss: on the slide [N] and on the hinge [N m]; and the hinge's
   /// viscous damping dof_damping [N m s/rad]. Unset keeps the MJCF's.
   std::optional<double> cart_friction_N, hinge_friction_Nm, hinge_damping_Nmsprad;
+  /// Factors on the DC motor behind `actuator` (a general actuator with gaintype fixed and biastype affine, whose
+  /// gain is Kg Kt / (Rm r) and velocity bias biasprm[2] = -Kg^2 Kt Km / (Rm r^2)): on the armature resistance Rm
+  /// (gain and bias / f) and on the motor constant Kt = Km (gain x c, bias x c^2). 1 leaves the MJCF's values; any
+  /// other value needs such an actuator.
+  double motor_resistance_factor = 1.0, motor_constant_factor = 1.0;
   std::optional<double> timestep_s;       ///< physics step; unset keeps the MJCF's <option timestep>
   std::optional<std::string> integrator;  ///< "Euler" or "RK4"; unset keeps the MJCF's
 };

@@ -20,7 +20,9 @@
 #include "commands/table4.hpp"
 #include "commands/tuned_inputs.hpp"
 #include "study/study.hpp"
+#include "commands/stress.hpp"
 #include "commands/sweep.hpp"
+#include "commands/tuned_inputs.hpp"
 #include "commands/tune.hpp"
 
 namespace py = pybind11;
@@ -224,6 +226,7 @@ PYBIND11_MODULE(_ipbench, m) {
       .def_readwrite("resume", &commands::Table4Options::resume)
       .def_readwrite("tuned_dir", &commands::Table4Options::tuned_dir)
       .def_readwrite("tuning_tables_dir", &commands::Table4Options::tuning_tables_dir)
+      .def_readwrite("stress_dir", &commands::Table4Options::stress_dir)
       .def_property(
           "isolation", [](const commands::Table4Options& o) { return std::string(engine::isolation_name(o.isolation)); },
           [](commands::Table4Options& o, const std::string& v) { o.isolation = isolation_of(v); });
@@ -265,6 +268,30 @@ PYBIND11_MODULE(_ipbench, m) {
     return released_command([&](std::ostream& log) {
       return commands::command_sweep(o, log);
     });
+  });
+
+  m.def("stress", [](const std::string& scenario, const Common& c, const std::string& spec, int seeds, const std::string& out,
+                     int jobs, int shard_index, int shard_count, bool resume, bool figures) {
+    stress::StressOptions o;
+    o.scenario_path = scenario;
+    o.spec_path = spec;
+    o.preset = c.preset;
+    o.controllers = c.controllers;
+    o.sets = c.sets;
+    o.plugins = c.plugins;
+    o.isolation = isolation_of(c.isolation);
+    if (!c.tuned.empty()) {
+      o.tuned_dir = commands::tuned_dir_for(c.tuned, c.preset.value_or(""));
+      o.tuned = std::make_shared<const sim::TunedBlocks>(commands::load_tuned_blocks(o.tuned_dir));
+    }
+    o.seeds = seeds;
+    o.out_dir = out;
+    o.jobs = jobs;
+    o.shard_index = shard_index;
+    o.shard_count = shard_count;
+    o.resume = resume;
+    o.figures = figures;
+    return released_command([&](std::ostream& log) { return commands::command_stress(o, log); });
   });
 
   m.def("tune", [](const std::string& scenario, const Common& c, const std::string& out, int budget, long long seed,

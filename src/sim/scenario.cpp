@@ -108,6 +108,16 @@ void parse_plant(ConfigBlock plant_block, const ScenarioOverrides& overrides, Sc
   optional_param("cart_friction_N", s.plant.cart_friction_N);
   optional_param("hinge_friction_Nm", s.plant.hinge_friction_Nm);
   optional_param("hinge_damping_Nmsprad", s.plant.hinge_damping_Nmsprad);
+  // Factors on the motor behind plant.actuator (the IP02's): they need one, found here with the key's line; whether
+  // the actuator is a DC motor (fixed gain, affine bias) is the model's to say when it is loaded.
+  s.plant.motor_resistance_factor = plant_block.get_double("motor_resistance_factor", Range::positive().finite());
+  s.plant.motor_constant_factor = plant_block.get_double("motor_constant_factor", Range::positive().finite());
+  const std::pair<const char*, double> factors[] = {{"motor_resistance_factor", s.plant.motor_resistance_factor},
+                                                    {"motor_constant_factor", s.plant.motor_constant_factor}};
+  for (const auto& [key, value] : factors)
+    if (value != 1.0 && !s.plant.actuator)
+      plant_block.fail(key, "1 without plant.actuator: it scales the motor behind the actuator (e.g. plant.preset ip02), "
+                            "and u drives none here");
   s.plant.hinge_sign = plant_block.get_int("hinge_sign", Range::closed(-1, 1));
   if (s.plant.hinge_sign == 0) plant_block.fail("hinge_sign", "+1 or -1");
   s.plant.timestep_s = plant_block.get_double("timestep_s", Range::closed(1e-6, 0.1));
@@ -327,12 +337,15 @@ Scenario parse_scenario(YAML::Node root, std::shared_ptr<ConfigSource> source, c
   if (s.input_chain.input_delay_max_s < s.input_chain.input_delay_s)
     control_block.fail("input_delay_max_s", "at least control.input_delay_s = " + std::to_string(s.input_chain.input_delay_s) + " s (or ~ for no jitter)");
   s.input_chain.computation_delay = control_block.get_bool("computation_delay", false);
+  // The actuator's first-order lag, after saturation and the delays: any time constant (not whole steps), as the
+  // lag is integrated exactly per physics step (docs/plants.md).
+  s.input_chain.actuator_lag_s = control_block.get_double("actuator_lag_s", Range::non_negative().finite());
   control_block.finish();
 
   parse_sensors(top.child("sensors"), s);
   check_run_memory(top, s);
-  s.disturbances = DisturbanceSet::parse(top.child_list("disturbances"));
-  // Drawn once per scenario: every controller meets the same stochastic force.
+  s.disturbances = DisturbanceSet::parse(top.child_list("disturbances"), s.duration_s);
+  // Drawn once per scenario: every controller meets the same stochastic force and pulse trains.
   s.disturbances.prepare(s.seed, s.duration_s);
 
   ConfigBlock fail_block = top.child("failure");

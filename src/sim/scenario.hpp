@@ -47,13 +47,18 @@ struct SensorOptions {
 };
 
 /// What happens to u between the controller and the plant (docs/plants.md "Between controller and plant"):
-/// control.input_delay_s, input_delay_max_s, computation_delay. Delays are whole numbers of physics steps.
+/// control.input_delay_s, input_delay_max_s, computation_delay, actuator_lag_s. Delays are whole numbers of physics
+/// steps; the lag is any time constant.
 struct InputChain {
   double input_delay_s = 0.0;      ///< transport delay of the applied u [s]
   double input_delay_max_s = 0.0;  ///< with jitter, each tick's delay is drawn in [input_delay_s, this] [s]; = input_delay_s: none
   bool computation_delay = false;  ///< u computed from y at t_k is applied at t_k + control.period_s (adds to the delay)
-  /// Whether u reaches the plant later than it is computed (any delay above).
+  /// Time constant tau of the first-order actuator lag a' = (u - a) / tau after saturation and delays [s]; 0: none.
+  double actuator_lag_s = 0.0;
+  /// Whether u reaches the plant later than it is computed (any delay above; the lag is not a delay).
   bool delayed() const { return input_delay_max_s > 0.0 || computation_delay; }
+  /// Whether the plant gets the lagged u (control.actuator_lag_s > 0).
+  bool lagged() const { return actuator_lag_s > 0.0; }
 };
 
 /// Cart position reference r(t) [m] (`reference:` in a scenario). constant: r = x_m; step: initial_m before
@@ -104,7 +109,7 @@ struct Scenario {
   double u_max_N = 0.0;      ///< control.u_max, inf when unsaturated (effective_u_max_N adds the actuator's bound)
   double reference_preview_s = 0.0;  ///< how far ahead controllers see r(t) [s] (0 = only r(t) itself)
   WorkerLimits limits;
-  InputChain input_chain;    ///< control.input_delay_s, input_delay_max_s, computation_delay
+  InputChain input_chain;    ///< control.input_delay_s, input_delay_max_s, computation_delay, actuator_lag_s
   SensorOptions sensors;
   DisturbanceSet disturbances;
   FailureLimits failure;

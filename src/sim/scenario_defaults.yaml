@@ -6,7 +6,7 @@
 name: ~                          # scenario name, results go to results/<name>/; ~: the file name without .yaml
 description: ""                  # free text for captions and metrics.json
 duration_s: 6.0                  # simulated time [s]
-seed: 1                          # seed of the sensor noise, the stochastic forces and the input-delay jitter (the same for every controller)
+seed: 1                          # seed of the sensor noise, the stochastic forces, the pulse trains and the input-delay jitter (the same for every controller)
 plant:
   model: builtin                 # builtin, or the path of a cart-pole MJCF file (relative to the scenario)
   preset: ~                      # paper (Table 2), ctms, ip02 (Quanser IP02 in volts, its own MJCF) or none (keep the MJCF's values); ~: paper for builtin, else none
@@ -19,6 +19,8 @@ plant:
   cart_friction_N: ~             # dry (Coulomb) friction of the cart, MuJoCo's frictionloss of the slide [N]; ~: the MJCF's
   hinge_friction_Nm: ~           # dry friction of the hinge, frictionloss [N m]; ~: the MJCF's
   hinge_damping_Nmsprad: ~       # viscous damping of the hinge [N m s/rad]; ~: the MJCF's
+  motor_resistance_factor: 1.0   # factor on the armature resistance Rm of plant.actuator's DC motor (ip02): its gain and back-EMF / this [1]
+  motor_constant_factor: 1.0     # factor on the motor constant Kt = Km of plant.actuator's DC motor (ip02): gain x this, back-EMF x its square [1]
   timestep_s: 0.001              # physics step [s]
   integrator: RK4                # MuJoCo integrator: RK4 or Euler
   design_model: auto             # design model: analytic, mujoco, or auto (analytic for builtin, else mujoco)
@@ -39,6 +41,7 @@ control:
   input_delay_s: 0.0             # transport delay of the applied u, a whole number of plant.timestep_s [s] (docs/plants.md); 0: none
   input_delay_max_s: ~           # jitter: each tick's u gets a delay drawn uniformly among the whole-step delays in [input_delay_s, input_delay_max_s] [s]; ~: input_delay_s (no jitter)
   computation_delay: false       # true: u computed from y at t_k is applied at t_k + period_s (adds to input_delay_s)
+  actuator_lag_s: 0.0            # first-order lag tau of the actuator after saturation and delays: a' = (u - a) / tau, a = 0 at t = 0; the plant gets a [s] (docs/plants.md); 0: none
 sensors:
   outputs: [x, theta]            # measured states, in the order controllers receive them
   full_scale:                    # the scale noise_percent refers to, per output
@@ -71,6 +74,12 @@ disturbance:                     # optional keys of an item of `disturbances:` (
     start_s: 0.0                 # onset [s]
     end_s: .inf                  # the force stops being driven here and keeps its value [s]; .inf: never
     sample_time_s: 0.01          # band limit: each white-noise sample is held this long [s]
+  pulse_train:                   # random pulses: Poisson arrivals (rate_per_s, required), each of magnitude uniform in [amplitude_min_N, amplitude_N] (amplitude_N required), random sign
+    start_s: 0.0                 # pulses start from here [s]
+    end_s: .inf                  # ... until here (a pulse lasts its whole width) [s]; .inf: the run's end
+    amplitude_min_N: 0.0         # smallest magnitude of a pulse [N]
+    width_min_s: 0.05            # shortest pulse [s]
+    width_max_s: 0.2             # longest pulse [s]; widths are uniform in [width_min_s, width_max_s]
 failure:
   max_abs_theta_rad: 0.8         # the run fails once abs(theta) exceeds this [rad]
   rail_margin_m: 0.0             # the run fails once the cart is this close to a rail end [m]

@@ -113,6 +113,11 @@ ClosedLoop::ClosedLoop(const plant::CartPoleModel& model, const Scenario& scenar
   x_ref_preview_.assign(static_cast<std::size_t>(preview_samples(scenario)), 0.0);
   columns_ = trace_columns(scenario);  // ..., y_<output>..., x_ref[, u_cmd]
   input_delayed_ = scenario.input_chain.delayed();
+  u_cmd_column_ = has_u_cmd_column(scenario);
+  lagged_ = scenario.input_chain.lagged();
+  // a' = (u - a) / tau with u held over a step of dt has the exact solution a(t + dt) = a + (1 - e^{-dt/tau}) (u - a);
+  // -expm1 keeps the gain accurate when tau is much longer than dt.
+  lag_gain_ = lagged_ ? -std::expm1(-dt_s_ / scenario.input_chain.actuator_lag_s) : 0.0;
   const std::size_t computation_steps = scenario.input_chain.computation_delay ? steps_per_control_ : 0;
   delay_min_steps_ = delay_steps(scenario.input_chain.input_delay_s, dt_s_) + computation_steps;
   delay_max_steps_ = delay_steps(scenario.input_chain.input_delay_max_s, dt_s_) + computation_steps;
@@ -158,6 +163,7 @@ void ClosedLoop::reset() {
   pending_count_ = 0;
   u_cmd_N_ = 0.0;
   u_hold_N_ = 0.0;
+  u_applied_N_ = 0.0;  // the lag starts from rest
   step_ = 0;
   ticks_ = 0;
   failure_ = FailureReason::none;
@@ -267,6 +273,10 @@ bool ClosedLoop::step() {
       pending_count_ -= newest + 1;
     }
   }
+  // The actuator lag: over this step the plant gets the lag's state at t (0 at t = 0: u starts from rest), as MuJoCo's
+  // filter actuator applies its activation of the start of the step; below, after it is applied, the state moves
+  // exactly to its value at t + dt under the held input. Without a lag the plant gets the held input itself.
+  if (!lagged_) u_applied_N_ = u_hold_N_;
   // Disturbance force at the step's midpoint: robust to rounding at pulse edges, exact for a held pulse.
   const double F = scenario_.disturbances.force_N(t + 0.5 * dt_s_);
   const double J = scenario_.disturbances.impulse_Ns(t, t + dt_s_);
@@ -275,17 +285,18 @@ bool ClosedLoop::step() {
   double* row = &trace_[step_ * columns_];
   row[0] = t;
   for (int i = 0; i < 4; ++i) row[1 + i] = s_logged[i];
-  row[5] = u_hold_N_;
+  row[5] = u_applied_N_;  // what the plant got; the metrics' u (max_abs_u, control_energy) is this column
   row[6] = F + J / dt_s_;  // an ideal impulse is shown as its mean force over the step
   for (std::size_t i = 0; i < y_.size(); ++i) row[7 + i] = y_[i];
   row[7 + y_.size()] = scenario_.reference.at(t);
-  if (input_delayed_) row[8 + y_.size()] = u_cmd_N_;  // u_cmd: computed, before the delay
-  data_.set_forces(u_hold_N_, F);  // u through plant.actuator when set, F always as a force on the cart
+  if (u_cmd_column_) row[8 + y_.size()] = u_cmd_N_;  // u_cmd: computed and saturated, before the delay and the lag
+  data_.set_forces(u_applied_N_, F);  // u through plant.actuator when set, F always as a force on the cart
+  if (lagged_) u_applied_N_ += lag_gain_ * (u_hold_N_ - u_applied_N_);  // the lag's state at t + dt
   const bool ok = data_.step();
   ++step_;
   if (!ok) {
     fail(FailureReason::plant_diverged, "MuJoCo's state became non-finite or unstable under u = %g and F = %g N",
-         u_hold_N_, F);
+         row[5], F);
     return false;
   }
   const std::array<double, 4> after = data_.state();
@@ -313,7 +324,7 @@ RunResult ClosedLoop::finish() {
   r.columns = {"t", "x", "x_dot", "theta", "theta_dot", "u", "F"};
   for (const auto& o : scenario_.sensors.outputs) r.columns.push_back("y_" + o);
   r.columns.push_back("x_ref");
-  if (input_delayed_) r.columns.push_back("u_cmd");
+  if (u_cmd_column_) r.columns.push_back("u_cmd");
   r.rows = step_;
   r.data.assign(trace_.begin(), trace_.begin() + static_cast<std::ptrdiff_t>(step_ * columns_));
   std::vector<double> t(step_), x(step_), th(step_), u(step_), ref(step_);

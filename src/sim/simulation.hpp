@@ -1,8 +1,8 @@
 #pragma once
 // The closed loop: MuJoCo plant + disturbance + seeded sensor noise + controller, with zero-order hold of u
 // between control ticks, and what sits between controller and plant (measurement delay, quantization, input and
-// computation delay with seeded jitter: docs/plants.md). All buffers are allocated at construction; step()
-// allocates nothing.
+// computation delay with seeded jitter, actuator lag: docs/plants.md). All buffers are allocated at construction;
+// step() allocates nothing.
 #include <array>
 #include <cstdint>
 #include <random>
@@ -23,9 +23,10 @@ namespace ipbench::sim {
 std::size_t run_steps(double duration_s, double timestep_s);
 /// Columns of the trace: t, x, x_dot, theta, theta_dot, u, F, y_<output>..., x_ref.
 inline std::size_t trace_columns(std::size_t outputs) { return 8 + outputs; }
-/// Whether a scenario's trace ends with a u_cmd column (the u the controller computed, before the input and
-/// computation delay; `u` is the one the plant got): only when u is delayed (InputChain::delayed()).
-inline bool has_u_cmd_column(const Scenario& s) { return s.input_chain.delayed(); }
+/// Whether a scenario's trace ends with a u_cmd column (the u the controller computed, saturated, before the input
+/// and computation delay and the actuator lag; `u` is the one the plant got): only when the two can differ, i.e. u
+/// is delayed (InputChain::delayed()) or lagged (InputChain::lagged()).
+inline bool has_u_cmd_column(const Scenario& s) { return s.input_chain.delayed() || s.input_chain.lagged(); }
 /// Columns of a scenario's trace: trace_columns(outputs), + 1 for u_cmd when has_u_cmd_column.
 inline std::size_t trace_columns(const Scenario& s) {
   return trace_columns(s.sensors.outputs.size()) + (has_u_cmd_column(s) ? 1 : 0);
@@ -95,7 +96,8 @@ class ClosedLoop {
   bool memory_granted_ = false;        // a worker's limit covers memory_bytes_ beside the controller's budget
   AddressSpaceReservation reserve_;    // the grant's part the buffers do not use yet, held while the controller runs
   double dt_s_ = 0.0;
-  double u_hold_N_ = 0.0;
+  double u_hold_N_ = 0.0;              // the newest computed u that has arrived (after saturation and delays)
+  double u_applied_N_ = 0.0;           // what the plant gets: u_hold_N_, or the actuator lag's state when lagged
   double u_max_N_ = 0.0;               // effective saturation: control.u_max and the actuator's, the smaller
   std::vector<double> y_;              // measured outputs of the last tick
   std::vector<double> x_ref_preview_;  // r(t + k T), k = 0 .. preview_samples - 1 (empty without preview)
@@ -116,6 +118,9 @@ class ClosedLoop {
   std::vector<PendingInput> pending_;  // ring of computed inputs not yet applied, oldest (first computed) first
   std::size_t pending_head_ = 0, pending_count_ = 0;
   bool input_delayed_ = false;         // scenario_.input_chain.delayed()
+  bool u_cmd_column_ = false;          // has_u_cmd_column(scenario_)
+  bool lagged_ = false;                // scenario_.input_chain.lagged()
+  double lag_gain_ = 0.0;              // 1 - exp(-dt / tau): the exact per-step update of the first-order lag
   std::size_t delay_min_steps_ = 0, delay_max_steps_ = 0;  // input delay [steps], computation delay included
   double u_cmd_N_ = 0.0;               // the last computed u, saturated (trace column u_cmd)
   std::vector<std::size_t> measurement_delay_steps_;  // per output

@@ -7,11 +7,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include "api/config.hpp"
@@ -170,6 +172,7 @@ std::optional<double> parse_number(const std::string& s) {
 struct Found {
   std::map<std::string, std::vector<fs::path>> table_sets;  ///< set folder name -> preset folders
   std::vector<fs::path> runs, tunings, sweeps, videos;      ///< folders (videos: the .mp4 files)
+  std::vector<fs::path> stresses;                           ///< `ipbench stress` folders (stress.json)
 };
 
 const std::vector<std::string> kPresetOrder = {"paper", "ctms", "ip02"};
@@ -204,6 +207,7 @@ Found scan(const fs::path& root, const fs::path& skip) {
       if (fs::is_regular_file(p / "table4.json")) f.table_sets[p.parent_path().lexically_relative(root).string()].push_back(p);
       if (fs::is_regular_file(p / "tuning.json")) f.tunings.push_back(p);
       if (fs::is_regular_file(p / "runs.json") && fs::is_regular_file(p / "summary.csv")) f.sweeps.push_back(p);
+      if (fs::is_regular_file(p / "stress.json")) f.stresses.push_back(p);
       if (fs::is_regular_file(p / "metrics.json") && fs::is_regular_file(p / "resolved_scenario.yaml")) f.runs.push_back(p);
       continue;
     }
@@ -211,7 +215,7 @@ Found scan(const fs::path& root, const fs::path& skip) {
   }
   for (auto& [set, presets] : f.table_sets)
     std::sort(presets.begin(), presets.end(), [](const fs::path& a, const fs::path& b) { return preset_key(a) < preset_key(b); });
-  for (auto* v : {&f.runs, &f.tunings, &f.sweeps, &f.videos}) std::sort(v->begin(), v->end());
+  for (auto* v : {&f.runs, &f.tunings, &f.sweeps, &f.videos, &f.stresses}) std::sort(v->begin(), v->end());
   return f;
 }
 
@@ -786,6 +790,628 @@ void sweep_section(Site& site, const std::vector<fs::path>& sweeps, int& figure_
   site.html += "</section>\n";
 }
 
+// ---------------------------------------------------------------------------------------------------------------
+// Markdown: the subset the commands write into their .md files (headings, paragraphs, pipe tables, `code`, **bold**).
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
+
+std::string md_inline(const std::string& text) {
+  const std::string s = esc(text);
+  std::string out;
+  bool code = false, strong = false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '`') {
+      out += code ? "</code>" : "<code>";
+      code = !code;
+    } else if (!code && s.compare(i, 2, "**") == 0) {
+      out += strong ? "</strong>" : "<strong>";
+      strong = !strong;
+      ++i;
+    } else {
+      out += s[i];
+    }
+  }
+  if (code) out += "</code>";
+  if (strong) out += "</strong>";
+  return out;
+}
+
+// The cells of a pipe-table line: split at '|' outside `code` ("\|" is a '|' in a cell).
+std::vector<std::string> md_cells(const std::string& line) {
+  std::string t = trim(line);
+  if (!t.empty() && t.front() == '|') t.erase(0, 1);
+  if (!t.empty() && t.back() == '|' && (t.size() < 2 || t[t.size() - 2] != '\\')) t.pop_back();
+  std::vector<std::string> cells;
+  std::string cell;
+  bool code = false;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] == '\\' && i + 1 < t.size() && t[i + 1] == '|') {
+      cell += '|';
+      ++i;
+    } else if (t[i] == '`') {
+      code = !code;
+      cell += '`';
+    } else if (t[i] == '|' && !code) {
+      cells.push_back(trim(cell));
+      cell.clear();
+    } else {
+      cell += t[i];
+    }
+  }
+  cells.push_back(trim(cell));
+  return cells;
+}
+
+bool md_rule(const std::vector<std::string>& cells) {
+  for (const auto& c : cells) {
+    const std::string t = trim(c);
+    if (t.empty() || t.find_first_not_of(":-") != std::string::npos || t.find('-') == std::string::npos) return false;
+  }
+  return !cells.empty();
+}
+
+// The page's HTML of a markdown file: the level-1 heading is left out (the section has its own), "## " becomes h4,
+// paragraphs are captions, pipe tables are tables of class `table_class` whose first column is a row heading;
+// `cell_class` gives a body cell's class from its text.
+std::string md_html(const std::string& md, const std::string& table_class,
+                    const std::function<std::string(const std::string&)>& cell_class) {
+  std::istringstream in(md);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  std::string h, para;
+  auto flush = [&] {
+    if (!para.empty()) h += "<p class=\"caption\">" + md_inline(para) + "</p>\n";
+    para.clear();
+  };
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string t = trim(lines[i]);
+    if (t.empty()) {
+      flush();
+    } else if (t.rfind("# ", 0) == 0) {
+      flush();
+    } else if (t.rfind("## ", 0) == 0 || t.rfind("### ", 0) == 0) {
+      flush();
+      const bool two = t[2] == ' ';
+      h += fmt::format("<h{0}>{1}</h{0}>\n", two ? 4 : 5, md_inline(trim(t.substr(two ? 3 : 4))));
+    } else if (t.front() == '|' && i + 1 < lines.size() && md_rule(md_cells(lines[i + 1]))) {
+      flush();
+      h += "<div class=\"table-wrap\"><table class=\"" + table_class + "\"><thead><tr>";
+      for (const auto& c : md_cells(lines[i])) h += "<th>" + md_inline(c) + "</th>";
+      h += "</tr></thead>\n<tbody>\n";
+      for (i += 2; i < lines.size() && trim(lines[i]).rfind('|', 0) == 0; ++i) {
+        const auto cells = md_cells(lines[i]);
+        h += "<tr>";
+        for (std::size_t k = 0; k < cells.size(); ++k) {
+          if (k == 0) {
+            h += "<th>" + md_inline(cells[k]) + "</th>";
+            continue;
+          }
+          const std::string cls = cell_class ? cell_class(cells[k]) : std::string();
+          h += (cls.empty() ? "<td>" : "<td class=\"" + cls + "\">") + md_inline(cells[k]) + "</td>";
+        }
+        h += "</tr>\n";
+      }
+      --i;
+      h += "</tbody></table></div>\n";
+    } else {
+      para += (para.empty() ? "" : " ") + t;
+    }
+  }
+  flush();
+  return h;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Stress: where each controller breaks.
+
+struct StressOut {
+  fs::path dir;
+  json j;
+  std::string scenario, preset;
+  bool tuned = false;
+};
+
+// The stress folders, read, in the page's order: scenario, preset (the paper's first), the defaults before tuned.
+std::vector<StressOut> read_stresses(const std::vector<fs::path>& dirs) {
+  std::vector<StressOut> out;
+  for (const auto& d : dirs) {
+    StressOut s{d, read_json(d / "stress.json"), "", "", false};
+    s.scenario = text_of(at(s.j, {"scenario"}), d.parent_path().filename().string());
+    s.preset = text_of(at(s.j, {"preset"}), d.filename().string());
+    s.tuned = at(s.j, {"tuned"}) == json(true);
+    out.push_back(std::move(s));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const StressOut& a, const StressOut& b) {
+    const auto ka = std::make_tuple(a.scenario, preset_key(fs::path(a.preset)), a.tuned);
+    const auto kb = std::make_tuple(b.scenario, preset_key(fs::path(b.preset)), b.tuned);
+    return ka < kb;
+  });
+  return out;
+}
+
+std::string stress_id(Site& site, const fs::path& dir) { return "stress-" + slug(site.shown(dir)); }
+
+std::string stress_kind(bool tuned) { return tuned ? "tuned controllers" : "defaults"; }
+
+// An effect's label with its unit, as the stress outputs show it.
+std::string effect_label(const json& effect) {
+  const std::string unit = text_of(at(effect, {"unit"}));
+  return text_of(at(effect, {"label"}), text_of(at(effect, {"name"}), "?")) + (unit.empty() ? "" : " [" + unit + "]");
+}
+
+std::string figure_html(Site& site, const fs::path& png, const std::string& caption, const std::string& made) {
+  return fmt::format("<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a><figcaption>{1} ({2}). {3}</figcaption></figure>\n",
+                     site.file(png), esc(caption), esc(site.shown(png)), made);
+}
+
+void stress_section(Site& site, const std::vector<StressOut>& stresses, int& figure_count) {
+  if (stresses.empty()) return;
+  site.toc.emplace_back("stress", "Stress: where each controller breaks");
+  site.html += "<section id=\"stress\">\n<h2>Stress: where each controller breaks</h2>\n"
+               "<p>Each <code>ipbench stress</code> output: ladders of plant-side effects (parameter errors, delays, "
+               "sensors, actuator, friction, disturbances) walked outward from the nominal scenario, every controller "
+               "configured on the nominal plant. A cell is the <strong>breaking point</strong>: the largest level that "
+               "passes with every level before it (<code>*</code>: every level passed; <code>none</code>: the nominal "
+               "scenario fails). The score is the mean over categories of the share of successful runs, with its "
+               "Wilson 95 % interval (docs/stress.md). The defaults and the tuned controllers of a scenario and preset "
+               "follow each other.</p>\n";
+  for (const StressOut& s : stresses) {
+    const json& j = s.j;
+    const std::string made = made_by(at(j, {"provenance"}), "ipbench stress " + s.scenario + " --preset " + s.preset);
+    site.html += fmt::format(
+        "<div class=\"stress {}\" id=\"{}\">\n<h3>{}, preset <code>{}</code>: <span class=\"kind\">{}</span> "
+        "<span class=\"folder\">({})</span></h3>\n",
+        s.tuned ? "tuned" : "defaults", stress_id(site, s.dir), esc(s.scenario), esc(s.preset), stress_kind(s.tuned),
+        esc(site.shown(s.dir)));
+    site.html += "<p class=\"made\">" + made + " " +
+                 site.file_links(s.dir, {"stress.csv", "stress.json", "breaking_points.csv", "summary.md",
+                                         "resolved_stress.yaml", "resolved_scenario.yaml"}) +
+                 "</p>\n";
+    const json& run = at(j, {"episodes", "run"});
+    const json& grid = at(j, {"episodes", "full_grid"});
+    if (run.is_number() && grid.is_number()) {
+      const double r = run.get<double>(), g = grid.get<double>();
+      site.html += fmt::format(
+          "<p class=\"episodes\">Episodes: <strong>{:.0f}</strong> run, against <strong>{:.0f}</strong> for the full grid "
+          "(every level of every ladder with all {} seeds){}.</p>\n",
+          r, g, cell_text(at(j, {"seeds", "count"})),
+          g > 0 ? fmt::format(": {:.0f} %{}", 100.0 * r / g,
+                              at(j, {"adaptive"}) == json(true) ? ", the adaptive ladders stopping each level once its verdict was decided"
+                                                                : "")
+                : std::string());
+    }
+    if (fs::is_regular_file(s.dir / "summary.md"))
+      site.html += md_html(read_text(s.dir / "summary.md"), "metrics stress-summary", [](const std::string& c) {
+        return c == "none" || c.find("none /") != std::string::npos || c.find("/ none") != std::string::npos ? std::string("bad")
+                                                                                                          : std::string();
+      });
+    // The scores, then one figure per effect in the study's order, each captioned with the effect's label.
+    std::string figs;
+    // Small tiles with one-line captions: six studies of twenty figures must stay a page a reader can scroll.
+    // The caption keeps what made the figure (every figure of the report does), cut to one line by the styles.
+    auto tile = [&](const fs::path& png, const std::string& caption) {
+      return fmt::format("<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a><figcaption>{1}. {2}</figcaption></figure>\n",
+                         site.file(png), esc(caption), made);
+    };
+    if (fs::is_regular_file(s.dir / "scores.png")) {
+      figs += tile(s.dir / "scores.png", "Stress scores with their Wilson 95 % intervals");
+      ++figure_count;
+    }
+    for (const auto& e : at(j, {"effects"})) {
+      const fs::path png = s.dir / ("stress_" + text_of(at(e, {"name"}), "?") + ".png");
+      if (!fs::is_regular_file(png)) continue;
+      figs += tile(png, effect_label(e) + ": success share per level");
+      ++figure_count;
+    }
+    if (!figs.empty()) site.html += "<div class=\"figures stress-figures\">\n" + figs + "</div>\n";
+    site.html += "</div>\n";
+  }
+  site.html += "</section>\n";
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// At a glance: who leads which row, per preset, from the outputs' JSON.
+
+// One controller's place in a row: sorted by (tier, order), smaller first; [lo, hi] is where its order can lie
+// (an interval, in the same direction), when the output gives one.
+struct Standing {
+  std::string controller;
+  int tier = 0;
+  double order = 0;
+  std::string value, unit, extra;  ///< shown as "VALUE UNIT EXTRA"; a unit every cell of a row shares goes to its label
+  std::optional<std::pair<double, double>> range;
+  bool half_open = false;  ///< the range excludes its far end (a ladder's first failing level)
+  /// A two-sided error range: each side's breaking point and first failing level (outward distances from nominal).
+  std::vector<std::pair<double, double>> sides;
+  std::vector<bool> censored;
+};
+
+struct Cell {
+  std::vector<Standing> ranked;
+  std::vector<std::string> unranked;  ///< controllers without a value (failed nominal run, never settled, ...)
+  std::string href;
+};
+
+struct GlanceRow {
+  std::string label, definition;
+  std::map<std::string, Cell> cells;  ///< by preset
+};
+
+struct GlanceGroup {
+  std::string title;
+  std::vector<GlanceRow> rows;
+  GlanceRow& row(const std::string& label, const std::string& definition) {
+    for (auto& r : rows)
+      if (r.label == label) return r;
+    rows.push_back({label, definition, {}});
+    return rows.back();
+  }
+};
+
+Standing standing(std::string controller, int tier, double order, std::string value, std::string unit = "",
+                  std::string extra = "") {
+  Standing s;
+  s.controller = std::move(controller);
+  s.tier = tier;
+  s.order = order;
+  s.value = std::move(value);
+  s.unit = std::move(unit);
+  s.extra = std::move(extra);
+  return s;
+}
+
+void rank(Cell& c) {
+  std::stable_sort(c.ranked.begin(), c.ranked.end(), [](const Standing& a, const Standing& b) {
+    return std::make_pair(a.tier, a.order) < std::make_pair(b.tier, b.order);
+  });
+}
+
+// Whether the leader is clearly ahead of the runner-up: not equal, and their ranges (where given) apart.
+bool clear_lead(const Standing& l, const Standing& r) {
+  if (l.tier == r.tier && l.order == r.order) return false;
+  if (l.sides.size() == 2 && r.sides.size() == 2) {
+    // Ranges: the leader's passing range at least as wide as the runner-up's could be. A side where both passed the
+    // whole ladder counts as equal for both (their limits lie beyond the same last level).
+    double narrow = 0, wide = 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+      narrow += l.sides[k].first;
+      wide += l.censored[k] && r.censored[k] ? r.sides[k].first : r.sides[k].second;
+    }
+    return narrow >= wide;
+  }
+  if (l.range && r.range) return l.half_open || r.half_open ? l.range->second <= r.range->first : l.range->second < r.range->first;
+  return true;
+}
+
+std::string cell_html(const Cell& c, bool show_unit) {
+  if (c.ranked.empty()) return "<td class=\"glance-cell\">-</td>";
+  const auto text = [&](const Standing& s, bool unit) {
+    return s.value + (unit && !s.unit.empty() ? " " + s.unit : "") + s.extra;
+  };
+  std::string title;
+  for (std::size_t i = 0; i < c.ranked.size(); ++i)
+    title += fmt::format("{}{}. {} {}", i ? "; " : "", i + 1, c.ranked[i].controller, text(c.ranked[i], true));
+  if (!c.unranked.empty()) title += fmt::format("; not ranked: {}", fmt::join(c.unranked, ", "));
+  const Standing& l = c.ranked.front();
+  const bool two = c.ranked.size() >= 2;
+  const bool clear = two && clear_lead(l, c.ranked[1]);
+  std::string h = fmt::format("<td class=\"glance-cell{}\" title=\"{}\" data-leader=\"{}\" data-runner-up=\"{}\" data-clear=\"{}\">",
+                              two && !clear ? " tie" : "", esc(title), esc(l.controller), two ? esc(c.ranked[1].controller) : "",
+                              clear ? "yes" : "no");
+  const std::string lead = fmt::format("<span class=\"leader\">{}</span> ({})", esc(l.controller), esc(text(l, show_unit)));
+  h += c.href.empty() ? lead : fmt::format("<a href=\"{}\">{}</a>", c.href, lead);
+  if (two) h += fmt::format(" &mdash; <span class=\"runner-up\">{}</span> ({})", esc(c.ranked[1].controller),
+                    esc(text(c.ranked[1], show_unit)));
+  if (two && !clear) h += " <span class=\"no-clear\">no clear leader</span>";
+  return h + "</td>";
+}
+
+std::string g4(double v) { return fmt::format("{:.4g}", v); }
+std::string g3(double v) { return fmt::format("{:.3g}", v); }
+
+// Table 4: peak abs(theta), settling time and control effort of the base scenario, the set's own order ("better")
+// and the same exclusions as its stars (a failed nominal run is not ranked).
+void glance_table4(std::vector<GlanceGroup>& groups, const Found& found) {
+  for (const std::string set : {"table4", "table4_tuned"}) {
+    const auto it = found.table_sets.find(set);
+    if (it == found.table_sets.end()) continue;
+    GlanceGroup g{table_set_title(set), {}};
+    for (const auto& dir : it->second) {
+      const json t = read_json(dir / "table4.json");
+      const std::string preset = text_of(at(t, {"preset"}), dir.filename().string());
+      std::vector<std::string> controllers;
+      for (const auto& c : at(t, {"controllers"}))
+        if (c.is_string()) controllers.push_back(c.get<std::string>());
+      std::map<std::string, const json*> rows;
+      for (const auto& row : at(t, {"rows"})) rows[text_of(at(row, {"metric"}))] = &row;
+      auto ours = [&](const std::string& metric, const std::string& c) -> std::optional<double> {
+        const auto r = rows.find(metric);
+        if (r == rows.end()) return std::nullopt;
+        const json& v = at(*r->second, {"values", c.c_str(), "ours"});
+        return v.is_number() && !v.is_boolean() ? std::optional<double>(v.get<double>()) : std::nullopt;
+      };
+      std::set<std::string> failed;
+      for (const auto& c : controllers)
+        if (rows.count(key(MetricId::failed)) && at(*rows[key(MetricId::failed)], {"values", c.c_str(), "ours"}) == json(true))
+          failed.insert(c);
+      struct Headline {
+        std::string label, definition, unit, better;
+        std::function<std::optional<double>(const std::string&)> value;
+      };
+      std::vector<Headline> lines;
+      const auto unit_of = [&](const std::string& metric) {
+        return rows.count(metric) ? text_of(at(*rows[metric], {"unit"})) : std::string();
+      };
+      if (rows.count(key(MetricId::max_abs_theta_rad)))
+        lines.push_back({"peak abs(theta)", "base scenario: the " + std::string(key(MetricId::max_abs_theta_rad)) + " row",
+                         unit_of(key(MetricId::max_abs_theta_rad)), "lower",
+                         [&](const std::string& c) { return ours(key(MetricId::max_abs_theta_rad), c); }});
+      else if (rows.count("overshoot_peak_rad") && rows.count("undershoot_peak_rad"))
+        lines.push_back({"peak abs(theta)", "base scenario: the larger of the overshoot and undershoot peak rows",
+                         unit_of("overshoot_peak_rad"), "lower", [&](const std::string& c) -> std::optional<double> {
+                           const auto o = ours("overshoot_peak_rad", c), u = ours("undershoot_peak_rad", c);
+                           if (!o && !u) return std::nullopt;
+                           return std::max(o.value_or(0.0), u.value_or(0.0));
+                         }});
+      for (const MetricId id : {MetricId::settling_time_s, MetricId::control_energy}) {
+        const std::string m = key(id);
+        if (!rows.count(m)) continue;
+        lines.push_back({text_of(at(*rows[m], {"label"}), m), "base scenario: the " + m + " row", unit_of(m),
+                         text_of(at(*rows[m], {"better"}), "lower"), [&, m](const std::string& c) { return ours(m, c); }});
+      }
+      for (const auto& line : lines) {
+        if (line.better != "lower" && line.better != "higher") continue;
+        const double sign = line.better == "lower" ? 1.0 : -1.0;
+        Cell cell;
+        cell.href = fmt::format("#table-{}-{}", slug(set), slug(preset));
+        for (const auto& c : controllers) {
+          const std::optional<double> v = failed.count(c) ? std::nullopt : line.value(c);
+          if (!v) {
+            cell.unranked.push_back(c);
+            continue;
+          }
+          cell.ranked.push_back(standing(c, 0, sign * *v, g4(*v), line.unit));
+        }
+        rank(cell);
+        g.row(line.label, line.definition + " (one run per controller: no interval)").cells[preset] = std::move(cell);
+      }
+    }
+    if (!g.rows.empty()) groups.push_back(std::move(g));
+  }
+}
+
+// The tuned fronts: at each effort level, the smallest peak and the shortest settling time any candidate reached
+// within that effort (test-seed means; the effort is that candidate's test-seed effort). Settling is ranked by how
+// many test episodes did not settle first, then by the time.
+void glance_tuned(std::vector<GlanceGroup>& groups, const std::vector<fs::path>& tunings) {
+  std::map<std::string, GlanceGroup> by_scenario;
+  std::vector<std::string> order;
+  for (std::size_t index = 0; index < tunings.size(); ++index) {
+    const json t = read_json(tunings[index] / "tuning.json");
+    const std::string scenario = text_of(at(t, {"scenario"}), "?");
+    const std::string preset = text_of(at(t, {"preset"}), tunings[index].filename().string());
+    if (!by_scenario.count(scenario)) {
+      by_scenario[scenario] = {fmt::format("Tuned fronts, {} (ipbench tune, test-seed means)", scenario), {}};
+      order.push_back(scenario);
+    }
+    GlanceGroup& g = by_scenario[scenario];
+    std::map<double, std::pair<Cell, Cell>> levels;  // effort level -> (peak, settling)
+    for (const auto& [name, c] : at(t, {"controllers"}).items())
+      for (const auto& l : at(c, {"front_levels"})) {
+        const json& level = at(l, {"level"});
+        if (!level.is_number()) continue;
+        auto& [peak, settling] = levels[level.get<double>()];
+        const json& bp = at(l, {"best_peak", "test"});
+        const json& pk = at(bp, {key(MetricId::max_abs_theta_rad)});
+        const json& pe = at(bp, {key(MetricId::control_energy)});
+        if (pk.is_number())
+          peak.ranked.push_back(standing(name, 0, pk.get<double>(), g4(pk.get<double>()), "rad",
+                                         " at " + (pe.is_number() ? g3(pe.get<double>()) : std::string("?"))));
+        else
+          peak.unranked.push_back(name);
+        const json& bs = at(l, {"best_settling", "test"});
+        const json& st = at(bs, {key(MetricId::settling_time_s)});
+        const json& se = at(bs, {key(MetricId::control_energy)});
+        const json& settled = at(bs, {"settled"});
+        const json& episodes = at(bs, {"episodes"});
+        if (st.is_number()) {
+          const int missing = settled.is_number() && episodes.is_number() ? episodes.get<int>() - settled.get<int>() : 0;
+          settling.ranked.push_back(standing(
+              name, missing, st.get<double>(), g4(st.get<double>()), "s",
+              fmt::format(" at {}{}", se.is_number() ? g3(se.get<double>()) : "?",
+                          missing > 0 ? fmt::format(", {} of {} settled", settled.get<int>(), episodes.get<int>()) : "")));
+        } else {
+          settling.unranked.push_back(name);
+        }
+      }
+    for (auto& [level, cells] : levels) {
+      for (Cell* cell : {&cells.first, &cells.second}) {
+        cell->href = fmt::format("#tuning-{}", index);
+        rank(*cell);
+      }
+      const std::string def = "the best of any front candidate whose effort (control energy, integral of u^2) is within "
+                              "that level, 'at' its effort (chosen on the tuning seeds, reported on the test seeds, as in "
+                              "front.md); means over the test seeds, no interval";
+      auto& peak = g.row(fmt::format("best peak abs(theta), effort <= {:g}", level), def).cells;
+      if (!peak.count(preset)) peak[preset] = std::move(cells.first);
+      auto& settling = g.row(fmt::format("best settling time, effort <= {:g}", level), def).cells;
+      if (!settling.count(preset)) settling[preset] = std::move(cells.second);
+    }
+  }
+  for (const auto& s : order)
+    if (!by_scenario[s].rows.empty()) groups.push_back(std::move(by_scenario[s]));
+}
+
+// The effect of a stress study that sets `key` (its name may differ between specs; its key does not).
+const json* effect_setting(const json& j, const std::string& scenario_key) {
+  for (const auto& e : at(j, {"effects"}))
+    for (const auto& k : at(e, {"keys"}))
+      if (k == json(scenario_key)) return &e;
+  return nullptr;
+}
+
+// A side's breaking point: the level, and the first failing level above it (+-inf when every level passed).
+struct Break {
+  double level = 0, first_failing = 0;
+  bool censored = false;
+};
+
+std::optional<Break> break_of(const json& side, double outward) {
+  if (at(side, {"nominal_passed"}) != json(true)) return std::nullopt;
+  const json& level = at(side, {"level"});
+  if (!level.is_number()) return std::nullopt;
+  Break b;
+  b.level = level.get<double>();
+  b.censored = at(side, {"every_level_passed"}) == json(true);
+  const std::optional<double> f = parse_number(text_of(at(side, {"first_failing_level"})));
+  b.first_failing = b.censored ? outward * INFINITY : f ? *f : b.level;
+  return b;
+}
+
+std::string level_text(const Break& b) { return g4(b.level) + (b.censored ? "*" : ""); }
+
+void glance_stress(std::vector<GlanceGroup>& groups, Site& site, const std::vector<StressOut>& stresses) {
+  std::map<std::pair<std::string, bool>, GlanceGroup> by;
+  std::vector<std::pair<std::string, bool>> order;
+  for (const StressOut& s : stresses) {
+    const auto k = std::make_pair(s.scenario, s.tuned);
+    if (!by.count(k)) {
+      by[k] = {fmt::format("Stress, {}, {} (ipbench stress)", s.scenario, stress_kind(s.tuned)), {}};
+      order.push_back(k);
+    }
+    GlanceGroup& g = by[k];
+    const json& j = s.j;
+    std::vector<std::string> controllers;
+    for (const auto& c : at(j, {"controllers"}))
+      if (c.is_string()) controllers.push_back(c.get<std::string>());
+    const std::string href = "#" + stress_id(site, s.dir);
+    // The score, with its Wilson 95 % interval.
+    Cell score;
+    score.href = href;
+    for (const auto& c : controllers) {
+      const json& sc = at(j, {"scores", c.c_str(), "score"});
+      const json& iv = at(j, {"scores", c.c_str(), "score_wilson95"});
+      if (!sc.is_number()) {
+        score.unranked.push_back(c);
+        continue;
+      }
+      Standing st = standing(c, 0, -sc.get<double>(), fmt::format("{:.3f}", sc.get<double>()));
+      if (iv.is_array() && iv.size() == 2 && iv[0].is_number() && iv[1].is_number()) {
+        st.range = std::make_pair(-iv[1].get<double>(), -iv[0].get<double>());
+        st.extra = fmt::format(" [{:.3f}, {:.3f}]", iv[0].get<double>(), iv[1].get<double>());
+      }
+      score.ranked.push_back(st);
+    }
+    rank(score);
+    if (!score.ranked.empty())
+      g.row("stress score [95 % interval]", "the mean over categories of the share of successful runs, with its Wilson 95 % "
+                                           "interval; no clear leader when the intervals overlap")
+          .cells[s.preset] = std::move(score);
+    // The largest input delay that passes: the true limit lies in [breaking point, first failing level).
+    if (const json* e = effect_setting(j, "control.input_delay_s")) {
+      const std::string name = text_of(at(*e, {"name"}));
+      const std::string unit = text_of(at(*e, {"unit"}));
+      Cell cell;
+      cell.href = href;
+      for (const auto& c : controllers) {
+        const std::optional<Break> b = break_of(at(j, {"breaking_points", c.c_str(), name.c_str(), "up"}), 1.0);
+        if (!b) {
+          cell.unranked.push_back(c);
+          continue;
+        }
+        Standing st = standing(c, 0, -b->level, level_text(*b), unit);
+        st.range = std::make_pair(-b->first_failing, -b->level);
+        st.half_open = true;
+        cell.ranked.push_back(std::move(st));
+      }
+      rank(cell);
+      if (!cell.ranked.empty() || !cell.unranked.empty())
+        g.row("largest " + text_of(at(*e, {"label"}), name) + " passed",
+              "the breaking point of the ladder (*: every level passed); no clear leader when the leader's breaking point "
+              "is below the runner-up's first failing level")
+            .cells[s.preset] = std::move(cell);
+    }
+    // The widest error range of a mass that passes, low side to high side.
+    for (const char* mass : {"plant.pole_mass_kg", "plant.cart_mass_kg"}) {
+      const json* e = effect_setting(j, mass);
+      if (!e) continue;
+      const std::string name = text_of(at(*e, {"name"}));
+      const std::string unit = text_of(at(*e, {"unit"}));
+      Cell cell;
+      cell.href = href;
+      for (const auto& c : controllers) {
+        const json& sides = at(j, {"breaking_points", c.c_str(), name.c_str()});
+        const std::optional<Break> lo = break_of(at(sides, {"low"}), -1.0), hi = break_of(at(sides, {"high"}), 1.0);
+        if (!lo || !hi) {
+          cell.unranked.push_back(c);
+          continue;
+        }
+        const double narrow = hi->level - lo->level, wide = hi->first_failing - lo->first_failing;
+        Standing st = standing(c, 0, -narrow, level_text(*lo) + " to " + level_text(*hi), unit);
+        st.range = std::make_pair(-wide, -narrow);
+        st.half_open = true;
+        st.sides = {{-lo->level, -lo->first_failing}, {hi->level, hi->first_failing}};
+        st.censored = {lo->censored, hi->censored};
+        cell.ranked.push_back(std::move(st));
+      }
+      rank(cell);
+      if (!cell.ranked.empty() || !cell.unranked.empty())
+        g.row("widest " + text_of(at(*e, {"label"}), name) + " range passed",
+              "from the low side's breaking point to the high side's (*: every level passed); no clear leader when the "
+              "leader's range is not wider than the runner-up's could be (up to its first failing levels)")
+            .cells[s.preset] = std::move(cell);
+    }
+  }
+  for (const auto& k : order)
+    if (!by[k].rows.empty()) groups.push_back(std::move(by[k]));
+}
+
+// The section the page opens with: one table, a row per headline, a column per preset.
+std::string glance_html(const std::vector<GlanceGroup>& groups) {
+  std::vector<std::string> presets;
+  for (const auto& g : groups)
+    for (const auto& r : g.rows)
+      for (const auto& [p, c] : r.cells)
+        if (std::find(presets.begin(), presets.end(), p) == presets.end()) presets.push_back(p);
+  if (presets.empty()) return "";
+  std::sort(presets.begin(), presets.end(),
+            [](const std::string& a, const std::string& b) { return preset_key(fs::path(a)) < preset_key(fs::path(b)); });
+  std::string h = "<section id=\"glance\">\n<h2>At a glance: who leads</h2>\n"
+                  "<p class=\"note\">Each cell: <span class=\"leader\">leader</span> (value) &mdash; runner-up (value). "
+                  "Click a leader for its table; hover over a cell for the whole ranking, over a row for its definition.</p>\n"
+                  "<div class=\"table-wrap\"><table class=\"glance\">\n<thead><tr><th>row</th>";
+  for (const auto& p : presets) h += fmt::format("<th>preset <code>{}</code></th>", esc(p));
+  h += "</tr></thead>\n<tbody>\n";
+  for (const auto& g : groups) {
+    h += fmt::format("<tr class=\"group\"><th colspan=\"{}\">{}</th></tr>\n", presets.size() + 1, esc(g.title));
+    for (const auto& r : g.rows) {
+      // A unit every value of the row has is said once, in the row's heading.
+      std::set<std::string> units;
+      for (const auto& [p, c] : r.cells)
+        for (const auto& s : c.ranked) units.insert(s.unit);
+      const bool shared = units.size() == 1 && !units.begin()->empty();
+      h += fmt::format("<tr><th class=\"row\" title=\"{}\">{}{}</th>", esc(r.definition), esc(r.label),
+                       shared ? " [" + esc(*units.begin()) + "]" : "");
+      for (const auto& p : presets) {
+        const auto it = r.cells.find(p);
+        h += it == r.cells.end() ? "<td class=\"glance-cell\">-</td>" : cell_html(it->second, !shared);
+      }
+      h += "</tr>\n";
+    }
+  }
+  return h + "</tbody></table></div>\n"
+             "<p class=\"note\">Computed by this page from the JSON the commands wrote (table4.json, tuning.json, "
+             "stress.json). <span class=\"no-clear\">no clear leader</span>: the two are equal, or their intervals "
+             "overlap: for stress scores their Wilson 95 % intervals; for a breaking point the range between the last "
+             "passing and the first failing level of the ladder. Table 4 (one run each) and the fronts (test-seed means) "
+             "give no interval. <code>*</code>: every level of the ladder passed. A controller whose run failed, or that "
+             "has no value, is not ranked.</p>\n</section>\n";
+}
+
 }  // namespace
 
 ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
@@ -798,9 +1424,10 @@ ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
   if (!fs::is_regular_file(o.chart_js, ec))
     throw ConfigError(o.chart_js + ": Chart.js not found: install Debian's libjs-chart.js (scripts/setup.sh does)");
   const Found found = scan(results, out);
-  if (found.table_sets.empty() && found.runs.empty() && found.tunings.empty() && found.sweeps.empty() && found.videos.empty())
-    throw ConfigError(results.string() + ": holds no ipbench output (table4.json, metrics.json, tuning.json, runs.json "
-                      "or a rendered .mp4 with its .json)");
+  if (found.table_sets.empty() && found.runs.empty() && found.tunings.empty() && found.sweeps.empty() && found.videos.empty() &&
+      found.stresses.empty())
+    throw ConfigError(results.string() + ": holds no ipbench output (table4.json, metrics.json, tuning.json, runs.json, "
+                      "stress.json or a rendered .mp4 with its .json)");
   // Checked, locked and staged before anything is read into it; a folder that is not a report is never replaced.
   outputs::OutputFolder folder(out.string(), "index.html");
   Site site(results, out);
@@ -824,8 +1451,23 @@ ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
   sum.runs = static_cast<int>(found.runs.size());
   tuning_section(site, found.tunings, sum.figures);
   sum.tunings = static_cast<int>(found.tunings.size());
+  const std::vector<StressOut> stresses = read_stresses(found.stresses);
+  stress_section(site, stresses, sum.figures);
+  sum.stresses = static_cast<int>(stresses.size());
   sweep_section(site, found.sweeps, sum.figures);
   sum.sweeps = static_cast<int>(found.sweeps.size());
+  {
+    // The page opens with who leads which row, computed from the same outputs as the sections below.
+    std::vector<GlanceGroup> groups;
+    glance_table4(groups, found);
+    glance_tuned(groups, found.tunings);
+    glance_stress(groups, site, stresses);
+    const std::string glance = glance_html(groups);
+    if (!glance.empty()) {
+      site.html.insert(0, glance);
+      site.toc.insert(site.toc.begin(), {"glance", "At a glance"});
+    }
+  }
 
   const json me = outputs::provenance_json();
   // Without --out, as every output's command: where a site is written does not change what it says.
@@ -864,8 +1506,8 @@ ReportSummary write_report(const ReportOptions& o, std::ostream& log) {
   for (const auto& [rel, source] : site.copies()) folder.write(rel, read_text(source));
   folder.commit();
   sum.index = (out / "index.html").string();
-  log << fmt::format("report: {} tables, {} figures, {} runs, {} videos, {} tunings, {} sweeps -> {}\n", sum.tables, sum.figures,
-                     sum.runs, sum.videos, sum.tunings, sum.sweeps, sum.index);
+  log << fmt::format("report: {} tables, {} figures, {} runs, {} videos, {} tunings, {} sweeps, {} stresses -> {}\n", sum.tables,
+                     sum.figures, sum.runs, sum.videos, sum.tunings, sum.sweeps, sum.stresses, sum.index);
   return sum;
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // `ipbench report`: a static site (index.html, styles, scripts, data and copies of the files it shows) made from
-// the outputs the other commands wrote under a results folder: Table 4 (paper beside ours, the best of each row
-// marked), the figures, interactive trace plots (Chart.js from Debian's libjs-chart.js, copied in with its
-// licence), the comparison videos, tuning results and sweeps. It needs no network and no server: every byte it
-// shows is inside the site, so it opens from file:// and can be moved or archived as one folder (docs/report.md).
+// the outputs the other commands wrote under a results folder. It opens with who leads which row per preset
+// (Table 4, the tuned fronts, stress), computed from their JSON; then Table 4 (paper beside ours, the best of each
+// row marked), the figures, interactive trace plots (Chart.js from Debian's libjs-chart.js, copied in with its
+// licence), the comparison videos, tuning results, stress studies and sweeps. It needs no network and no server:
+// every byte it shows is inside the site, so it opens from file:// and can be moved or archived as one folder
+// (docs/report.md).
 #include <ostream>
 #include <string>
 
@@ -26,6 +28,7 @@ struct ReportSummary {
   int videos = 0;    ///< `ipbench render` videos
   int tunings = 0;   ///< `ipbench tune` folders
   int sweeps = 0;    ///< `ipbench sweep` folders
+  int stresses = 0;  ///< `ipbench stress` folders (stress.json)
   std::string index; ///< the final path of index.html
 };
 

@@ -8,7 +8,12 @@ namespace ipbench::stats {
 
 std::pair<double, double> wilson_interval(int successes, int trials, double z) {
   if (trials <= 0) return {0.0, 1.0};
-  const double n = trials, p = static_cast<double>(successes) / n, z2 = z * z;
+  return wilson_interval_share(static_cast<double>(successes) / trials, trials, z);
+}
+
+std::pair<double, double> wilson_interval_share(double p, double n, double z) {
+  if (!(n > 0)) return {0.0, 1.0};
+  const double z2 = z * z;
   const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
   const double half = z / (1 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n));
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};

@@ -42,7 +42,13 @@ Shard parse_shard(const std::string& text) {
   return s;
 }
 
+void StudyKey::pin() {
+  pinned_ = json();
+  pinned_ = identity();
+}
+
 json StudyKey::identity() const {
+  if (!pinned_.is_null()) return pinned_;
   const json p = outputs::provenance_json();
   json plugin_sha256 = json::object();
   for (const auto& [name, f] : plugins.items()) plugin_sha256[name] = f.value("sha256", json());
@@ -194,6 +200,16 @@ void check_plugins(const MergedShards& shards, const json& now) {
     if (!now.contains(name))
       throw ConfigError(shards.files.front().string() + ": the shards ran plugin controller '" + name +
                         "', which the merge did not load; pass the same --plugin as the shards");
+}
+
+bool report_faults(const Records& records, const std::string& kind, std::ostream& log) {
+  int faults = 0;
+  std::string first;
+  for (const auto& [id, m] : records)
+    if (is_fault(m) && faults++ == 0)
+      first = id + ": " + m.value("failure_reason", std::string()) + ": " + m.value("failure_detail", std::string());
+  if (faults) log << kind << ": " << faults << " runs failed by their controller's own fault, first " << first << "\n";
+  return faults > 0;
 }
 
 void check_complete(const std::vector<std::string>& ids, const Records& records) {

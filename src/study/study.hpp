@@ -46,6 +46,14 @@ struct StudyKey {
   nlohmann::json source;
   /// kind, spec, overrides, each plugin's SHA-256 and the ipbench revision (and whether its tree was dirty) as one JSON object.
   nlohmann::json identity() const;
+  /// Computes identity() once and returns that from now on: a study of many run_study calls (stress rounds) keeps
+  /// one identity even when the source tree is committed while it runs.
+  void pin();
+
+ private:
+  nlohmann::json pinned_;
+
+ public:
 };
 
 /// How a study's items run.
@@ -115,6 +123,10 @@ std::string shard_kind(const std::string& dir);
 /// ConfigError "LIBRARY: the plugin library of 'NAME' changed since the shards ran (SHA-256 ... in the shards, ...
 /// now)" unless the plugins the merge loaded now (`now`, host::plugin_fingerprints) are the ones the shards recorded.
 void check_plugins(const MergedShards& shards, const nlohmann::json& now);
+
+/// One log line "KIND: N runs failed by their controller's own fault, first ID: REASON: DETAIL" when any record is a
+/// fault of the controller (record.hpp: is_fault); true when there were any (the command's exit code 1).
+bool report_faults(const Records& records, const std::string& kind, std::ostream& log);
 
 /// Checks that every id of the plan has a record; ConfigError naming the first missing one otherwise.
 void check_complete(const std::vector<std::string>& ids, const Records& records);

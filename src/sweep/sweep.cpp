@@ -679,14 +679,7 @@ std::string default_out(const SweepOptions& o) {
 }
 
 bool any_fault(const std::map<std::string, json>& results, std::ostream& log) {
-  int faults = 0;
-  std::string first;
-  for (const auto& [id, m] : results)
-    if (study::is_fault(m) && faults++ == 0)
-      first = id + ": " + m.value(key(MetricId::failure_reason), std::string()) + ": " +
-              m.value(key(MetricId::failure_detail), std::string());
-  if (faults) log << "sweep: " << faults << " runs failed by their controller's own fault, first " << first << "\n";
-  return faults > 0;
+  return study::report_faults(results, "sweep", log);
 }
 
 json plugin_fingerprints(const SweepPlan& plan, const std::vector<std::string>& plugins) {

@@ -49,6 +49,9 @@ struct Table4Plan {
   bool columns_tuned = false;  ///< the columns use tuned blocks (--tuned)
   /// --tuned or --tuning-tables: the equal-budget tables table4.md shows under each preset's table.
   std::map<std::string, TuningTables> tuning_tables;
+  /// --stress DIR: each preset's stress.json (`ipbench stress`, DIR/<preset>/), whose breaking points become rows.
+  std::map<std::string, nlohmann::json> stress;
+  std::map<std::string, std::string> stress_from;
   /// The options of the table4 command line that decide the tables (provenance "command" adds --preset P);
   /// --jobs, --shard, --resume, --out and --isolation are not among them.
   std::vector<std::string> command_options;

@@ -120,7 +120,8 @@ std::string table_caption(const sim::Scenario& base, const std::string& preset) 
 }
 
 std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, const std::string& preset,
-                            const std::vector<std::string>& controllers, const std::map<std::string, json>& results) {
+                            const std::vector<std::string>& controllers, const std::map<std::string, json>& results,
+                            const json* stress) {
   auto get = [&](const std::string& c, Task t, int i) -> const json& {
     return results.at(Item{preset, c, t, i}.id());
   };
@@ -265,6 +266,52 @@ std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, c
   add_metric(name_of(MetricId::control_energy), MetricId::control_energy, "", Task::nominal, 0);
   add_metric(name_of(MetricId::max_abs_u), MetricId::max_abs_u, "", Task::nominal, 0, "",
              "base scenario: the largest abs(u) the controller commanded");
+  if (stress) {
+    // From `ipbench stress` (its stress.json): a breaking point is the largest level of a ladder whose success share
+    // stays >= the threshold there and at every level between it and nominal; ">= L": every level passed.
+    const json& bp = stress->at("breaking_points");
+    const std::string how = fmt::format("ipbench stress on {}: {} seeds a level, share >= {:g}", stress->value("scenario", std::string()),
+                                        stress->at("seeds").at("count").get<int>(), stress->at("threshold").get<double>());
+    auto breaking = [&](const std::string& effect, const std::string& side) {
+      return [&, effect, side](const std::string& c) -> json {
+        if (!bp.contains(c) || !bp[c].contains(effect) || !bp[c][effect].contains(side)) return nullptr;
+        const json& b = bp[c][effect][side];
+        if (!b.value("nominal_passed", false)) return "none";
+        if (b.value("level_text", std::string()) == "nominal") return 0.0;
+        if (b.value("every_level_passed", false)) return (side == "low" ? "<= " : ">= ") + b.value("level_text", std::string());
+        return b.at("level");
+      };
+    };
+    auto has_effect = [&](const std::string& effect) {
+      for (const auto& e : stress->at("effects"))
+        if (e.value("name", std::string()) == effect) return true;
+      return false;
+    };
+    if (has_effect("input_delay")) {
+      add("stress_breaking_input_delay_ms", "stress: breaking input delay", "ms", "", breaking("input_delay", "up"));
+      define(Better::higher, "the largest input delay (ladder, then bisection on the 1 ms grid) at which the controller, designed without it, still succeeds (" + how + "); none: the nominal scenario fails the criterion");
+    }
+    for (const auto& [effect, name] : {std::pair<std::string, std::string>{"pole_mass", "pole mass"}, {"cart_mass", "cart mass"}}) {
+      if (!has_effect(effect)) continue;
+      add("stress_breaking_" + effect + "_low_percent", "stress: breaking " + name + " error, lighter", "%", "", breaking(effect, "low"));
+      define(Better::lower, "the lightest " + name + " (error against the design's, ladder then bisection) the controller still succeeds with (" + how + ")");
+      add("stress_breaking_" + effect + "_high_percent", "stress: breaking " + name + " error, heavier", "%", "", breaking(effect, "high"));
+      define(Better::higher, "the heaviest " + name + " (error against the design's) the controller still succeeds with (" + how + ")");
+    }
+    const json& scores = stress->at("scores");
+    auto score = [&](int which) {
+      return [&, which](const std::string& c) -> json {
+        if (!scores.contains(c)) return nullptr;
+        return which < 0 ? scores[c].at("score") : scores[c].at("score_wilson95").at(static_cast<std::size_t>(which));
+      };
+    };
+    add("stress_score", "stress: score (mean over categories of the success share)", "", "", score(-1));
+    define(Better::higher, "double_pendulum's robustness score over every effect of the stress (" + how + "), a level beyond a breaking point counting as failed runs");
+    add("stress_score_wilson95_low", "stress: score, 95 % interval, lower end", "", "", score(0));
+    define(Better::none, "Wilson's interval at the stratified mean's effective sample size (docs/stress.md)");
+    add("stress_score_wilson95_high", "stress: score, 95 % interval, upper end", "", "", score(1));
+    define(Better::none, "upper end of the score's interval");
+  }
   return rows;
 }
 

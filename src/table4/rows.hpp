@@ -26,9 +26,12 @@ struct Row {
   Better better = Better::none;
 };
 
-/// Rows of one preset; `results` maps item ids to the items' JSON (all the preset's items must be there).
+/// Rows of one preset; `results` maps item ids to the items' JSON (all the preset's items must be there). `stress`,
+/// when given, is the preset's stress.json (`ipbench stress`, read by the command): its breaking input delay, mass
+/// errors and score become rows.
 std::vector<Row> build_rows(const Table4Spec& spec, const sim::Scenario& base, const std::string& preset,
-                            const std::vector<std::string>& controllers, const std::map<std::string, nlohmann::json>& results);
+                            const std::vector<std::string>& controllers, const std::map<std::string, nlohmann::json>& results,
+                            const nlohmann::json* stress = nullptr);
 
 /// The caption under which the rows are printed: plant, disturbance, noise, metric definitions.
 std::string table_caption(const sim::Scenario& base, const std::string& preset);

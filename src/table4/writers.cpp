@@ -142,7 +142,9 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   const std::vector<std::string>& controllers = o.plan.controllers;
   const engine::Experiment& ex = o.runner.preset(o.preset);
   const sim::Scenario& base = ex.scenario();
-  const std::vector<Row> rows = build_rows(spec, base, o.preset, controllers, o.results);
+  const auto stress = o.plan.stress.find(o.preset);
+  const std::vector<Row> rows =
+      build_rows(spec, base, o.preset, controllers, o.results, stress == o.plan.stress.end() ? nullptr : &stress->second);
   std::string caption = table_caption(base, o.preset);
   if (o.plan.columns_tuned)
     caption += " Controllers: the blocks tuned by `ipbench tune` in " + o.plan.tuned_from.at(o.preset) +
@@ -175,6 +177,10 @@ void write_preset(const PresetOutput& o, std::ostream& log) {
   json provenance = outputs::provenance_json();
   provenance["plugins"] = host::plugin_fingerprints(o.plan.catalog);
   if (o.plan.columns_tuned) provenance["tuned_from"] = o.plan.tuned_from.at(o.preset);
+  if (stress != o.plan.stress.end()) {
+    provenance["stress_from"] = o.plan.stress_from.at(o.preset);
+    provenance["stress_revision"] = stress->second.at("provenance").value("git_revision", json());
+  }
   std::vector<std::string> words{"ipbench", "table4", "--preset", o.preset};
   words.insert(words.end(), o.plan.command_options.begin(), o.plan.command_options.end());
   provenance["command"] = outputs::shell_line(words);

@@ -21,6 +21,7 @@ const char* kDefaults = R"(
 poles: [-2.0, -3.0, -4.0, -5.0]   # closed-loop poles of the continuous full-state design [1/s]
 discrete_report: false            # report the gain as a discrete controller at the control period
 compensates_delays: false         # what its design report declares (ABI 2.2)
+segfault_above_theta_rad: .inf    # dies from SIGSEGV once abs(theta) exceeds this (tests/stress: a crash at one level)
 )";
 
 class TrueStateFeedback final : public ipbench::Controller {
@@ -33,6 +34,7 @@ class TrueStateFeedback final : public ipbench::Controller {
     const Eigen::MatrixXd poles = block.get_matrix("poles", 1, 4);
     discrete_ = block.get_bool("discrete_report", false);
     compensates_ = block.get_bool("compensates_delays", false);
+    segfault_above_ = block.get_double("segfault_above_theta_rad", ipbench::Range::positive().allowing_infinity());
     block.finish();
     // ABI 2.2: the chain between controller and plant, echoed as one row [in_min, in_max, computation, delays, resolutions].
     const int q = static_cast<int>(ctx.output_names.size());
@@ -61,6 +63,10 @@ class TrueStateFeedback final : public ipbench::Controller {
   void reset() override {}
   ipbench::StepStatus compute(const ipbench::StepInput& in, double& u) override {
     const double* s = in.true_state;  // read without a null check, as a careless full-state plugin would
+    if (std::abs(s[2]) > segfault_above_) {
+      volatile int* nowhere = nullptr;
+      *nowhere = 1;  // a real segmentation fault, as a buggy plugin would have
+    }
     u = -(K_(0) * (s[0] - in.x_ref_m) + K_(1) * s[1] + K_(2) * s[2] + K_(3) * s[3]);
     return std::isfinite(u) ? ipbench::StepStatus::ok : ipbench::StepStatus::failed;
   }
@@ -90,6 +96,7 @@ class TrueStateFeedback final : public ipbench::Controller {
   double period_s_ = 0.01;
   bool discrete_ = false;
   bool compensates_ = false;
+  double segfault_above_ = INFINITY;
   Eigen::MatrixXd model_A_, output_matrix_, chain_;
   std::vector<std::string> state_names_;
 };

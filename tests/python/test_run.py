@@ -175,3 +175,21 @@ def test_sweep_writes_the_same_files_as_the_cli(tmp_path):
         ipbench.sweep(bad, out=tmp_path / "never")
     assert e.value.line == 3 and e.value.file == str(bad)
     assert not (tmp_path / "never").exists()
+
+
+def test_stress_writes_the_same_files_as_the_cli(tmp_path):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("seeds: {count: 2, batch: 2}\nonly: [input_delay]\ncategories: [delay]\n"
+                    "effects:\n  input_delay: {levels: [10, 30], refine: 0}\n")
+    args = [str(IMPULSE), "--spec", str(spec), "--preset", "ctms", "--controller", "lqr", "--controller", "pid"]
+    code, _, _ = run_cli("stress", *args, "--out", str(tmp_path / "cli"))
+    assert code == 0
+    r = ipbench.stress(IMPULSE, spec=spec, preset="ctms", controllers=["lqr", "pid"], out=tmp_path / "py")
+    assert r.code == 0 and r.out == str(tmp_path / "py") and r.failed == {}
+    for name in ["stress.csv", "stress.json", "breaking_points.csv", "summary.md", "stress_input_delay.png"]:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    points = read_json(tmp_path / "py" / "stress.json")["breaking_points"]
+    assert set(points) == {"lqr", "pid"} and "input_delay" in points["lqr"]
+    with pytest.raises(ipbench.ScenarioError):
+        ipbench.stress(IMPULSE, spec=spec, preset="ctms", controllers=["no_such_controller"], out=tmp_path / "never")
+    assert not (tmp_path / "never").exists()

@@ -60,7 +60,8 @@ TEST(NoAllocation, ClosedLoopStepWithKfmpcAllocatesNothing) {
 TEST(NoAllocation, ClosedLoopStepWithLqrAndKalmanAllocatesNothing) {
   sim::ScenarioOverrides o;
   o.set = {"disturbances=[{type: pulse, start_s: 0.1, duration_s: 0.1, amplitude_N: 1.0}, "
-           "{type: stochastic, intensity_N2ps: 0.01}, {type: impulse, time_s: 0.3, impulse_Ns: 0.01}]"};
+           "{type: stochastic, intensity_N2ps: 0.01}, {type: impulse, time_s: 0.3, impulse_Ns: 0.01}, "
+           "{type: pulse_train, start_s: 0.5, rate_per_s: 4, amplitude_N: 0.3, width_min_s: 0.02, width_max_s: 0.4}]"};
   const sim::Scenario s = ipbench::test::scenario_from(ipbench::test::kImpulseYaml, o);
   sim::Scenario with_lqr = s;
   with_lqr.controllers = {sim::ControllerEntry{"lqr", "lqr", YAML::Node()}};
@@ -88,9 +89,11 @@ TEST(NoAllocation, ClosedLoopStepThroughTheSignalChainAllocatesNothing) {
   // per-output measurement delay and quantization, with noise; the queue and history were sized at construction.
   sim::ScenarioOverrides o;
   o.set = {"control.input_delay_s=0.004", "control.input_delay_max_s=0.031", "control.computation_delay=true",
-           "sensors.delay_s={x: 0.002, theta: 0.005}", "sensors.resolution={x: 0.0001, theta: 0.0015}"};
+           "sensors.delay_s={x: 0.002, theta: 0.005}", "sensors.resolution={x: 0.0001, theta: 0.0015}",
+           "control.actuator_lag_s=0.005"};
   const sim::Scenario s = ipbench::test::scenario_from(ipbench::test::kImpulseYaml, o);
   ASSERT_TRUE(s.input_chain.delayed());
+  ASSERT_TRUE(s.input_chain.lagged());
   bool failed = true;
   EXPECT_EQ(allocations_while_stepping(s, "lqr", {}, &failed), 0);
   EXPECT_FALSE(failed);
@@ -103,6 +106,21 @@ TEST(NoAllocation, ClosedLoopStepThroughAnMjcfActuatorAllocatesNothing) {
   o.controllers = {"lqr"};
   const sim::Scenario s = sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/dm_control_cartpole.yaml", o);
   ASSERT_TRUE(s.plant.actuator.has_value());
+  bool failed = true;
+  EXPECT_EQ(allocations_while_stepping(s, "lqr", {}, &failed), 0);
+  EXPECT_FALSE(failed);
+}
+
+TEST(NoAllocation, ClosedLoopStepOnTheIp02WithLagPulseTrainAndMotorFactorsAllocatesNothing) {
+  // The robustness keys of the plant side together on the voltage-driven preset: actuator lag on its volts, a random
+  // pulse train (prepared before the run), a hotter, weaker motor.
+  sim::ScenarioOverrides o;
+  o.preset = "ip02";
+  o.set = {"control.actuator_lag_s=0.004", "plant.motor_resistance_factor=1.2", "plant.motor_constant_factor=0.9",
+           "disturbances=[{type: pulse_train, start_s: 0.2, rate_per_s: 3, amplitude_N: 0.5, width_min_s: 0.02, "
+           "width_max_s: 0.1}]"};
+  const sim::Scenario s = ipbench::test::scenario_from(ipbench::test::kImpulseYaml, o);
+  ASSERT_FALSE(s.disturbances.items()[0].pulse_start_s.empty());
   bool failed = true;
   EXPECT_EQ(allocations_while_stepping(s, "lqr", {}, &failed), 0);
   EXPECT_FALSE(failed);

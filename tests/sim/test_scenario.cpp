@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "engine/experiment.hpp"
 #include "sim/simulation.hpp"
 #include "test_helpers.hpp"
 
@@ -222,4 +223,53 @@ TEST(Scenario, ARunWhoseTraceOutgrowsTraceMemoryIsRefusedAtLoad) {
   EXPECT_EQ(sim::run_memory_bytes(thinned), sim::run_memory_bytes(s));
   EXPECT_NE(error_of("control: {trace_memory_MiB: 0}\ncontrollers: {lqr: {}}\n").find("control.trace_memory_MiB: expected"),
             std::string::npos);
+}
+
+TEST(Scenario, MotorFactorsReachTheDesignModelAndNeedAMotor) {
+  // The IP02 preset: the design model (a linearization of the loaded mjModel) sees the changed motor, B per volt
+  // x c / f, as the motor's gain Kg Kt / (Rm r) says.
+  auto design_B = [](const std::vector<std::string>& sets) {
+    sim::ScenarioOverrides o;
+    o.preset = "ip02";
+    o.set = sets;
+    return engine::Experiment::plant_only(scenario_from(ipbench::test::kImpulseYaml, o)).context().plant.B;
+  };
+  const Eigen::MatrixXd nominal = design_B({});
+  const Eigen::MatrixXd changed = design_B({"plant.motor_resistance_factor=2", "plant.motor_constant_factor=1.5"});
+  for (int i : {1, 3}) EXPECT_NEAR(changed(i, 0), nominal(i, 0) * 1.5 / 2.0, 1e-9 * std::abs(nominal(i, 0))) << i;
+  sim::ScenarioOverrides echo;
+  echo.preset = "ip02";
+  echo.set = {"plant.motor_constant_factor=1.5"};
+  const sim::Scenario s = scenario_from(ipbench::test::kImpulseYaml, echo);
+  EXPECT_EQ(s.resolved["plant"]["motor_constant_factor"].as<double>(), 1.5);
+  EXPECT_EQ(s.resolved["plant"]["motor_resistance_factor"].as<double>(), 1.0);
+  // Without plant.actuator there is no motor: refused with the file, line and key.
+  EXPECT_EQ(error_of("name: t\nplant:\n  preset: paper\n  motor_resistance_factor: 2\ncontrollers: {lqr: {}}\n"),
+            "bad.yaml:4: plant.motor_resistance_factor: expected 1 without plant.actuator: it scales the motor behind the "
+            "actuator (e.g. plant.preset ip02), and u drives none here, got '2'");
+  sim::ScenarioOverrides o;
+  o.set = {"plant.motor_constant_factor=0.5"};
+  EXPECT_NE(error_of("name: t\ncontrollers: {lqr: {}}\n", o).find("--set plant.motor_constant_factor: expected 1 without"),
+            std::string::npos);
+  for (const std::string bad : {"0", "-1", ".inf", "strong"}) {
+    o.set = {"plant.motor_constant_factor=" + bad};
+    o.preset = "ip02";
+    EXPECT_NE(error_of("name: t\ncontrollers: {lqr: {}}\n", o).find("--set plant.motor_constant_factor: expected a"),
+              std::string::npos)
+        << bad;
+  }
+  // A force motor (dm_control's, no back-EMF) is not one: refused when the model is loaded, naming the key.
+  sim::ScenarioOverrides dm;
+  dm.controllers = {"lqr"};
+  dm.set = {"plant.motor_resistance_factor=2"};
+  try {
+    (void)engine::Experiment::plant_only(
+        sim::load_scenario(std::string(IPBENCH_SOURCE_DIR) + "/scenarios/dm_control_cartpole.yaml", dm));
+    ADD_FAILURE() << "a factor on a force motor was accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("dm_control_cartpole.yaml: plant: "), std::string::npos) << m;
+    EXPECT_NE(m.find("plant.motor_resistance_factor = 2: needs plant.actuator 'slide' to be a DC motor"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
 }

@@ -4,6 +4,8 @@
 // the seed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <set>
@@ -12,6 +14,7 @@
 
 #include "engine/experiment.hpp"
 #include "host/catalog.hpp"
+#include "outputs/writers.hpp"
 #include "sim/simulation.hpp"
 #include "test_helpers.hpp"
 
@@ -332,4 +335,165 @@ TEST(SignalChain, TheContextTellsControllersTheChain) {
   EXPECT_EQ(plain.context().input_delay_max_s, 0.0);
   EXPECT_FALSE(plain.context().computation_delay);
   EXPECT_EQ(engine::uncompensated_delays(plain.scenario()), "");
+}
+
+namespace {
+
+// Returns the same u at every tick: a step of u from rest at t = 0.
+class ConstantController final : public Controller {
+ public:
+  explicit ConstantController(double u) : u_(u) {}
+  void configure(ConfigBlock&, const ControllerContext&) override {}
+  void reset() override {}
+  StepStatus compute(const StepInput&, double& u_N) override {
+    u_N = u_;
+    return StepStatus::ok;
+  }
+  DesignReport design_report() const override { return {}; }
+
+ private:
+  double u_;
+};
+
+// A short open-loop run of the constant controller with the sets, on the paper plant or the IP02 (volts).
+sim::RunResult constant_run(double u, const std::vector<std::string>& sets, const char* preset = "paper") {
+  sim::ScenarioOverrides o;
+  o.set = sets;
+  o.set.push_back("duration_s=0.3");
+  o.set.push_back("metrics.steady_window_s=0.1");
+  o.preset = preset;
+  const engine::Experiment ex = engine::Experiment::plant_only(test::scenario_from(kOpenLoopYaml, o));
+  ConstantController c(u);
+  sim::ClosedLoop loop(ex.model(), ex.scenario(), c);
+  return loop.run();
+}
+
+// Drives the scenario's plant directly (no ClosedLoop) with u_k at step k and returns the state after every step: an
+// independent account of what the plant does under a given input sequence.
+std::vector<std::array<double, 4>> drive_plant(const char* preset, const std::vector<double>& u) {
+  sim::ScenarioOverrides o;
+  o.preset = preset;
+  const engine::Experiment ex = engine::Experiment::plant_only(test::scenario_from(kOpenLoopYaml, o));
+  plant::CartPoleData data(ex.model());
+  data.reset({0, 0, 0, 0});
+  std::vector<std::array<double, 4>> states;
+  for (const double uk : u) {
+    states.push_back(data.state());
+    data.set_forces(uk, 0.0);
+    EXPECT_TRUE(data.step());
+  }
+  return states;
+}
+
+}  // namespace
+
+TEST(SignalChain, ActuatorLagTakesAStepOfUFromRestAsOneMinusExpOfMinusTOverTau) {
+  // Force-driven (paper, N) and voltage-driven (ip02, V): the lag acts on u in its own unit either way. tau need not
+  // be a whole number of physics steps.
+  for (const char* preset : {"paper", "ip02"}) {
+    for (const double tau : {0.02, 0.0137}) {
+      const double u = 0.5;
+      const sim::RunResult r = constant_run(u, {"control.actuator_lag_s=" + std::to_string(tau)}, preset);
+      ASSERT_EQ(r.failure, sim::FailureReason::none) << preset << ": " << r.failure_detail;
+      ASSERT_EQ(r.rows, 300u);
+      const std::size_t cu = column(r, "u"), cmd = column(r, "u_cmd");
+      EXPECT_EQ(r.columns.back(), "u_cmd") << "a lag alone adds the u_cmd column";
+      std::vector<double> expected(r.rows);
+      for (std::size_t k = 0; k < r.rows; ++k) {
+        const double t = at(r, k, 0);
+        expected[k] = u * (1.0 - std::exp(-t / tau));  // a' = (u - a) / tau, a(0) = 0
+        ASSERT_NEAR(at(r, k, cu), expected[k], 1e-9) << preset << " tau " << tau << " step " << k;
+        ASSERT_EQ(at(r, k, cmd), u) << "u_cmd is the computed u";
+      }
+      EXPECT_EQ(at(r, 0, cu), 0.0) << "u starts from rest";
+      // The plant got exactly that u: MuJoCo driven directly with the analytic lag follows the same path.
+      const auto states = drive_plant(preset, expected);
+      for (std::size_t k = 0; k < r.rows; ++k)
+        for (int i = 0; i < 4; ++i)
+          ASSERT_NEAR(at(r, k, 1 + i), states[k][i], 1e-9) << preset << " step " << k << " state " << i;
+      EXPECT_GT(std::abs(states.back()[0]), 1e-4) << "the input moved the cart";
+      // The metrics' u is the applied (lagged) u, as it was the applied one before the lag.
+      double peak = 0.0, energy = 0.0;
+      for (const double v : expected) {
+        peak = std::max(peak, std::abs(v));
+        energy += v * v * 0.001;
+      }
+      EXPECT_NEAR(r.metrics.max_abs_u, peak, 1e-9);
+      EXPECT_NEAR(r.metrics.control_energy, energy, 1e-9);
+      EXPECT_NEAR(r.metrics.total_variation_u, expected.back(), 1e-9) << "a rises monotonically from 0";
+      EXPECT_LT(r.metrics.max_abs_u, u);
+    }
+  }
+}
+
+TEST(SignalChain, ActuatorLagActsAfterSaturationAndTheInputDelay) {
+  // 0.5 saturated at 0.3, 20 ms late: the plant gets 0.3 (1 - exp(-(t - 0.02) / tau)) from t = 0.02 s, 0 before.
+  const double tau = 0.03, u_max = 0.3, delay = 0.02;
+  const sim::RunResult r = constant_run(0.5, {"control.actuator_lag_s=0.03", "control.u_max=0.3", "control.input_delay_s=0.02"});
+  ASSERT_EQ(r.failure, sim::FailureReason::none) << r.failure_detail;
+  const std::size_t cu = column(r, "u");
+  for (std::size_t k = 0; k < r.rows; ++k) {
+    const double t = at(r, k, 0);
+    const double expected = k < 20 ? 0.0 : u_max * (1.0 - std::exp(-(t - delay) / tau));
+    ASSERT_NEAR(at(r, k, cu), expected, 1e-9) << "step " << k;
+    ASSERT_EQ(at(r, k, column(r, "u_cmd")), u_max) << "u_cmd is saturated";
+  }
+}
+
+TEST(SignalChain, ActuatorLagZeroIsBitIdenticalToNoKeyAndBadValuesAreRefused) {
+  // The closed loop of the 1 N pulse with noise, LQR: metrics.json, trace and columns alike.
+  auto run = [](const std::vector<std::string>& sets) {
+    sim::ScenarioOverrides o;
+    o.set = sets;
+    o.controllers = {"lqr"};
+    engine::Experiment ex = host::prepare_experiment(test::scenario_from(test::kImpulseYaml, o));
+    sim::ClosedLoop loop(ex.model(), ex.scenario(), *ex.controller(0).controller);
+    return loop.run();
+  };
+  const sim::RunResult plain = run({}), zero = run({"control.actuator_lag_s=0"});
+  ASSERT_EQ(plain.failure, sim::FailureReason::none);
+  EXPECT_EQ(outputs::metrics_json(zero).dump(), outputs::metrics_json(plain).dump());
+  EXPECT_EQ(zero.columns, plain.columns);
+  EXPECT_EQ(zero.data, plain.data);
+  EXPECT_EQ(plain.columns.back(), "x_ref");
+  // A lag changes the run (and the metrics of the applied u); the lagged loop still holds the pole.
+  const sim::RunResult lagged = run({"control.actuator_lag_s=0.01"});
+  EXPECT_EQ(lagged.failure, sim::FailureReason::none) << lagged.failure_detail;
+  EXPECT_NE(lagged.metrics.max_abs_theta_rad, plain.metrics.max_abs_theta_rad);
+
+  auto error_of = [](const std::string& set) -> std::string {
+    sim::ScenarioOverrides o;
+    o.set = {set};
+    try {
+      test::scenario_from(kOpenLoopYaml, o);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (const std::string bad : {"-0.01", ".inf", ".nan", "fast"})
+    EXPECT_EQ(error_of("control.actuator_lag_s=" + bad).rfind("--set control.actuator_lag_s: expected", 0), 0u)
+        << bad << ": " << error_of("control.actuator_lag_s=" + bad);
+  EXPECT_EQ(error_of("control.actuator_lag_s=0.0005"), "") << "any time constant, not whole steps";
+}
+
+TEST(SignalChain, APulseTrainLeavesTheSensorNoiseOfTheSeed) {
+  // The measured y minus the true state the trace logged is the noise: the same samples with a pulse train or without.
+  auto noise = [](const std::vector<std::string>& sets) {
+    sim::ScenarioOverrides o;
+    o.set = sets;
+    o.set.push_back("sensors.noise_std={x: 0.001, x_dot: 0.002, theta: 0.003, theta_dot: 0.004}");
+    const LoopRun r = run_with(o.set);
+    EXPECT_EQ(r.result.failure, sim::FailureReason::none) << r.result.failure_detail;
+    std::vector<double> n;
+    for (std::size_t tick = 0; tick < r.y.size(); ++tick)
+      for (std::size_t i = 0; i < 4; ++i) n.push_back(r.y[tick][i] - at(r.result, 10 * tick, 1 + i));
+    return std::make_pair(n, r.result);
+  };
+  const auto [plain, plain_run] = noise({});
+  const auto [with_train, train_run] =
+      noise({"disturbances=[{type: pulse_train, rate_per_s: 20, amplitude_N: 2, width_min_s: 0.01, width_max_s: 0.03}]"});
+  ASSERT_EQ(plain.size(), with_train.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) ASSERT_NEAR(with_train[k], plain[k], 1e-12) << k;  // y - s rounds
+  EXPECT_NE(train_run.data, plain_run.data) << "the train pushed the cart";
 }

@@ -4,8 +4,9 @@ small results folder of the C++ tests (ctest fixture site.results) and for the r
 Checked (tests/site/site_check.py): no console errors and no failed resource loads, every image decoded, every
 chart drawn with data, the video has a duration and presents frames, every link and anchor resolves, and a
 full-page screenshot is not blank and shows the table. Then what the page says, read from the DOM: every row of
-Table 4 has its definition linking to docs/table4.md#rows, the star sits on the best value of the row, and every
-table, figure, plot and video names the command and revision that made it. Python's ipbench.report writes the
+Table 4 has its definition linking to docs/table4.md#rows, the star sits on the best value of the row, every
+table, figure, plot and video names the command and revision that made it, and the page opens with its At-a-glance
+table (and, for the small folder, its stress figures decoded). Python's ipbench.report writes the
 same bytes as the program."""
 import json
 import os
@@ -56,9 +57,10 @@ def test_the_small_report_renders_in_chromium(driver, small_site):
     shot = os.path.join(SHOTS, "site_small.png")
     s = site_check.check_site(small_site, screenshot_path=shot, driver=driver)
     assert_clean(s)
-    assert s["tables"] >= 3  # Table 4, the run's metrics, the sweep's summary
-    # theta, x and u of the run and the sweep's metric against the pole mass
-    assert len(s["charts"]) == 4, s["charts"]
+    # At a glance, Table 4, the run's metrics, the tuning, the sweep's summary, two stress tables per stress folder
+    assert s["tables"] >= 9
+    # theta, x and u of the run, the tuning's front and the sweep's metric against the pole mass
+    assert len(s["charts"]) == 5, s["charts"]
     assert all(c["points"] >= 2 for c in s["charts"]), s["charts"]
     assert len(s["videos"]) == 1
     video = s["videos"][0]
@@ -126,7 +128,7 @@ def test_the_page_says_what_each_row_means_and_marks_the_best(driver, repo_site)
 
 def test_every_table_figure_plot_and_video_names_its_command_and_revision(driver, repo_site):
     made = dom(driver, repo_site, """
-        const blocks = Array.from(document.querySelectorAll('.preset, .run, .video, .tuning, .sweep'));
+        const blocks = Array.from(document.querySelectorAll('.preset, .run, .video, .tuning, .sweep, .stress'));
         const figures = Array.from(document.querySelectorAll('figure'));
         return {
           blocks: blocks.map(b => ({ id: b.id, text: (b.querySelector('.made') || {}).textContent || '' })),
@@ -138,6 +140,31 @@ def test_every_table_figure_plot_and_video_names_its_command_and_revision(driver
     assert len(made["figures"]) >= 6
     for caption in made["figures"]:
         assert "Made by ipbench " in caption and " at revision " in caption, caption
+
+
+def test_the_page_opens_with_who_leads_and_shows_the_stress_figures(driver, small_site):
+    seen = dom(driver, small_site, """
+        const glance = document.querySelector('main > section:first-child');
+        const r = glance.getBoundingClientRect();
+        const stress = Array.from(document.querySelectorAll('#stress .stress')).map(b => ({
+          id: b.id, kind: b.querySelector('.kind').textContent,
+          images: Array.from(b.querySelectorAll('figure img')).map(i => ({
+            src: i.getAttribute('src'), ok: i.complete && i.naturalWidth > 0 })),
+          captions: Array.from(b.querySelectorAll('figcaption')).map(f => f.textContent),
+          tables: b.querySelectorAll('table.stress-summary tbody tr').length }));
+        return { id: glance.id, top: r.top + window.scrollY, height: r.height, viewport: window.innerHeight,
+                 leaders: Array.from(glance.querySelectorAll('td[data-leader]')).map(td => td.dataset.leader),
+                 stress };""")
+    assert seen["id"] == "glance", seen
+    # It starts on the first screen and fits in one.
+    assert seen["top"] < seen["viewport"] / 2 and seen["height"] < seen["viewport"], seen
+    assert set(seen["leaders"]) <= {"lqr", "pid"} and len(seen["leaders"]) >= 8, seen["leaders"]
+    assert [b["kind"] for b in seen["stress"]] == ["defaults", "tuned controllers"], seen["stress"]
+    for b in seen["stress"]:
+        assert b["tables"] == 4, b  # lqr and pid in the breaking points' and in the scores' table
+        assert [os.path.basename(i["src"]) for i in b["images"]] == ["scores.png", "stress_input_delay.png"], b
+        assert all(i["ok"] for i in b["images"]), b
+        assert b["captions"][1].startswith("input delay [ms]"), b
 
 
 def test_python_report_writes_what_the_program_writes(tmp_path):

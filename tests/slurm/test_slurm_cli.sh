@@ -65,6 +65,10 @@ grep -qF -- "--sweep" "$work/sw.slurm/slurm/merge.sbatch" && fail "the sweep mer
 "$ipbench" slurm tune --tasks 2 --out tu --no-wait -- my_scenario.yaml --front >/dev/null 2>&1 || fail "tune --no-wait: exit $?"
 has "$work/tu.slurm/slurm/array.sbatch" "'tune' 'my_scenario.yaml' '--front' --jobs"
 has "$work/tu.slurm/slurm/merge.sbatch" "merge '$work/tu.slurm/shards' --out '$work/tu'"
+# stress: shards of ladders beside DIR; the merge concludes and writes the outputs.
+"$ipbench" slurm stress --tasks 2 --out st --no-wait -- my_scenario.yaml --preset ctms --seeds 4 >/dev/null 2>&1 || fail "stress --no-wait: exit $?"
+has "$work/st.slurm/slurm/array.sbatch" "'stress' 'my_scenario.yaml' '--preset' 'ctms' '--seeds' '4' --jobs"
+has "$work/st.slurm/slurm/merge.sbatch" "merge '$work/st.slurm/shards' --out '$work/st'"
 
 # Bad input: exit 2, one line, nothing written.
 bad() {

@@ -2,6 +2,7 @@
 // episode cost against integrals computed by hand on a synthetic trace.
 #include <gtest/gtest.h>
 
+#include "docs_table.hpp"
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -108,19 +109,8 @@ TEST(EpisodeScore, WithSeedRedrawsOnlyTheSeed) {
 
 // docs/tuning.md's table of defaults and src/tune/default.yaml stay in step: every leaf is documented with its value.
 TEST(TuningSpec, TheDocumentedDefaultsAreTheEmbeddedOnes) {
-  std::ifstream in(std::string(IPBENCH_SOURCE_DIR) + "/docs/tuning.md");
-  std::map<std::string, std::string> documented;
-  bool inside = false;
-  for (std::string line; std::getline(in, line);) {
-    if (line.find("<!-- tuning-defaults") != std::string::npos) inside = true;
-    if (line.find("<!-- /tuning-defaults") != std::string::npos) inside = false;
-    if (!inside || line.rfind("| `", 0) != 0) continue;
-    const auto k0 = line.find('`') + 1, k1 = line.find('`', k0);
-    const auto c0 = line.find('|', k1) + 1, c1 = line.find('|', c0);
-    std::string cell = line.substr(c0, c1 - c0);
-    cell = cell.substr(cell.find_first_not_of(' '), cell.find_last_not_of(' ') - cell.find_first_not_of(' ') + 1);
-    documented[line.substr(k0, k1 - k0)] = cell;
-  }
+  std::map<std::string, std::string> documented =
+      ipbench::test::documented_defaults(std::string(IPBENCH_SOURCE_DIR) + "/docs/tuning.md", "tuning-defaults");
   std::function<void(const YAML::Node&, const std::string&)> check = [&](const YAML::Node& n, const std::string& path) {
     for (const auto& kv : n) {
       const std::string key = path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar();

@@ -20,6 +20,8 @@ plant:
   cart_friction_N: ~
   hinge_friction_Nm: ~
   hinge_damping_Nmsprad: ~
+  motor_resistance_factor: 1
+  motor_constant_factor: 1
   hinge_sign: 1
   timestep_s: 0.001
   integrator: RK4
@@ -41,6 +43,7 @@ control:
   input_delay_s: 0
   input_delay_max_s: 0
   computation_delay: false
+  actuator_lag_s: 0
 sensors:
   outputs: [x, theta]
   full_scale:

@@ -18,7 +18,7 @@ from . import _ipbench
 
 __all__ = [
     "Controller", "Context", "Step", "UndeclaredTrueState", "Result", "CommandResult", "Error", "RunError", "ScenarioError",
-    "run", "design", "linearize", "controllers", "register", "unregister", "table4", "merge", "render", "report", "sweep",
+    "run", "design", "linearize", "controllers", "register", "unregister", "table4", "merge", "render", "report", "sweep", "stress",
     "tune",
     "version",
 ]
@@ -200,7 +200,8 @@ def linearize(model=None, preset=None, set=None):
 def _failures(out):
     """{what: failure_reason} of what a command wrote to ``out``, as Result.failed is for run(): Table 4's
     controllers that failed their own items ("preset/controller"), a sweep's failed runs ("point/controller/seed"),
-    a tuning's controllers whose tuning failed, a video's failed runs. {} when out holds none of these."""
+    a tuning's controllers whose tuning failed, a video's failed runs, a stress study's runs its controller failed
+    ("controller/effect/level/seed"). {} when out holds none of these."""
     import json as _json
     failed = {}
     if not out or not _os.path.exists(out):
@@ -215,6 +216,16 @@ def _failures(out):
         side = load(_os.path.splitext(out)[0] + ".json") or {}
         return {c: m["failure_reason"] for c, m in side.get("controllers", {}).items() if m.get("failure_reason")}
     if not _os.path.isdir(out):
+        return failed
+    stressed = load(_os.path.join(out, "stress.json"))
+    if stressed and "runs_file" in stressed:  # a stress study: the runs its controllers failed by their own fault
+        import csv as _csv
+        faults = {"controller_failed", "controller_nan", "controller_exception", "controller_crashed",
+                  "controller_timeout", "controller_out_of_memory"}
+        with open(_os.path.join(out, stressed["runs_file"]), newline="") as f:
+            for r in _csv.DictReader(f):
+                if r["failure_reason"] in faults:
+                    failed[f"{r['controller']}/{r['effect']}/{r['level']}/{r['seed']}"] = r["failure_reason"]
         return failed
     runs = load(_os.path.join(out, "runs.json"))
     if runs and "runs" in runs:
@@ -258,7 +269,7 @@ def _command(out, code_log):
 
 
 def _table4_options(out, preset, spec, controllers, set, plugins, jobs, shard, resume, figures, tuned,
-                    tuning_tables, isolation):
+                    tuning_tables, isolation, stress=None):
     o = _ipbench.Table4Options()
     o.out_dir = _os.fspath(out)
     if preset not in (None, "all"):
@@ -278,17 +289,18 @@ def _table4_options(out, preset, spec, controllers, set, plugins, jobs, shard, r
     o.figures = bool(figures)
     o.tuned_dir = _os.fspath(tuned) if tuned else ""
     o.tuning_tables_dir = _os.fspath(tuning_tables) if tuning_tables else ""
+    o.stress_dir = _os.fspath(stress) if stress else ""
     o.isolation = isolation
     return o
 
 
 def table4(out="results/table4", preset="all", spec=None, controllers=None, set=None, plugins=None, jobs=0,
-           shard=None, resume=False, figures=True, tuned=None, tuning_tables=None, isolation="process"):
+           shard=None, resume=False, figures=True, tuned=None, tuning_tables=None, isolation="process", stress=None):
     """``ipbench table4``: the paper's Table 4 (and figures) for both presets or one; writes ``out`` as the CLI
     does (table4.md, table4.json, ... per preset). Python controllers registered with register() get columns
     like built-ins when listed in ``controllers`` (default: every registered controller)."""
     o = _table4_options(out, preset, spec, controllers, set, plugins, jobs, shard, resume, figures, tuned,
-                        tuning_tables, isolation)
+                        tuning_tables, isolation, stress)
     return _command(o.out_dir, _ipbench.table4(o))
 
 
@@ -321,8 +333,9 @@ def render(scenario, out=None, gif=None, fps=None, size=None, layout=None, prese
 
 
 def report(results="results", out=None):
-    """``ipbench report``: the static site of a results folder (docs/report.md): Table 4, figures, interactive
-    plots, videos, tuning and sweeps; returns a CommandResult whose ``out`` is the site's index.html."""
+    """``ipbench report``: the static site of a results folder (docs/report.md): who leads at a glance, Table 4,
+    figures, interactive plots, videos, tuning, stress and sweeps; returns a CommandResult whose ``out`` is the
+    site's index.html."""
     results = _os.fspath(results)
     out_dir = _os.fspath(out) if out else ""
     code_log = _ipbench.report(results, out_dir)
@@ -344,6 +357,30 @@ def sweep(sweep_file, out=None, jobs=0, shard=None, resume=False, plugins=None, 
     if not out_dir:
         out_dir = _os.path.join("results", "sweeps", _os.path.splitext(_os.path.basename(_os.fspath(sweep_file)))[0])
     return _command(out_dir, code_log)
+
+
+def stress(scenario, spec=None, preset=None, controllers=None, set=None, tuned=None, seeds=0, out=None, jobs=0,
+           shard=None, resume=False, plugins=None, isolation="process", figures=True):
+    """``ipbench stress``: where each controller breaks (docs/stress.md). Runs the ladders of the stress spec (``spec``
+    over src/stress/default.yaml) on ``scenario`` and writes ``out`` (default results/stress/<scenario>/<preset>,
+    with ``tuned`` results/stress_tuned/...) as the CLI does: stress.csv, stress.json, breaking_points.csv,
+    summary.md and the figures (or out/shard-K-of-N.json with ``shard="K/N"``). Read the breaking points with
+    ``json.load(open(result.out + "/stress.json"))["breaking_points"]``."""
+    k, n = (0, 0)
+    if shard:
+        k, n = (int(v) for v in str(shard).split("/")) if isinstance(shard, str) else shard
+        if not 1 <= k <= n:
+            raise ScenarioError(f"--shard {k}/{n}: expected K/N with 1 <= K <= N, e.g. --shard 2/4", key="shard")
+    c = _common(preset, set, controllers, plugins, tuned, isolation)
+    code, log = _ipbench.stress(_os.fspath(scenario), c, _os.fspath(spec) if spec else "", int(seeds),
+                                _os.fspath(out) if out else "", int(jobs), k, n, bool(resume), bool(figures))
+    written = _os.fspath(out) if out else None
+    if written is None:  # the folder the command chose: named in its last "wrote DIR/..." line
+        for line in reversed(log.splitlines()):
+            if line.startswith("wrote "):
+                written = _os.path.dirname(line[6:].split(" (")[0])
+                break
+    return _command(written, (code, log))
 
 
 def tune(scenario, controllers=None, budget=None, seed=None, front=False, out=None, jobs=0, preset=None, set=None,

@@ -1,0 +1,217 @@
+# The base scenario of the stress, resolved.
+name: impulse_1N
+description: 1 N rectangular pulse on the cart for 0.1 s from t = 1 s, 1 % sensor noise on x and theta
+duration_s: 6
+seed: 1
+plant:
+  model: builtin
+  preset: ctms
+  cart_mass_kg: 0.5
+  pole_mass_kg: 0.20000000000000001
+  pole_inertia_kgm2: 0.0060000000000000001
+  pole_com_length_m: 0.29999999999999999
+  cart_damping_Nspm: 0.10000000000000001
+  gravity_mps2: 9.8000000000000007
+  slide_joint: cart_slide
+  hinge_joint: pole_hinge
+  actuator: ~
+  input: force
+  input_unit: N
+  cart_friction_N: ~
+  hinge_friction_Nm: ~
+  hinge_damping_Nmsprad: ~
+  motor_resistance_factor: 1
+  motor_constant_factor: 1
+  hinge_sign: 1
+  timestep_s: 0.001
+  integrator: RK4
+  design_model: auto
+  initial_state:
+    x: 0
+    x_dot: 0
+    theta: 0
+    theta_dot: 0
+control:
+  period_s: 0.01
+  u_max: .inf
+  reference_preview_s: 0
+  step_deadline_s: 1
+  run_deadline_s: 600
+  configure_deadline_s: 120
+  worker_memory_MiB: 4096
+  trace_memory_MiB: 2048
+  input_delay_s: 0
+  input_delay_max_s: 0
+  computation_delay: false
+  actuator_lag_s: 0
+sensors:
+  outputs: [x, theta]
+  full_scale:
+    x: 0.10000000000000001
+    theta: 0.050000000000000003
+  noise_percent: 1
+  delay_s:
+    x: 0
+    theta: 0
+  resolution:
+    x: 0
+    theta: 0
+disturbances:
+  - type: pulse
+    start_s: 1
+    duration_s: 0.10000000000000001
+    amplitude_N: 1
+failure:
+  max_abs_theta_rad: 0.80000000000000004
+  rail_margin_m: 0
+metrics:
+  band_fraction: 0.02
+  band_floor_rad: 0.002
+  steady_window_s: 1
+reference:
+  type: constant
+  x_m: 0
+output:
+  trace_period_s: 0.01
+plugins: []
+controllers:
+  pid:
+    type: pid
+    cascade: true
+    theta_loop:
+      kp: 46.334099999999999
+      ki: 283.54599999999999
+      kd: 4.5572600000000003
+      derivative_filter_s: 0.028502599999999999
+    cart_loop:
+      kp: 0.0593968
+      kd: 0.18676699999999999
+      derivative_filter_s: 0.647594
+    anti_windup:
+      method: back_calculation
+      tracking_time_s: 0
+  fuzzy:
+    type: fuzzy
+    rule_base: builtin
+    universes:
+      theta_rad: 0.050000000000000003
+      theta_dot_radps: 1.5587800000000001
+      x_m: 0.5
+      x_dot_mps: 1.7382200000000001
+    output_gains:
+      pendulum_N: 4.3846100000000003
+      cart_N: 20.102399999999999
+    derivative_filter:
+      theta_s: 0.0211492
+      x_s: 0.27173799999999998
+  lqr:
+    type: lqr
+    Q:
+      - [1000, 0, 0, 0]
+      - [0, 0, 0, 0]
+      - [0, 0, 1000, 0]
+      - [0, 0, 0, 0]
+    R: 1
+    ideal_full_state: false
+    estimator:
+      process_noise: 1
+      measurement_noise: 0.0001
+  hinf:
+    type: hinf
+    Q:
+      - [1000, 0, 0, 0]
+      - [0, 0, 0, 0]
+      - [0, 0, 1000, 0]
+      - [0, 0, 0, 0]
+    R: 1
+    disturbance_intensity: 1
+    noise_intensity: 0.0001
+    gamma_margin: 0.10000000000000001
+    gamma_rel_tol: 0.001
+  fsmc:
+    type: fsmc
+    sliding_poles:
+      - [-1.0226599999999999, 3.8066]
+      - [-1.0226599999999999, -3.8066]
+      - [-38.890300000000003, 0]
+    reaching_rate_per_s: 38.8902
+    switching:
+      boundary_layer_Ns: 0.016981400000000001
+      gain_min_N: 0.10000000000000001
+      gain_max_N: 1
+      adaptation_rate_Nps: 9
+      fuzzy_gain: true
+    rule_base: builtin
+    estimator:
+      process_noise: 1
+      measurement_noise: 0.0001
+  blqg:
+    type: blqg
+    outer_lqr:
+      Q:
+        - [1000, 0]
+        - [0, 0]
+      R: 1000
+    backstepping:
+      theta_per_newton_rad: 0.01
+      disturbance_bound_N: 1
+      min_gain_per_s: 1
+      last_step: nonlinear
+    estimator:
+      process_noise: 1
+      measurement_noise: 0.0001
+  kfmpc:
+    type: kfmpc
+    outputs: [x, theta]
+    ideal_full_state: false
+    reference_preview: false
+    laguerre:
+      p: 6
+      N: 8
+    horizon_s: 2
+    q1:
+      - [1000]
+      - [1000]
+    q_dx:
+      - [0, 0, 0, 0]
+    R1: 1
+    weighting:
+      alpha: 6
+      beta: 0
+      correct_Q: true
+    estimator:
+      Q2: 100000
+      R2: 0.0025000000000000001
+      regularization: 0
+      disturbance_model: stochastic
+    quadrature:
+      tolerance: 9.9999999999999995e-07
+      max_intervals: 16384
+      prediction: exponential
+    constraints:
+      enabled: false
+      u_max: .inf
+      du_max_per_s: .inf
+      points_s: [0.0]
+      max_iterations: 100
+      tolerance: 9.9999999999999995e-07
+  smc:
+    type: smc
+    surface:
+      Q:
+        - [1000, 0, 0, 0]
+        - [0, 0, 0, 0]
+        - [0, 0, 1000, 0]
+        - [0, 0, 0, 0]
+      R: 1
+    reaching:
+      disturbance_bound_N: 1
+      switching_margin: 0.5
+      rate_per_s: 0
+    boundary_layer:
+      noise_sigmas: 3
+      sample_factor: 2
+      min_width: 9.9999999999999995e-07
+    estimator:
+      process_noise: 1
+      measurement_noise: 0.0001
