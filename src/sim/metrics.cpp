@@ -47,6 +47,7 @@ Metrics compute_metrics(const TraceView& tr, double onset_s, double x_ref_m, con
       break;
     }
   const double settle_at = last_out == std::numeric_limits<size_t>::max() ? onset_s : tr.t[last_out] + tr.dt_s;
+  m.last_band_exit_s = std::max(0.0, settle_at - onset_s);
   m.settled = settle_at <= t_end - opt.steady_window_s + 1e-12;
   m.settling_time_s = m.settled ? std::max(0.0, settle_at - onset_s) : std::numeric_limits<double>::quiet_NaN();
   // Steady-state error over the last window.

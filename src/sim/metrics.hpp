@@ -12,6 +12,9 @@ struct Metrics {
   bool settled = false;                ///< inside the band from settling_time_s on and for the last steady window
   double settling_time_s = 0.0;        ///< from the disturbance onset to the last exit from the band (NaN if not settled)
   double settling_band_rad = 0.0;      ///< max(band_fraction * peak |theta|, band_floor_rad)
+  /// From the onset to the end of the last step outside the band [s], defined also when not settled (then at least
+  /// duration - onset - steady window): the tuner's settling objective, which must order unsettled runs too.
+  double last_band_exit_s = 0.0;
   double overshoot_rad = 0.0;          ///< largest |theta| on the side of the first excursion after the onset
   double undershoot_rad = 0.0;         ///< largest |theta| on the other side
   double steady_state_error_rad = 0.0; ///< mean |theta| over the last steady window

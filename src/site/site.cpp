@@ -397,7 +397,7 @@ std::string figure_caption(const std::string& file) {
       {"fig7_forces.png", "Fig. 7: the pole angle under pulses of several amplitudes"},
       {"fig8_poles.png", "Fig. 8: closed-loop poles of the linearized loops"},
       {"fig9_bode.png", "Fig. 9: Bode plot of the loop broken at the plant input"},
-      {"front.png", "The tuned fronts: state cost against control effort"},
+      {"front.png", "The tuned fronts: peak and settling time against control effort"},
       {"convergence.png", "Tuning convergence: the best cost after each episode"},
   };
   const auto it = captions.find(file);
@@ -1184,8 +1184,8 @@ void glance_table4(std::vector<GlanceGroup>& groups, const Found& found) {
   }
 }
 
-// The tuned fronts: at each effort level, the smallest peak and the shortest settling time any candidate reached
-// within that effort (test-seed means; the effort is that candidate's test-seed effort). Settling is ranked by how
+// The tuned fronts: at each effort level, the picks of front.md, smallest peak and shortest settling time within
+// that effort (chosen on the validation seeds; test-seed means; the effort is that candidate's test-seed effort). Settling is ranked by how
 // many test episodes did not settle first, then by the time.
 void glance_tuned(std::vector<GlanceGroup>& groups, const std::vector<fs::path>& tunings) {
   std::map<std::string, GlanceGroup> by_scenario;
@@ -1234,8 +1234,9 @@ void glance_tuned(std::vector<GlanceGroup>& groups, const std::vector<fs::path>&
         rank(*cell);
       }
       const std::string def = "the best of any front candidate whose effort (control energy, integral of u^2) is within "
-                              "that level, 'at' its effort (chosen on the tuning seeds, reported on the test seeds, as in "
-                              "front.md); means over the test seeds, no interval";
+                              "that level, 'at' its effort (chosen on the validation seeds, reported on the test seeds, as in "
+                              "front.md, where the spread over the test seeds stands beside each); means over the test "
+                              "seeds, no interval";
       auto& peak = g.row(fmt::format("best peak abs(theta), effort <= {:g}", level), def).cells;
       if (!peak.count(preset)) peak[preset] = std::move(cells.first);
       auto& settling = g.row(fmt::format("best settling time, effort <= {:g}", level), def).cells;

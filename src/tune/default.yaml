@@ -10,15 +10,20 @@ episodes:                # the fixed episodes every candidate of every controlle
   seeds: [1001, 1002]    # noise and stochastic-force seeds (the scenario's `seed` per episode)
   plants: 0              # Monte Carlo plants per seed (0: the scenario's plant only); a candidate costs seeds x plants
   plant_uncertainty: 0.3 # each plant parameter (masses, inertia, CoM distance, cart damping) scaled by U(1 -+ this)
-  plant_seed: 101        # tuning plants: stream (plant_seed, k); test plants (plant_seed + 1, k); Table 4 draws from 2020
+  plant_seed: 101        # tuning plants: stream (plant_seed, k); validation (+ 2, k); test (+ 1, k); Table 4 draws from 2020
+  variants: []           # robust tuning: lists of KEY=VALUE (as --set), every candidate runs each ([] = the scenario alone)
+validation_seeds: [3001, 3002, 3003, 3004, 3005, 3006]  # the front table's picks are chosen on these
 test_seeds: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008]  # held-out seeds of every reported number
+budget_curve: []         # budgets [episodes] at which the scalar run's best so far is evaluated on the test seeds
 cost:                    # J = sum over episodes of int (w_theta theta^2 + w_x (x - r)^2 + w_u u^2) dt, / episodes
   theta_weight: 10000.0  # w_theta [1/(rad^2 s)]: (theta / 0.01 rad)^2
   x_weight: 100.0        # w_x [1/(m^2 s)]: ((x - r) / 0.1 m)^2
   u_weight: 1.0          # w_u [1/(N^2 s)]: (u / 1 N)^2
   failure_penalty: 100.0 # a failed episode adds this x (1 + the fraction of duration_s it did not reach)
-front:                   # `ipbench tune --front`: the cost against the control effort, by NSGA-II
+front:                   # `ipbench tune --front`: settling and peak against the control effort, by NSGA-II
   enabled: false         # also on without --front
   effort: energy         # energy: int u^2 dt [N^2 s]; max_u: max abs(u) [N]
+  objectives: [settling, peak]  # NSGA-II minimizes these and the effort (settling, peak, state_cost)
   levels: [0.4, 1.0, 3.0]  # effort levels of the front table (N^2 s for energy, N for max_u)
+  finalists: 24          # candidates re-run on the validation seeds; the picks are chosen among them
   max_points: 40         # front points evaluated on the test seeds (evenly spread in effort)

@@ -33,12 +33,30 @@ using nlohmann::json;
 
 const char* default_tuning_yaml() { return tune_default_yaml; }
 
-int TuningSpec::episodes_per_candidate() const { return static_cast<int>(seeds.size()) * std::max(1, plants); }
+const char* front_objective_name(FrontObjective o) {
+  switch (o) {
+    case FrontObjective::settling: return "settling";
+    case FrontObjective::peak: return "peak";
+    case FrontObjective::state_cost: return "state_cost";
+  }
+  return "?";
+}
 
-int TuningSpec::candidates_per_restart() const {
-  const int per_restart = budget_episodes / (restarts * episodes_per_candidate());
+int TuningSpec::episodes_per_candidate() const {
+  return static_cast<int>(seeds.size()) * std::max(1, plants) * std::max<int>(1, static_cast<int>(variants.size()));
+}
+
+int TuningSpec::episodes_per_validation() const {
+  return static_cast<int>(validation_seeds.size()) * std::max(1, plants) *
+         std::max<int>(1, static_cast<int>(variants.size()));
+}
+
+int TuningSpec::candidates_per_restart(int budget) const {
+  const int per_restart = budget / (restarts * episodes_per_candidate());
   return population * (per_restart / population);
 }
+
+int TuningSpec::candidates_per_restart() const { return candidates_per_restart(budget_episodes); }
 
 int TuningSpec::episodes_used() const { return candidates_per_restart() * restarts * episodes_per_candidate(); }
 
@@ -101,11 +119,44 @@ TuningSpec tuning_spec(const sim::Scenario& s, const SpecOverrides& o) {
   t.plants = ep.get_int("plants", Range::closed(0, 10000));
   t.plant_uncertainty = ep.get_double("plant_uncertainty", Range{0.0, 1.0, true}.finite());
   t.plant_seed = static_cast<std::uint64_t>(ep.get_int("plant_seed", Range::non_negative()));
+  // variants: a list of lists of KEY=VALUE assignments (each checked when its scenario is loaded).
+  if (const YAML::Node v = ep.value("variants"); v.IsDefined() && !v.IsNull()) {
+    if (!v.IsSequence()) ep.fail("variants", "a list of variants, each a list of KEY=VALUE assignments");
+    for (const YAML::Node& item : v) {
+      if (!item.IsSequence()) ep.fail("variants", "a list of variants, each a list of KEY=VALUE assignments ([] for the scenario alone)");
+      std::vector<std::string> sets;
+      for (const YAML::Node& a : item) {
+        const std::string text = a.IsScalar() ? a.as<std::string>() : std::string();
+        if (text.find('=') == std::string::npos || text.front() == '=')
+          ep.fail("variants", "KEY=VALUE assignments (as for --set)");
+        sets.push_back(text);
+      }
+      t.variants.push_back(std::move(sets));
+    }
+  }
   ep.finish();
+  t.validation_seeds = seed_list(b, "validation_seeds");
   t.test_seeds = seed_list(b, "test_seeds");
-  for (auto v : t.test_seeds)
-    if (std::find(t.seeds.begin(), t.seeds.end(), v) != t.seeds.end())
-      b.fail("test_seeds", fmt::format("seeds disjoint from episodes.seeds (both hold {})", v));
+  auto disjoint = [&](const char* key, const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& other,
+                      const char* other_key) {
+    for (auto v : a)
+      if (std::find(other.begin(), other.end(), v) != other.end())
+        b.fail(key, fmt::format("seeds disjoint from {} (both hold {})", other_key, v));
+  };
+  disjoint("test_seeds", t.test_seeds, t.seeds, "episodes.seeds");
+  disjoint("validation_seeds", t.validation_seeds, t.seeds, "episodes.seeds");
+  disjoint("validation_seeds", t.validation_seeds, t.test_seeds, "test_seeds");
+  for (const auto& text : b.get_string_list("budget_curve", {})) {
+    int v = 0;
+    try {
+      std::size_t used = 0;
+      v = std::stoi(text, &used);
+      if (used != text.size() || v <= 0) throw std::invalid_argument(text);
+    } catch (const std::exception&) {
+      b.fail("budget_curve", "a list of positive episode counts");
+    }
+    t.budget_curve.push_back(v);
+  }
   ConfigBlock c = b.child("cost");
   t.cost.theta_weight = c.get_double("theta_weight", Range::non_negative().finite());
   t.cost.x_weight = c.get_double("x_weight", Range::non_negative().finite());
@@ -115,10 +166,28 @@ TuningSpec tuning_spec(const sim::Scenario& s, const SpecOverrides& o) {
   ConfigBlock f = b.child("front");
   t.front.enabled = f.get_bool("enabled", false) || o.front;
   t.front.effort_is_energy = f.get_string("effort", std::vector<std::string>{"energy", "max_u"}) == "energy";
+  for (const std::string& word : f.get_string_list("objectives", {}, {"settling", "peak", "state_cost"})) {
+    const FrontObjective o = word == "settling" ? FrontObjective::settling
+                             : word == "peak"   ? FrontObjective::peak
+                                                : FrontObjective::state_cost;
+    if (std::find(t.front.objectives.begin(), t.front.objectives.end(), o) != t.front.objectives.end())
+      f.fail("objectives", "distinct objectives");
+    t.front.objectives.push_back(o);
+  }
+  if (t.front.objectives.empty()) f.fail("objectives", "at least one of settling, peak, state_cost");
   t.front.levels = number_list(f, "levels");
+  std::sort(t.front.levels.begin(), t.front.levels.end());
+  t.front.finalists = f.get_int("finalists", Range::closed(1, 10000));
   t.front.max_points = f.get_int("max_points", Range::closed(2, 1000));
   f.finish();
   b.finish();
+  for (int v : t.budget_curve)
+    if (v < t.population * t.restarts * t.episodes_per_candidate())
+      throw ConfigError(fmt::format("{}: tuning.budget_curve: expected budgets of at least one generation = {} episodes, got {}",
+                                    s.file, t.population * t.restarts * t.episodes_per_candidate(), v));
+    else if (v > t.budget_episodes)
+      throw ConfigError(fmt::format("{}: tuning.budget_curve: expected budgets up to budget_episodes = {}, got {}", s.file,
+                                    t.budget_episodes, v));
   const int minimum = 2 * t.population * t.restarts * t.episodes_per_candidate();
   if (t.budget_episodes < minimum)
     throw ConfigError(fmt::format(
@@ -153,6 +222,8 @@ EpisodeScore score_episode(const sim::RunResult& r, const sim::Scenario& s, cons
   }
   e.input_cost = w.u_weight * e.energy_N2s;
   e.failed = r.failure != sim::FailureReason::none;
+  e.settled = r.metrics.settled && !e.failed;
+  e.last_band_exit_s = e.failed ? s.duration_s : r.metrics.last_band_exit_s;
   if (e.failed) {
     const double reached = std::clamp(r.failure_time_s / s.duration_s, 0.0, 1.0);
     e.penalty = w.failure_penalty * (1.0 + (1.0 - reached));
@@ -176,19 +247,33 @@ sim::Scenario with_seed(const sim::Scenario& scenario, std::uint64_t seed) {
 EpisodeSet make_episodes(const engine::Experiment& ex, const TuningSpec& spec,
                          const std::function<sim::Scenario(const std::vector<std::string>&)>& variant) {
   EpisodeSet set;
+  // Per variant (or the scenario alone) and Monte Carlo plant (or the nominal one), every seed.
   auto fill = [&](const std::vector<std::uint64_t>& seeds, std::uint64_t plant_seed, std::vector<Episode>& out) {
-    if (spec.plants == 0) {
-      for (auto seed : seeds) out.push_back({with_seed(ex.scenario(), seed), &ex.model(), -1});
-      return;
-    }
-    for (int k = 0; k < spec.plants; ++k) {
-      const sim::Scenario s =
-          variant(engine::perturbed_plant_sets(ex.model().parameters(), plant_seed, k, spec.plant_uncertainty));
-      set.plants.push_back(std::make_unique<plant::CartPoleModel>(sim::load_plant(s)));
-      for (auto seed : seeds) out.push_back({with_seed(s, seed), set.plants.back().get(), k});
+    const int variants = static_cast<int>(spec.variants.size());
+    for (int v = variants ? 0 : -1; v < variants; ++v) {
+      const std::vector<std::string> variant_sets = v >= 0 ? spec.variants[static_cast<std::size_t>(v)] : std::vector<std::string>{};
+      const sim::Scenario base = v >= 0 ? variant(variant_sets) : ex.scenario();
+      const plant::CartPoleModel* base_model = &ex.model();
+      if (v >= 0 && spec.plants == 0) {
+        set.plants.push_back(std::make_unique<plant::CartPoleModel>(sim::load_plant(base)));
+        base_model = set.plants.back().get();
+      }
+      if (spec.plants == 0) {
+        for (auto seed : seeds) out.push_back({with_seed(base, seed), base_model, -1, v});
+        continue;
+      }
+      for (int k = 0; k < spec.plants; ++k) {
+        std::vector<std::string> sets = variant_sets;
+        const auto plant_sets = engine::perturbed_plant_sets(ex.model().parameters(), plant_seed, k, spec.plant_uncertainty);
+        sets.insert(sets.end(), plant_sets.begin(), plant_sets.end());
+        const sim::Scenario s = variant(sets);
+        set.plants.push_back(std::make_unique<plant::CartPoleModel>(sim::load_plant(s)));
+        for (auto seed : seeds) out.push_back({with_seed(s, seed), set.plants.back().get(), k, v});
+      }
     }
   };
   fill(spec.seeds, spec.plant_seed, set.tuning);
+  fill(spec.validation_seeds, spec.plant_seed + 2, set.validation);
   fill(spec.test_seeds, spec.plant_seed + 1, set.test);
   return set;
 }
@@ -202,6 +287,8 @@ struct CandidateScore {
   double effort = 0.0;      ///< front objective 2: energy or max |u|, + penalty
   double peak_rad = 0.0;    ///< mean peak abs(theta) (for the front table's picks, on the tuning seeds)
   double settling_s = 0.0;  ///< mean settling time; NaN unless every episode settled
+  double settling_objective = 0.0;  ///< mean last exit from the band [s] + penalty: the front's settling objective
+  double peak_objective = 0.0;      ///< mean peak abs(theta) [rad] + penalty: the front's peak objective
   int failed_episodes = 0;
   std::string note;         ///< the first failure, or why the design failed
 };
@@ -224,6 +311,8 @@ class Evaluator {
       // A design that fails costs its episodes like a failed run: budgets stay equal.
       c.failed_episodes = static_cast<int>(episodes_.size());
       c.cost = c.front_cost = c.effort = 2.0 * spec_.cost.failure_penalty;
+      c.settling_objective = c.peak_objective = 2.0 * spec_.cost.failure_penalty;
+      c.settling_s = std::nan("");
       c.note = e.what();
       return c;
     }
@@ -235,7 +324,9 @@ class Evaluator {
       c.front_cost += (e.state_cost + e.penalty) / K;
       c.effort += ((spec_.front.effort_is_energy ? e.energy_N2s : e.max_abs_u) + e.penalty) / K;
       c.peak_rad += r.metrics.max_abs_theta_rad / K;
-      c.settling_s += (r.metrics.settled && !e.failed ? r.metrics.settling_time_s : std::nan("")) / K;
+      c.settling_s += (e.settled ? r.metrics.settling_time_s : std::nan("")) / K;
+      c.settling_objective += (e.last_band_exit_s + e.penalty) / K;
+      c.peak_objective += (r.metrics.max_abs_theta_rad + e.penalty) / K;
       if (e.failed) {
         if (c.failed_episodes == 0)
           c.note = fmt::format("seed {}{}: {} at t = {:.3f} s", s.seed, ep.plant >= 0 ? fmt::format(", plant {}", ep.plant) : "",
@@ -267,7 +358,8 @@ class Evaluator {
   void log(const std::vector<double>& values, const CandidateScore& c) {
     json j = {{"values", values}, {"cost", c.cost}, {"front_cost", c.front_cost}, {"effort", c.effort},
               {"failed_episodes", c.failed_episodes}, {"peak_rad", c.peak_rad},
-              {"settling_s", std::isfinite(c.settling_s) ? json(c.settling_s) : json(nullptr)}};
+              {"settling_s", std::isfinite(c.settling_s) ? json(c.settling_s) : json(nullptr)},
+              {"settling_objective", c.settling_objective}};
     if (!c.note.empty()) j["note"] = c.note;
     log_.push_back(std::move(j));
   }
@@ -289,14 +381,25 @@ struct ScalarProblem {
   }
 };
 
+// The front's objectives of a score: the declared ones, then the effort (each with the failure penalty in it).
+pagmo::vector_double front_objectives(const CandidateScore& c, const FrontOptions& front) {
+  pagmo::vector_double f;
+  for (FrontObjective o : front.objectives)
+    f.push_back(o == FrontObjective::settling ? c.settling_objective
+                : o == FrontObjective::peak   ? c.peak_objective
+                                              : c.front_cost);
+  f.push_back(c.effort);
+  return f;
+}
+
 struct FrontProblem {
   std::shared_ptr<Evaluator> evaluator;
   std::size_t dimension = 1;
+  FrontOptions front;
   pagmo::vector_double fitness(const pagmo::vector_double& u) const {
-    const CandidateScore c = evaluator->evaluate_unit(u);
-    return {c.front_cost, c.effort};
+    return front_objectives(evaluator->evaluate_unit(u), front);
   }
-  pagmo::vector_double::size_type get_nobj() const { return 2; }
+  pagmo::vector_double::size_type get_nobj() const { return front.objectives.size() + 1; }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
     return {pagmo::vector_double(dimension, 0.0), pagmo::vector_double(dimension, 1.0)};
   }
@@ -330,7 +433,7 @@ std::string optimize(const engine::Experiment& ex, const TuneTarget& target, con
       const CandidateScore c = evaluator->evaluate_default();
       pagmo::vector_double u(n);
       for (std::size_t i = 0; i < n; ++i) u[i] = to_unit(target.tunables[i], target.default_values[i]);
-      pop.push_back(u, multi ? pagmo::vector_double{c.front_cost, c.effort} : pagmo::vector_double{c.cost});
+      pop.push_back(u, multi ? front_objectives(c, spec.front) : pagmo::vector_double{c.cost});
     }
     while (pop.size() < lambda) pop.push_back(random_point());
   };
@@ -342,7 +445,7 @@ std::string optimize(const engine::Experiment& ex, const TuneTarget& target, con
     pagmo::algorithm algo{pagmo::cmaes(1u, -1, -1, -1, -1, spec.step_size, 0.0, 0.0, true, true, seed)};
     for (int g = 0; g < generations; ++g) pop = algo.evolve(pop);
   } else {
-    pagmo::population pop{pagmo::problem{FrontProblem{evaluator, n}}, 0u, seed};
+    pagmo::population pop{pagmo::problem{FrontProblem{evaluator, n, spec.front}}, 0u, seed};
     fill(pop, true);
     pagmo::algorithm algo{pagmo::nsga2(1u, 0.95, 10.0, 1.0 / static_cast<double>(std::max<std::size_t>(n, 1)), 20.0, seed)};
     for (int g = 0; g < generations; ++g) pop = algo.evolve(pop);
@@ -377,6 +480,7 @@ json test_block(const engine::Experiment& ex, const TuneTarget& target, const Tu
     const EpisodeScore e = score_episode(r, s, spec.cost);
     json j = {{"seed", s.seed},
               {"plant", ep.plant},
+              {"variant", ep.variant},
               {"reason", sim::failure_reason_name(r.failure)},
               {"cost", e.state_cost + e.input_cost + e.penalty}};
     for (const sim::MetricId id : kTestMetrics) j[std::string(sim::metric(id).name)] = outputs::metric_json(r, id);
@@ -472,11 +576,41 @@ int finish_study(const TuneOptions& o, const TuneStudy& p, const study::Records&
   }
   for (ControllerTuning& r : results) summarize(r, spec);
 
-  // Test seeds: the default, the tuned block and each front point of every controller.
   struct TestItem {
     std::size_t target;
     std::vector<double> values;  ///< empty: the default block
   };
+  // Runs each item's block on the episodes in a worker (per item, its rows as JSON text).
+  auto evaluate = [&](const std::vector<TestItem>& items, const std::vector<Episode>& episodes, const char* what) {
+    engine::IsolationOptions eval_iso = iso;
+    eval_iso.label = [&](std::size_t i) { return fmt::format("{}/{}/{}", what, targets[items[i].target].entry.name, i); };
+    return engine::map_contained<std::string>(
+        items.size(),
+        [&](std::size_t i) {
+          const TestItem& t = items[i];
+          const TuneTarget& target = targets[t.target];
+          const YAML::Node block =
+              t.values.empty() ? target.entry.block : with_values(target.base_block, target.tunables, t.values);
+          return test_block(p.ex, target, spec, episodes, block).dump();
+        },
+        engine::text_codec([](std::size_t, const engine::WorkerFailure& f) { return study::failure_record(f).dump(); }),
+        {.jobs = o.jobs, .unit = fmt::format("{} evaluations", what), .progress = o.progress}, eval_iso);
+  };
+
+  // Validation seeds: every finalist, then the front table's picks among them.
+  if (spec.front.enabled) {
+    std::vector<TestItem> finalists;
+    for (std::size_t c = 0; c < targets.size(); ++c)
+      for (const Finalist& f : results[c].finalists) finalists.push_back({c, f.values});
+    const std::vector<std::string> rows = evaluate(finalists, p.episodes.validation, "validation");
+    std::size_t k = 0;
+    for (std::size_t c = 0; c < targets.size(); ++c) {
+      for (Finalist& f : results[c].finalists) f.validation = test_summary(json::parse(rows[k++]));
+      pick_levels(results[c], spec);
+    }
+  }
+
+  // Test seeds: the default, the tuned block, each front point, each pick and each budget point of every controller.
   std::vector<TestItem> tests;
   std::vector<std::vector<std::size_t>> test_index(targets.size());
   for (std::size_t c = 0; c < targets.size(); ++c) {
@@ -496,19 +630,12 @@ int finish_study(const TuneOptions& o, const TuneStudy& p, const study::Records&
           test_index[c].push_back(tests.size());
           tests.push_back({c, (*pick)->values});
         }
+    for (const BudgetPoint& b : results[c].budget_points) {
+      test_index[c].push_back(tests.size());
+      tests.push_back({c, b.values});
+    }
   }
-  engine::IsolationOptions test_iso = iso;
-  test_iso.label = [&](std::size_t i) { return fmt::format("test/{}/{}", targets[tests[i].target].entry.name, i); };
-  const std::vector<std::string> test_runs = engine::map_contained<std::string>(
-      tests.size(),
-      [&](std::size_t i) {
-        const TestItem& t = tests[i];
-        const TuneTarget& target = targets[t.target];
-        const YAML::Node block = t.values.empty() ? target.entry.block : with_values(target.base_block, target.tunables, t.values);
-        return test_block(p.ex, target, spec, p.episodes.test, block).dump();
-      },
-      engine::text_codec([](std::size_t, const engine::WorkerFailure& f) { return study::failure_record(f).dump(); }),
-      {.jobs = o.jobs, .unit = "test evaluations", .progress = o.progress}, test_iso);
+  const std::vector<std::string> test_runs = evaluate(tests, p.episodes.test, "test");
   for (std::size_t c = 0; c < targets.size(); ++c) {
     ControllerTuning& r = results[c];
     std::size_t k = 0;
@@ -518,6 +645,7 @@ int finish_study(const TuneOptions& o, const TuneStudy& p, const study::Records&
     for (LevelPicks& l : r.levels)
       for (auto* pick : {&l.best_peak, &l.best_settling})
         if (*pick) (*pick)->test = test_summary(json::parse(test_runs[test_index[c][k++]]));
+    for (BudgetPoint& b : r.budget_points) b.test = test_summary(json::parse(test_runs[test_index[c][k++]]));
   }
 
   for (std::size_t c = 0; c < targets.size(); ++c)

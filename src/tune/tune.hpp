@@ -29,11 +29,22 @@ struct CostWeights {
   double failure_penalty = 0.0;  ///< a failed episode adds this x (1 + fraction of the duration not reached)
 };
 
-/// `tuning.front`: the trade-off between the state cost and the control effort.
+/// What the front's NSGA-II minimizes beside the effort (`tuning.front.objectives`).
+enum class FrontObjective {
+  settling,    ///< mean time from the onset to the last exit from the settling band [s] (defined when unsettled too)
+  peak,        ///< mean peak abs(theta) [rad]
+  state_cost,  ///< mean int (w_theta theta^2 + w_x (x - r)^2) dt
+};
+/// The word of an objective in YAML and in the outputs.
+const char* front_objective_name(FrontObjective o);
+
+/// `tuning.front`: the trade-off between what Table 4 reports (settling, peak) and the control effort.
 struct FrontOptions {
   bool enabled = false;
   bool effort_is_energy = true;  ///< true: int u^2 dt [N^2 s]; false: max abs(u) [N]
+  std::vector<FrontObjective> objectives;  ///< NSGA-II's objectives; the effort is always the last one
   std::vector<double> levels;    ///< effort levels of the front table
+  int finalists = 0;             ///< candidates re-run on the validation seeds, the pool of the front table's picks
   int max_points = 0;            ///< front points evaluated on the test seeds
 };
 
@@ -45,15 +56,24 @@ struct TuningSpec {
   int population = 0;
   double step_size = 0.0;
   std::vector<std::uint64_t> seeds;       ///< tuning episodes
+  std::vector<std::uint64_t> validation_seeds;  ///< the front table's picks are chosen on these, disjoint from both
   std::vector<std::uint64_t> test_seeds;  ///< held out: every reported number
+  /// Robust tuning: each variant is a list of --set assignments over the scenario (plant side: initial state,
+  /// disturbances, delays, quantization); every candidate runs each. Empty: the scenario alone.
+  std::vector<std::vector<std::string>> variants;
+  std::vector<int> budget_curve;  ///< budgets [episodes] at which the scalar run's best so far is test-evaluated
   int plants = 0;                 ///< Monte Carlo plants per seed (0: the scenario's plant only)
   double plant_uncertainty = 0.0; ///< each plant parameter scaled by U(1 - u, 1 + u)
   std::uint64_t plant_seed = 0;   ///< tuning plants: stream (plant_seed, k); test plants: (plant_seed + 1, k)
   CostWeights cost;
   FrontOptions front;
   YAML::Node resolved;
-  /// Episodes one candidate costs: seeds x max(1, plants).
+  /// Episodes one candidate costs: seeds x max(1, plants) x max(1, variants).
   int episodes_per_candidate() const;
+  /// Episodes one validation of a finalist costs: validation seeds x max(1, plants) x max(1, variants).
+  int episodes_per_validation() const;
+  /// Candidates one restart evaluates within a budget (population x whole generations).
+  int candidates_per_restart(int budget) const;
   /// Candidates one optimizer run (one restart) evaluates: population x generations (budget rounded down).
   int candidates_per_restart() const;
   /// Episodes every controller uses: candidates_per_restart x restarts x episodes_per_candidate (<= budget).
@@ -79,6 +99,8 @@ struct EpisodeScore {
   double penalty = 0.0;      ///< failure penalty (0 when the episode did not fail)
   double energy_N2s = 0.0;   ///< int u^2 dt
   double max_abs_u = 0.0;
+  double last_band_exit_s = 0.0;  ///< the settling objective: Metrics::last_band_exit_s, duration_s when failed
+  bool settled = false;
   bool failed = false;
 };
 /// Scores a finished run against the weights (its trace has one row per physics step; u is held over each).
@@ -92,14 +114,15 @@ struct Episode {
   sim::Scenario scenario;
   const plant::CartPoleModel* model = nullptr;
   int plant = -1;  ///< Monte Carlo plant index (-1: the nominal plant)
+  int variant = -1;  ///< index into TuningSpec::variants (-1: the scenario alone)
 };
-/// The tuning and the test episodes of a spec, and the Monte Carlo plants they run on (owned here).
+/// The tuning, validation and test episodes of a spec, and the plants they run on (owned here).
 struct EpisodeSet {
   std::vector<std::unique_ptr<plant::CartPoleModel>> plants;
-  std::vector<Episode> tuning, test;
+  std::vector<Episode> tuning, validation, test;
 };
-/// Builds the episodes: seeds x plants. `variant(sets)` loads the scenario with more --set assignments (a Monte
-/// Carlo plant's parameters); ConfigError when a perturbed plant cannot be loaded.
+/// Builds the episodes: variants x plants x seeds. `variant(sets)` loads the scenario with more --set assignments
+/// (a variant's, then a Monte Carlo plant's parameters); ConfigError when one cannot be loaded.
 EpisodeSet make_episodes(const engine::Experiment& ex, const TuningSpec& spec,
                          const std::function<sim::Scenario(const std::vector<std::string>&)>& variant);
 

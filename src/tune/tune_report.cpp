@@ -63,6 +63,31 @@ std::string default_heading(MetricId id, const std::string& input_unit) {
 
 }  // namespace
 
+namespace {
+
+double sample_sd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  double mean = 0.0;
+  for (double x : v) mean += x / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
+}  // namespace
+
+double cost_sd(const TestSummary& t) {
+  std::vector<double> v;
+  if (t.per_seed.is_array())
+    for (const json& r : t.per_seed)
+      if (r.contains("cost") && r["cost"].is_number()) v.push_back(r["cost"].get<double>());
+  return sample_sd(v);
+}
+
+double summary_effort(const TestSummary& t, const TuningSpec& spec) {
+  return spec.front.effort_is_energy ? t.control_energy : t.max_abs_u;
+}
+
 TestSummary test_summary(const json& rows) {
   TestSummary t;
   t.per_seed = rows;
@@ -73,6 +98,7 @@ TestSummary test_summary(const json& rows) {
     return t;
   }
   double settling = 0.0;
+  std::vector<double> peaks, settlings;
   for (const json& r : rows) {
     ++t.episodes;
     const bool failed = r.value(key(MetricId::failed), false);
@@ -88,13 +114,17 @@ TestSummary test_summary(const json& rows) {
     }
     t.cost += r["cost"].get<double>();
     t.max_abs_theta_rad += r[key(MetricId::max_abs_theta_rad)].get<double>();
+    peaks.push_back(r[key(MetricId::max_abs_theta_rad)].get<double>());
     t.control_energy += r[key(MetricId::control_energy)].get<double>();
     t.max_abs_u += r[key(MetricId::max_abs_u)].get<double>();
     if (r.value(key(MetricId::settled), false) && !failed) {
       ++t.settled;
       settling += r[key(MetricId::settling_time_s)].get<double>();
+      settlings.push_back(r[key(MetricId::settling_time_s)].get<double>());
     }
   }
+  t.sd_theta_rad = sample_sd(peaks);
+  t.sd_settling_s = sample_sd(settlings);
   const double n = std::max(1, t.episodes);
   t.cost /= n;
   t.max_abs_theta_rad /= n;
@@ -103,6 +133,9 @@ TestSummary test_summary(const json& rows) {
   t.settling_time_s = t.settled > 0 ? settling / t.settled : kNaN;
   return t;
 }
+
+// A finalist's tuning effort may sit a little above a level while its validation effort is within it.
+constexpr double kFinalistEffortSlack = 0.1;
 
 void summarize(ControllerTuning& r, const TuningSpec& spec) {
   const int K = spec.episodes_per_candidate();
@@ -119,48 +152,95 @@ void summarize(ControllerTuning& r, const TuningSpec& spec) {
       for (int k = 0; k < K; ++k) r.history.push_back(best);
     }
   }
-  // The front: the non-dominated candidates that failed no tuning episode, pooled from every run of this command
-  // (the NSGA-II runs and the CMA-ES runs: the same episodes for every controller).
-  std::vector<pagmo::vector_double> points;
-  std::vector<const json*> source;
-  if (!spec.front.enabled) return;
-  std::vector<const json*> logs;
-  for (const json& log : r.front_candidates) logs.push_back(&log);
-  for (const json& log : r.candidates) logs.push_back(&log);
-  for (const json* log : logs)
-    for (const json& c : *log) {
-      if (c["failed_episodes"].get<int>() > 0) continue;
-      points.push_back({c["front_cost"].get<double>(), c["effort"].get<double>()});
-      source.push_back(&c);
+  // Budget points: each restart's run is a prefix of a longer one (one evolve() per generation, nothing depends on
+  // the total), so the best of the first candidates_per_restart(B) of every restart is what budget B would choose.
+  if (r.candidates.size() == static_cast<std::size_t>(spec.restarts))
+    for (int b : spec.budget_curve) {
+      const std::size_t n = static_cast<std::size_t>(spec.candidates_per_restart(b));
+      BudgetPoint p;
+      p.budget = b;
+      p.episodes_used = static_cast<int>(n) * spec.restarts * K;
+      p.tuning_cost = std::numeric_limits<double>::infinity();
+      for (const json& log : r.candidates)
+        for (std::size_t i = 0; i < n && i < log.size(); ++i)
+          if (log[i]["cost"].get<double>() < p.tuning_cost) {
+            p.tuning_cost = log[i]["cost"].get<double>();
+            p.values = log[i]["values"].get<std::vector<double>>();
+          }
+      if (!p.values.empty()) r.budget_points.push_back(std::move(p));
     }
-  // The front table: for each level, the smallest peak and the shortest settling reachable within it, chosen on the
-  // tuning seeds among every candidate (front or not), to be reported on the test seeds.
-  for (double level : spec.front.levels) {
-    LevelPicks l;
-    l.level = level;
+  if (!spec.front.enabled) return;
+  // The pool: every candidate of this command (the NSGA-II runs and the CMA-ES runs: the same episodes for every
+  // controller) that failed no tuning episode, each distinct point once.
+  std::vector<const json*> pool;
+  {
+    std::set<std::vector<double>> seen;
+    std::vector<const json*> logs;
+    for (const json& log : r.front_candidates) logs.push_back(&log);
+    for (const json& log : r.candidates) logs.push_back(&log);
     for (const json* log : logs)
-      for (const json& c : *log) {
-        if (c["failed_episodes"].get<int>() > 0 || !(c["effort"].get<double>() <= level)) continue;
-        const double peak = c.value("peak_rad", kNaN);
-        if (std::isfinite(peak) && (!l.best_peak || peak < l.best_peak->tuning_value))
-          l.best_peak = LevelPick{c["values"].get<std::vector<double>>(), c["effort"].get<double>(), peak, {}};
-        if (c.contains("settling_s") && c["settling_s"].is_number()) {
-          const double settling = c["settling_s"].get<double>();
-          if (!l.best_settling || settling < l.best_settling->tuning_value)
-            l.best_settling = LevelPick{c["values"].get<std::vector<double>>(), c["effort"].get<double>(), settling, {}};
-        }
-      }
-    r.levels.push_back(std::move(l));
+      for (const json& c : *log)
+        if (c["failed_episodes"].get<int>() == 0 && seen.insert(c["values"].get<std::vector<double>>()).second)
+          pool.push_back(&c);
   }
-  if (points.empty()) return;
+  auto objectives_of = [&](const json& c) {
+    std::vector<double> f;
+    for (FrontObjective o : spec.front.objectives)
+      f.push_back(o == FrontObjective::settling ? c.value("settling_objective", kNaN)
+                  : o == FrontObjective::peak   ? c.value("peak_rad", kNaN)
+                                                : c["front_cost"].get<double>());
+    return f;
+  };
+  // Finalists: for each level and each of peak and settling, the pool ranked on the tuning seeds; taken in turn,
+  // rank by rank, until `finalists` distinct candidates are chosen.
+  std::vector<std::vector<const json*>> ranked;
+  for (double level : spec.front.levels)
+    for (int metric = 0; metric < 2; ++metric) {
+      std::vector<const json*> list;
+      for (const json* c : pool) {
+        if (!((*c)["effort"].get<double>() <= level * (1.0 + kFinalistEffortSlack))) continue;
+        if (metric == 1 && !(*c)["settling_s"].is_number()) continue;
+        list.push_back(c);
+      }
+      auto value = [&](const json* c) {
+        return metric == 0 ? (*c)["peak_rad"].get<double>() : (*c)["settling_s"].get<double>();
+      };
+      std::stable_sort(list.begin(), list.end(), [&](const json* a, const json* b) { return value(a) < value(b); });
+      ranked.push_back(std::move(list));
+    }
+  std::set<const json*> chosen_finalists;
+  for (std::size_t rank = 0; chosen_finalists.size() < static_cast<std::size_t>(spec.front.finalists); ++rank) {
+    bool any = false;
+    for (const auto& list : ranked) {
+      if (rank >= list.size()) continue;
+      any = true;
+      if (chosen_finalists.size() < static_cast<std::size_t>(spec.front.finalists) && chosen_finalists.insert(list[rank]).second)
+        r.finalists.push_back({(*list[rank])["values"].get<std::vector<double>>(), (*list[rank])["effort"].get<double>(),
+                               (*list[rank])["peak_rad"].get<double>(),
+                               (*list[rank])["settling_s"].is_number() ? (*list[rank])["settling_s"].get<double>() : kNaN, {}});
+    }
+    if (!any) break;
+  }
+  // The front: the pool's non-dominated set in (objectives..., effort).
+  if (pool.empty()) return;
+  std::vector<pagmo::vector_double> points;
+  for (const json* c : pool) {
+    pagmo::vector_double f = objectives_of(*c);
+    f.push_back((*c)["effort"].get<double>());
+    for (double& v : f)
+      if (!std::isfinite(v)) v = std::numeric_limits<double>::max();
+    points.push_back(std::move(f));
+  }
   std::vector<std::size_t> front;
-  for (auto i : pagmo::non_dominated_front_2d(points)) front.push_back(static_cast<std::size_t>(i));
+  if (points.size() == 1) {
+    front.push_back(0);
+  } else {
+    const auto fronts = std::get<0>(pagmo::fast_non_dominated_sorting(points));
+    for (auto i : fronts.front()) front.push_back(static_cast<std::size_t>(i));
+  }
   std::sort(front.begin(), front.end(), [&](std::size_t a, std::size_t b) {
-    return points[a][1] != points[b][1] ? points[a][1] < points[b][1] : a < b;
+    return points[a].back() != points[b].back() ? points[a].back() < points[b].back() : a < b;
   });
-  // Equal objectives (the same candidate found twice) count once.
-  front.erase(std::unique(front.begin(), front.end(), [&](std::size_t a, std::size_t b) { return points[a] == points[b]; }),
-              front.end());
   std::vector<std::size_t> chosen;
   const std::size_t m = static_cast<std::size_t>(spec.front.max_points);
   if (front.size() <= m) {
@@ -169,10 +249,34 @@ void summarize(ControllerTuning& r, const TuningSpec& spec) {
     std::set<std::size_t> picks;
     for (std::size_t i = 0; i < m; ++i) picks.insert(front[(i * (front.size() - 1) + (m - 1) / 2) / (m - 1)]);
     chosen.assign(picks.begin(), picks.end());
-    std::sort(chosen.begin(), chosen.end(), [&](std::size_t a, std::size_t b) { return points[a][1] < points[b][1]; });
+    std::sort(chosen.begin(), chosen.end(), [&](std::size_t a, std::size_t b) {
+      return points[a].back() != points[b].back() ? points[a].back() < points[b].back() : a < b;
+    });
   }
-  for (std::size_t i : chosen)
-    r.front.push_back({(*source[i])["values"].get<std::vector<double>>(), points[i][0], points[i][1], {}});
+  for (std::size_t i : chosen) {
+    std::vector<double> objectives(points[i].begin(), points[i].end() - 1);
+    r.front.push_back({(*pool[i])["values"].get<std::vector<double>>(), objectives, points[i].back(), {}});
+  }
+}
+
+void pick_levels(ControllerTuning& r, const TuningSpec& spec) {
+  r.levels.clear();
+  if (!spec.front.enabled) return;
+  for (double level : spec.front.levels) {
+    LevelPicks l;
+    l.level = level;
+    for (std::size_t i = 0; i < r.finalists.size(); ++i) {
+      const TestSummary& v = r.finalists[i].validation;
+      const double effort = summary_effort(v, spec);
+      if (v.failed > 0 || !(effort <= level)) continue;
+      if (std::isfinite(v.max_abs_theta_rad) && (!l.best_peak || v.max_abs_theta_rad < l.best_peak->validation_value))
+        l.best_peak = LevelPick{i, r.finalists[i].values, effort, v.max_abs_theta_rad, {}};
+      if (v.settled == v.episodes && std::isfinite(v.settling_time_s) &&
+          (!l.best_settling || v.settling_time_s < l.best_settling->validation_value))
+        l.best_settling = LevelPick{i, r.finalists[i].values, effort, v.settling_time_s, {}};
+    }
+    r.levels.push_back(std::move(l));
+  }
 }
 
 std::string tuned_summary_line(const ControllerTuning& r, const std::string& input_unit) {
@@ -194,6 +298,8 @@ std::string seeds_text(const std::vector<std::uint64_t>& seeds) {
   return s;
 }
 
+std::string variants_text(const TuningSpec& spec);
+
 std::string how_made(const TuneReportInputs& in) {
   const TuningSpec& spec = in.spec;
   return fmt::format(
@@ -209,7 +315,21 @@ std::string how_made(const TuneReportInputs& in) {
                                     spec.plant_seed)
                       : "",
       spec.candidates_per_restart(), spec.restarts, spec.population, spec.seed, seeds_text(spec.test_seeds),
-      spec.plants > 0 ? fmt::format(" on {} other plants (seed {})", spec.plants, spec.plant_seed + 1) : "");
+      spec.plants > 0 ? fmt::format(" on {} other plants (seed {})", spec.plants, spec.plant_seed + 1) : "") +
+         variants_text(spec);
+}
+
+// The variants of a robust tuning, as a sentence ("" when there are none).
+std::string variants_text(const TuningSpec& spec) {
+  if (spec.variants.empty()) return "";
+  std::string v;
+  for (const auto& sets : spec.variants) {
+    std::string one;
+    for (const auto& a : sets) one += (one.empty() ? "" : ", ") + a;
+    v += (v.empty() ? "" : "; ") + (one.empty() ? std::string("the scenario alone") : one);
+  }
+  return fmt::format(" Robust tuning: every candidate, validation and test runs each of {} variants ({}).",
+                     spec.variants.size(), v);
 }
 
 std::string png(mglGraph& gr) { return plot::png_from_rgb(gr.GetRGB(), gr.GetWidth(), gr.GetHeight()); }
@@ -298,55 +418,176 @@ std::string tuned_table_csv(const ControllerTuning& r, const std::string& which,
                      t.control_energy, t.max_abs_u, t.failed, t.episodes);
 }
 
+json front_objective_words(const TuningSpec& spec) {
+  json j = json::array();
+  for (FrontObjective o : spec.front.objectives) j.push_back(front_objective_name(o));
+  j.push_back(spec.front.effort_is_energy ? "energy" : "max_u");
+  return j;
+}
+
+std::string objectives_text(const TuningSpec& spec, const std::string& effort) {
+  std::string t;
+  for (FrontObjective o : spec.front.objectives)
+    t += std::string(o == FrontObjective::settling ? "settling (time from the onset to the last exit from the band, "
+                                                     "defined for unsettled runs too)"
+                     : o == FrontObjective::peak   ? "peak abs(theta)"
+                                                   : "state cost") +
+         ", ";
+  return t + effort;
+}
+
+// "0.1712 +- 0.0213": a test-seed mean with its sample standard deviation over the seeds.
+std::string mean_sd(double mean, double sd) { return std::isfinite(mean) ? fmt::format("{:.4g} ± {:.2g}", mean, sd) : "-"; }
+
 std::string front_md(const TuneReportInputs& in) {
+  const TuningSpec& spec = in.spec;
+  const int validation_episodes = spec.front.finalists * spec.episodes_per_validation();
   std::string md = fmt::format(
-      "# Fronts: {} (preset {})\n\n{}\n\nThe front runs NSGA-II on (state cost, {}) with the same budget again, "
-      "so every controller has 2 x the episodes above. For each effort level the table gives the smallest peak "
-      "abs(theta) and the shortest settling time any candidate reached within that effort. Both are chosen on "
-      "the tuning seeds, among every candidate that failed no tuning episode, and reported on the test seeds "
-      "(means; the effort column is the test-seed effort of that candidate). The two may be different "
-      "candidates: the front between them is in front.png and front/<controller>.csv.\n\n",
-      in.scenario.name, in.scenario.preset, how_made(in), effort_name(in.spec, in.scenario.input_unit));
-  auto eff = [&](const TestSummary& t) { return in.spec.front.effort_is_energy ? t.control_energy : t.max_abs_u; };
+      "# Fronts: {} (preset {})\n\n{}\n\n"
+      "The front runs NSGA-II on ({}), all minimized, each with the failure penalty, with the same budget again "
+      "({} episodes). Every candidate of both runs that failed no tuning episode is pooled. From the pool, up to {} "
+      "finalists per controller (at each effort level, the best-ranked on the tuning seeds by peak and by settling, "
+      "taken in turn) run again on the validation seeds [{}]: at most {} more episodes per controller, so at most "
+      "{} in all, the same for every controller.\n\n"
+      "For each effort level the table gives the finalist of smallest mean peak abs(theta) and the finalist of "
+      "shortest mean settling time (settled on every validation episode) among those that failed no validation "
+      "episode and whose mean validation effort is within the level. Both picks are made on the validation seeds, "
+      "which neither the optimizer nor the report sees, and reported on the test seeds: mean ± sample standard "
+      "deviation over the test episodes, the effort column the test-seed effort. A larger level's pool holds every "
+      "smaller level's, so its picks are never worse on the validation seeds (monotone by construction). The two "
+      "picks may be different candidates: the front between them is in front.png and front/<controller>.csv.\n\n",
+      in.scenario.name, in.scenario.preset, how_made(in), objectives_text(spec, effort_name(spec, in.scenario.input_unit)),
+      spec.episodes_used(), spec.front.finalists, seeds_text(spec.validation_seeds), validation_episodes,
+      2 * spec.episodes_used() + validation_episodes);
+  auto eff = [&](const TestSummary& t) { return summary_effort(t, spec); };
   md += "| controller | default: effort | peak [rad] | settling [s] |";
-  for (double l : in.spec.front.levels)
+  for (double l : spec.front.levels)
     md += fmt::format(" <= {}: best peak [rad] | its effort | best settling [s] | its effort |", l);
   md += "\n|---|---|---|---|";
-  for (std::size_t i = 0; i < in.spec.front.levels.size(); ++i) md += "---|---|---|---|";
+  for (std::size_t i = 0; i < spec.front.levels.size(); ++i) md += "---|---|---|---|";
   md += "\n";
   auto failed = [](const TestSummary& t) { return t.failed ? fmt::format(" ({} of {} failed)", t.failed, t.episodes) : std::string(); };
+  int test_inversions = 0, comparisons = 0;
   for (const ControllerTuning& r : in.results) {
     const TestSummary& d = r.default_test;
     md += fmt::format("| {} | {} | {} | {} |", r.name, num(eff(d)), num(d.max_abs_theta_rad), num(d.settling_time_s));
-    for (const LevelPicks& l : r.levels) {
+    for (std::size_t i = 0; i < r.levels.size(); ++i) {
+      const LevelPicks& l = r.levels[i];
       if (l.best_peak)
-        md += fmt::format(" {}{} | {} |", num(l.best_peak->test.max_abs_theta_rad), failed(l.best_peak->test), num(eff(l.best_peak->test)));
+        md += fmt::format(" {}{} | {} |", mean_sd(l.best_peak->test.max_abs_theta_rad, l.best_peak->test.sd_theta_rad),
+                          failed(l.best_peak->test), num(eff(l.best_peak->test)));
       else
         md += " none | |";
       if (l.best_settling)
-        md += fmt::format(" {} ({} of {} settled){} | {} |", num(l.best_settling->test.settling_time_s), l.best_settling->test.settled,
-                          l.best_settling->test.episodes, failed(l.best_settling->test), num(eff(l.best_settling->test)));
+        md += fmt::format(" {} ({} of {} settled){} | {} |",
+                          mean_sd(l.best_settling->test.settling_time_s, l.best_settling->test.sd_settling_s),
+                          l.best_settling->test.settled, l.best_settling->test.episodes, failed(l.best_settling->test),
+                          num(eff(l.best_settling->test)));
       else
         md += " none | |";
+      if (i > 0) {
+        const LevelPicks& prev = r.levels[i - 1];
+        if (l.best_peak && prev.best_peak) {
+          ++comparisons;
+          test_inversions += l.best_peak->test.max_abs_theta_rad > prev.best_peak->test.max_abs_theta_rad;
+        }
+        if (l.best_settling && prev.best_settling) {
+          // Fewer settled test episodes is worse whatever the mean over the settled ones.
+          const TestSummary &a = l.best_settling->test, &b = prev.best_settling->test;
+          ++comparisons;
+          test_inversions += std::make_pair(a.episodes - a.settled, a.settling_time_s) >
+                             std::make_pair(b.episodes - b.settled, b.settling_time_s);
+        }
+      }
     }
     md += "\n";
   }
+  md += fmt::format(
+      "\nOn the test seeds, {} of {} steps from one level to the next are worse than the smaller level's pick (fewer "
+      "settled episodes, or a larger mean: a validation choice that did not hold on new seeds; by construction none "
+      "is worse on the validation seeds).\n",
+      test_inversions, comparisons);
   return md;
 }
 
-std::string front_csv(const ControllerTuning& r) {
-  std::string csv = "front_cost,effort";
+std::string front_csv(const ControllerTuning& r, const TuningSpec& spec) {
+  std::string csv;
+  for (FrontObjective o : spec.front.objectives) csv += std::string("tuning_") + front_objective_name(o) + ",";
+  csv += "tuning_effort";
   for (const Tunable& t : r.tunables) csv += "," + t.key;
   csv += ",test_cost,test_max_abs_theta_rad,test_settling_time_s,test_settled,test_control_energy,test_max_abs_u,"
          "test_failed,test_episodes\n";
   for (const FrontPoint& p : r.front) {
-    csv += fmt::format("{},{}", p.front_cost, p.effort);
+    for (double v : p.objectives) csv += fmt::format("{},", v);
+    csv += fmt::format("{}", p.effort);
     for (double v : p.values) csv += fmt::format(",{}", v);
     csv += fmt::format(",{},{},{},{},{},{},{},{}\n", p.test.cost, p.test.max_abs_theta_rad,
                        std::isfinite(p.test.settling_time_s) ? fmt::format("{}", p.test.settling_time_s) : "", p.test.settled,
                        p.test.control_energy, p.test.max_abs_u, p.test.failed, p.test.episodes);
   }
   return csv;
+}
+
+std::string budget_md(const TuneReportInputs& in) {
+  std::string md = fmt::format(
+      "# Best cost against budget: {} (preset {})\n\n{}\n\n"
+      "For each budget B, the scalar run's best candidate (by J on the tuning episodes) among the first B episodes: "
+      "exactly what `ipbench tune --budget B` with the same seed would choose, because each restart evolves one "
+      "generation at a time and nothing depends on the total. Its J is reported on the tuning episodes and on the "
+      "held-out test seeds (mean ± sample standard deviation over the test episodes). A controller whose test J "
+      "still falls at the largest budget was still improving when the budget ran out.\n\n| controller |",
+      in.scenario.name, in.scenario.preset, how_made(in));
+  std::vector<int> budgets = in.spec.budget_curve;
+  for (int b : budgets) md += fmt::format(" B = {}: J tuning | J test |", b);
+  md += "\n|---|";
+  for (std::size_t i = 0; i < budgets.size(); ++i) md += "---|---|";
+  md += "\n";
+  for (const ControllerTuning& r : in.results) {
+    md += "| " + r.name + " |";
+    for (int b : budgets) {
+      const auto it = std::find_if(r.budget_points.begin(), r.budget_points.end(), [&](const BudgetPoint& p) { return p.budget == b; });
+      if (it == r.budget_points.end()) {
+        md += " - | - |";
+        continue;
+      }
+      md += fmt::format(" {} | {}{} |", num(it->tuning_cost), mean_sd(it->test.cost, cost_sd(it->test)),
+                        it->test.failed ? fmt::format(" ({} failed)", it->test.failed) : "");
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+std::string budget_csv(const TuneReportInputs& in) {
+  std::string csv = "controller,budget,episodes_used,tuning_cost,test_cost,test_cost_sd,test_max_abs_theta_rad,"
+                    "test_settling_time_s,test_settled,test_control_energy,test_failed,test_episodes\n";
+  for (const ControllerTuning& r : in.results)
+    for (const BudgetPoint& p : r.budget_points)
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.name, p.budget, p.episodes_used, p.tuning_cost,
+                         p.test.cost, cost_sd(p.test), p.test.max_abs_theta_rad,
+                         std::isfinite(p.test.settling_time_s) ? fmt::format("{}", p.test.settling_time_s) : "",
+                         p.test.settled, p.test.control_energy, p.test.failed, p.test.episodes);
+  return csv;
+}
+
+void write_budget_figure(const TuneReportInputs& in) {
+  mglGraph gr(0, 1200, 700);
+  std::vector<plot::Series> series;
+  for (std::size_t c = 0; c < in.results.size(); ++c) {
+    const ControllerTuning& r = in.results[c];
+    plot::Series s;
+    s.label = r.name;
+    s.style = std::string(plot::plot_color(c)) + "-o";
+    for (const BudgetPoint& p : r.budget_points)
+      if (std::isfinite(p.test.cost)) {
+        s.x.push_back(static_cast<double>(p.episodes_used));
+        s.y.push_back(p.test.cost);
+      }
+    series.push_back(std::move(s));
+  }
+  plot::panel(gr, series, fmt::format("Best J against budget, preset {}", in.scenario.preset),
+              "budget [episodes per controller]", "J of the best candidate, test seeds", true, true, "", -1.4, true);
+  in.out->write("budget.png", png(gr));
 }
 
 }  // namespace
@@ -376,20 +617,42 @@ void write_tune_report(const TuneReportInputs& in) {
                     {"restart", r.best->restart}, {"candidate", r.best->index}, {"test", test_json(r.best->test)}};
     if (spec.front.enabled) {
       json f = json::array();
-      for (const FrontPoint& p : r.front)
-        f.push_back({{"values", values_json(r.tunables, p.values)}, {"front_cost", p.front_cost}, {"effort", p.effort},
-                     {"test", test_json(p.test, false)}});
+      for (const FrontPoint& p : r.front) {
+        json objectives = json::object();
+        for (std::size_t k = 0; k < spec.front.objectives.size() && k < p.objectives.size(); ++k)
+          objectives[front_objective_name(spec.front.objectives[k])] = p.objectives[k];
+        f.push_back({{"values", values_json(r.tunables, p.values)}, {"tuning_objectives", objectives},
+                     {"tuning_effort", p.effort}, {"test", test_json(p.test, false)}});
+      }
       c["front"] = f;
+      json finalists = json::array();
+      for (const Finalist& fi : r.finalists)
+        finalists.push_back({{"values", values_json(r.tunables, fi.values)},
+                             {"tuning_effort", fi.tuning_effort},
+                             {"tuning_peak_rad", fi.tuning_peak_rad},
+                             {"tuning_settling_s", std::isfinite(fi.tuning_settling_s) ? json(fi.tuning_settling_s) : json(nullptr)},
+                             {"validation", test_json(fi.validation, false)}});
+      c["finalists"] = finalists;
+      c["validation_episodes_used"] = static_cast<int>(r.finalists.size()) * spec.episodes_per_validation();
       json levels = json::array();
       for (const LevelPicks& l : r.levels) {
         auto pick = [&](const std::optional<LevelPick>& p) {
-          return p ? json{{"values", values_json(r.tunables, p->values)}, {"tuning_effort", p->effort},
-                          {"tuning_value", p->tuning_value}, {"test", test_json(p->test, false)}}
+          return p ? json{{"values", values_json(r.tunables, p->values)}, {"finalist", p->finalist},
+                          {"validation_effort", p->validation_effort}, {"validation_value", p->validation_value},
+                          {"validation", test_json(r.finalists[p->finalist].validation, false)},
+                          {"test", test_json(p->test, false)}}
                    : json(nullptr);
         };
         levels.push_back({{"level", l.level}, {"best_peak", pick(l.best_peak)}, {"best_settling", pick(l.best_settling)}});
       }
       c["front_levels"] = levels;
+    }
+    if (!r.budget_points.empty()) {
+      json b = json::array();
+      for (const BudgetPoint& p : r.budget_points)
+        b.push_back({{"budget", p.budget}, {"episodes_used", p.episodes_used}, {"values", values_json(r.tunables, p.values)},
+                     {"tuning_cost", p.tuning_cost}, {"test", test_json(p.test, false)}, {"test_cost_sd", cost_sd(p.test)}});
+      c["budget_curve"] = b;
     }
     controllers[r.name] = c;
     csv += tuned_table_csv(r, "default", r.default_test, r.default_cost);
@@ -403,7 +666,7 @@ void write_tune_report(const TuneReportInputs& in) {
                                 r.name, r.type, in.scenario.file, in.scenario.preset, how_made(in)) +
                         outputs::yaml_text(block));
     }
-    if (spec.front.enabled) in.out->write("front/" + r.name + ".csv", front_csv(r));
+    if (spec.front.enabled) in.out->write("front/" + r.name + ".csv", front_csv(r, spec));
   }
   json j = {{"scenario", in.scenario.name},
             {"scenario_file", in.scenario.file},
@@ -416,9 +679,13 @@ void write_tune_report(const TuneReportInputs& in) {
             {"monte_carlo_plants", {{"plants", spec.plants}, {"uncertainty", spec.plant_uncertainty},
                                     {"tuning_plant_seed", spec.plant_seed}, {"test_plant_seed", spec.plant_seed + 1}}},
             {"episodes_per_candidate", spec.episodes_per_candidate()},
+            {"validation_seeds", spec.validation_seeds},
+            {"episodes_per_validation", spec.episodes_per_validation()},
+            {"variants", spec.variants},
             {"test_seeds", spec.test_seeds},
             {"optimizer", {{"scalar", "pagmo cmaes (memory, force_bounds; one evolve per generation)"},
                            {"front", "pagmo nsga2"},
+                           {"front_objectives", front_objective_words(spec)},
                            {"population", spec.population},
                            {"restarts", spec.restarts},
                            {"candidates_per_restart", spec.candidates_per_restart()}}},
@@ -432,6 +699,11 @@ void write_tune_report(const TuneReportInputs& in) {
   if (spec.front.enabled) {
     in.out->write("front.md", front_md(in));
     write_front_figure(in);
+  }
+  if (!spec.budget_curve.empty()) {
+    in.out->write("budget.md", budget_md(in));
+    in.out->write("budget.csv", budget_csv(in));
+    write_budget_figure(in);
   }
   YAML::Node resolved = YAML::Clone(in.resolved_scenario);
   resolved["tuning"] = YAML::Clone(spec.resolved);

@@ -25,6 +25,8 @@ struct TestSummary {
   double settling_time_s = 0.0;    ///< mean over the settled seeds (NaN when none settled)
   double control_energy = 0.0;
   double max_abs_u = 0.0;
+  double sd_theta_rad = 0.0;       ///< sample standard deviation over the episodes of the peak (0 for one episode)
+  double sd_settling_s = 0.0;      ///< sample standard deviation over the settled episodes of the settling time
   std::string first_failure;       ///< "seed S: reason" of the first failed seed
   nlohmann::json per_seed;         ///< the raw per-seed rows
 };
@@ -41,23 +43,43 @@ struct BestCandidate {
 
 struct FrontPoint {
   std::vector<double> values;
-  double front_cost = 0.0;  ///< state cost + penalty, tuning episodes
-  double effort = 0.0;      ///< energy or max |u|, tuning episodes
+  std::vector<double> objectives;  ///< the front's objectives (tuning.front.objectives), penalty included, tuning episodes
+  double effort = 0.0;      ///< energy or max |u| + penalty, tuning episodes
   TestSummary test;
 };
 
-/// A candidate picked for the front table at one effort level, by a metric on the tuning seeds.
-struct LevelPick {
+/// A candidate re-run on the validation seeds: the pool the front table's picks are chosen from.
+struct Finalist {
   std::vector<double> values;
-  double effort = 0.0;       ///< on the tuning seeds
-  double tuning_value = 0.0; ///< the metric it was picked by (peak [rad] or settling [s]), tuning seeds
+  double tuning_effort = 0.0;
+  double tuning_peak_rad = 0.0;
+  double tuning_settling_s = 0.0;  ///< NaN unless every tuning episode settled
+  TestSummary validation;
+};
+
+/// A candidate picked for the front table at one effort level, by a metric on the validation seeds.
+struct LevelPick {
+  std::size_t finalist = 0;  ///< index into ControllerTuning::finalists
+  std::vector<double> values;
+  double validation_effort = 0.0;  ///< mean over the validation episodes
+  double validation_value = 0.0;   ///< the metric it was picked by (peak [rad] or settling [s]), validation episodes
   TestSummary test;
 };
-/// For one effort level: among every candidate of the controller that failed no tuning episode and stayed within
-/// the level, the one of smallest peak and the one of shortest settling (all tuning episodes settled).
+/// For one effort level: among the finalists that failed no validation episode and whose mean validation effort is
+/// within the level, the one of smallest mean peak and the one of shortest mean settling (every validation episode
+/// settled). The pools of a larger level hold those of a smaller one, so the picks are monotone on validation.
 struct LevelPicks {
   double level = 0.0;
   std::optional<LevelPick> best_peak, best_settling;
+};
+
+/// The scalar run's best candidate within a budget (tuning.budget_curve): what `tune --budget B` would have chosen.
+struct BudgetPoint {
+  int budget = 0;         ///< the budget asked for [episodes]
+  int episodes_used = 0;  ///< rounded down to whole generations
+  std::vector<double> values;
+  double tuning_cost = 0.0;
+  TestSummary test;
 };
 
 /// Everything known about one controller's tuning.
@@ -72,13 +94,19 @@ struct ControllerTuning {
   double default_cost = 0.0;                     ///< the defaults on the tuning episodes (restart 0, candidate 0)
   std::vector<double> history;                   ///< best cost after every tuning episode (restarts in order)
   std::vector<FrontPoint> front;                 ///< non-dominated front points, by effort
+  std::vector<Finalist> finalists;               ///< re-run on the validation seeds (front runs only)
   std::vector<LevelPicks> levels;                ///< per front level (front runs only)
+  std::vector<BudgetPoint> budget_points;        ///< per tuning.budget_curve entry
   TestSummary default_test;
   YAML::Node tuned_block;
 };
 
-/// Best candidate, history and front of r from its candidate logs.
+/// Best candidate, history, budget points, front and finalists of r from its candidate logs.
 void summarize(ControllerTuning& r, const TuningSpec& spec);
+/// The front table's picks of r from its finalists' validation summaries (after summarize()).
+void pick_levels(ControllerTuning& r, const TuningSpec& spec);
+/// Effort of a summary: energy [N^2 s] or max abs(u).
+double summary_effort(const TestSummary& t, const TuningSpec& spec);
 
 struct TuneReportInputs {
   const sim::Scenario& scenario;

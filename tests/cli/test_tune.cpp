@@ -97,24 +97,104 @@ TEST(TuneCli, ByteIdenticalForAnyJobsAndIsolation) {
 #endif
 
 #ifndef IPBENCH_SANITIZED  // a second optimizer and twice the episodes: the sanitizers see the same code above
-TEST(TuneCli, FrontPointsAreNonDominatedAndTheFigureIsWritten) {
+TEST(TuneCli, FrontPointsAreNonDominatedAndThePicksAreTheValidationBestWithinEachLevel) {
   const fs::path out = tmp_dir("tune_front");
-  const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --front"));
+  const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --front --set tuning.front.finalists=6"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(out / "front.png"));
   EXPECT_TRUE(fs::exists(out / "front.md"));
-  const nlohmann::json f = read_json(out / "tuning.json")["controllers"]["lqr"]["front"];
+  const nlohmann::json j = read_json(out / "tuning.json");
+  const nlohmann::json& lqr = j["controllers"]["lqr"];
+  const nlohmann::json& f = lqr["front"];
   ASSERT_GE(f.size(), 2u);
+  // Non-dominated in (settling, peak, energy) on the tuning seeds.
+  auto objectives = [](const nlohmann::json& p) {
+    return std::vector<double>{p["tuning_objectives"]["settling"].get<double>(), p["tuning_objectives"]["peak"].get<double>(),
+                               p["tuning_effort"].get<double>()};
+  };
   for (std::size_t i = 0; i < f.size(); ++i)
     for (std::size_t k = 0; k < f.size(); ++k) {
       if (i == k) continue;
-      const double ci = f[i]["front_cost"], ei = f[i]["effort"], ck = f[k]["front_cost"], ek = f[k]["effort"];
-      EXPECT_FALSE(ck <= ci && ek <= ei && (ck < ci || ek < ei)) << "point " << k << " dominates point " << i;
+      const auto a = objectives(f[i]), b = objectives(f[k]);
+      bool all_le = true, one_lt = false;
+      for (int m = 0; m < 3; ++m) {
+        all_le = all_le && b[m] <= a[m];
+        one_lt = one_lt || b[m] < a[m];
+      }
+      EXPECT_FALSE(all_le && one_lt) << "point " << k << " dominates point " << i;
     }
-  // Sorted by effort, so cost falls along the front.
-  for (std::size_t i = 1; i < f.size(); ++i) EXPECT_LE(f[i]["front_cost"].get<double>(), f[i - 1]["front_cost"].get<double>());
+  for (std::size_t i = 1; i < f.size(); ++i)
+    EXPECT_LE(f[i - 1]["tuning_effort"].get<double>(), f[i]["tuning_effort"].get<double>());  // sorted by effort
   const std::string csv = slurp(out / "front" / "lqr.csv");
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), f.size() + 1);
+  // Six finalists ran on the six validation seeds, counted per controller.
+  const nlohmann::json& finalists = lqr["finalists"];
+  ASSERT_EQ(finalists.size(), 6u);
+  EXPECT_EQ(lqr["validation_episodes_used"], 36);
+  EXPECT_EQ(j["validation_seeds"].size(), 6u);
+  // Each level's pick is the validation-best finalist within it, recomputed here from the finalists' validation
+  // means; a larger level is never worse on validation.
+  double last_peak = INFINITY, last_settling = INFINITY;
+  for (const auto& l : lqr["front_levels"]) {
+    const double level = l["level"];
+    double best_peak = INFINITY, best_settling = INFINITY;
+    for (const auto& fi : finalists) {
+      const auto& v = fi["validation"];
+      if (v["failed"].get<int>() > 0 || v["control_energy"].get<double>() > level) continue;
+      best_peak = std::min(best_peak, v["max_abs_theta_rad"].get<double>());
+      if (v["settled"] == v["episodes"]) best_settling = std::min(best_settling, v["settling_time_s"].get<double>());
+    }
+    if (std::isfinite(best_peak)) {
+      ASSERT_TRUE(l["best_peak"].is_object()) << l.dump();
+      EXPECT_EQ(l["best_peak"]["validation_value"].get<double>(), best_peak);
+      EXPECT_LE(best_peak, last_peak);
+      last_peak = best_peak;
+      EXPECT_EQ(l["best_peak"]["test"]["episodes"], 8);
+    } else {
+      EXPECT_TRUE(l["best_peak"].is_null()) << l.dump();
+    }
+    if (std::isfinite(best_settling)) {
+      ASSERT_TRUE(l["best_settling"].is_object()) << l.dump();
+      EXPECT_EQ(l["best_settling"]["validation_value"].get<double>(), best_settling);
+      EXPECT_LE(best_settling, last_settling);
+      last_settling = best_settling;
+    }
+  }
+}
+
+TEST(TuneCli, EachBudgetPointIsWhatThatBudgetAloneChooses) {
+  const fs::path curve = tmp_dir("tune_budget_curve"), alone = tmp_dir("tune_budget_alone");
+  const auto r = run_ipbench(tune_args(curve.string(), "--controller pid --budget 96 --set tuning.budget_curve=[48,96]"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* file : {"budget.md", "budget.csv", "budget.png"}) EXPECT_TRUE(fs::exists(curve / file)) << file;
+  const auto a = run_ipbench(tune_args(alone.string(), "--controller pid --budget 48"));
+  ASSERT_EQ(a.code, 0) << a.out;
+  const nlohmann::json points = read_json(curve / "tuning.json")["controllers"]["pid"]["budget_curve"];
+  const nlohmann::json small = read_json(alone / "tuning.json")["controllers"]["pid"]["tuned"];
+  const nlohmann::json big = read_json(curve / "tuning.json")["controllers"]["pid"]["tuned"];
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0]["values"], small["values"]);
+  EXPECT_EQ(points[0]["tuning_cost"], small["tuning_cost"]);
+  EXPECT_EQ(points[0]["test"]["cost"], small["test"]["cost"]);
+  EXPECT_EQ(points[1]["values"], big["values"]);
+  EXPECT_LE(points[1]["tuning_cost"].get<double>(), points[0]["tuning_cost"].get<double>());
+}
+
+TEST(TuneCli, VariantsMultiplyTheEpisodesAndEachRunsItsOwnScenario) {
+  const fs::path out = tmp_dir("tune_variants");
+  const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --budget 96 --set tuning.test_seeds=[7] "
+                                                     "\"--set=tuning.episodes.variants=[[], [plant.initial_state.theta=0.05]]\""));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = read_json(out / "tuning.json");
+  EXPECT_EQ(j["episodes_per_candidate"], 4);  // 2 seeds x 2 variants
+  EXPECT_EQ(j["variants"].size(), 2u);
+  const nlohmann::json& rows = j["controllers"]["lqr"]["default"]["test"]["per_seed"];
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["variant"], 0);
+  EXPECT_EQ(rows[1]["variant"], 1);
+  // Starting 0.05 rad off upright peaks at least there; the scenario alone peaks far lower.
+  EXPECT_GE(rows[1]["max_abs_theta_rad"].get<double>(), 0.05);
+  EXPECT_LT(rows[0]["max_abs_theta_rad"].get<double>(), 0.05);
 }
 #endif
 
@@ -148,6 +228,10 @@ TEST(TuneCli, BadInputIsExit2AndWritesNothing) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--controller lqr --set tuning.population=10", "tuning.population: expected a multiple of 4"},
       {"--controller lqr --set tuning.test_seeds=[1001]", "tuning.test_seeds: expected seeds disjoint"},
+      {"--controller lqr --set tuning.validation_seeds=[2001]", "tuning.validation_seeds: expected seeds disjoint"},
+      {"--controller lqr --set tuning.budget_curve=[960]", "tuning.budget_curve: expected budgets up to"},
+      {"--controller lqr --set tuning.front.objectives=[speed]", "tuning.front.objectives"},
+      {"--controller lqr \"--set=tuning.episodes.variants=[[plant.no_such_key=1]]\"", "plant.no_such_key"},
       {"--controller lqr --budget 10", "tuning.budget_episodes: expected at least 2 generations"},
       {"--controller nosuch", "unknown controller type 'nosuch'"},
   };

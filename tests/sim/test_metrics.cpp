@@ -53,6 +53,7 @@ TEST(Metrics, DampedSineOvershootUndershootSettling) {
   EXPECT_TRUE(m.settled);
   EXPECT_LE(m.settling_time_s, envelope_cross + 1e-3);
   EXPECT_GE(m.settling_time_s, envelope_cross - M_PI / w);
+  EXPECT_EQ(m.last_band_exit_s, m.settling_time_s);  // the tuner's settling objective is the settling time when settled
   EXPECT_NEAR(m.control_energy, 4.0 * (8.0 - t0), 1e-3);  // u = 2 N from t0 on
   EXPECT_NEAR(m.max_abs_u, 2.0, 1e-12);
 }
@@ -71,6 +72,9 @@ TEST(Metrics, NotSettledWhenStillOutsideBandAtTheEnd) {
   const Metrics m = compute_metrics(s.view(dt), 1.0, 0.0, default_options());
   EXPECT_FALSE(m.settled);
   EXPECT_TRUE(std::isnan(m.settling_time_s));
+  // Undamped, the last exit from the band is within a quarter period (2 rad/s) of the end: 2 s after the onset.
+  EXPECT_LE(m.last_band_exit_s, 2.0 + 1e-9);
+  EXPECT_GE(m.last_band_exit_s, 2.0 - M_PI / 4.0);
 }
 
 TEST(Metrics, SteadyStateErrorIsMeanOverLastWindow) {

@@ -140,10 +140,14 @@ effects:
 )");
   const auto r = run_ipbench("--plugin " + plugin + " stress " + kScenario + " --spec " + spec +
                              " --preset ctms --controller true_state_declared --controller lqr --set controllers.true_state_declared."
-                             "segfault_above_theta_rad=" + std::to_string(1.5 * peak) + " --out " + (dir / "out").string());
+                             "segfault_above_theta_rad=" + std::to_string(1.5 * peak) +
+                             // Under the sanitizers a crash is reported (and symbolized) before the worker dies, which
+                             // can take longer than the default 1 s deadline of one compute() on a loaded machine.
+                             " --set control.step_deadline_s=60 --out " + (dir / "out").string());
   EXPECT_EQ(r.code, 1) << r.out;  // a controller's own fault: exit 1, the outputs written
   const nlohmann::json j = read_json(dir / "out" / "stress.json");
   int crashed = 0;
+  std::string failures;  // every failed run, printed when the count is wrong
   std::istringstream csv(slurp(dir / "out" / "stress.csv"));
   std::string line;
   std::getline(csv, line);  // controller,effect,category,side,level,value,seed,success,failed,failure_reason,...
@@ -153,6 +157,7 @@ effects:
     for (std::string c; std::getline(l, c, ',');) cells.push_back(c);
     ASSERT_GE(cells.size(), 10u) << line;
     const bool crash = cells[9] == "controller_crashed";
+    if (cells[8] == "true") failures += line + "\n";
     crashed += crash;
     if (crash) {
       EXPECT_EQ(cells[0], "true_state_declared");
@@ -160,7 +165,7 @@ effects:
       EXPECT_EQ(cells[4], "3");
     }
   }
-  EXPECT_EQ(crashed, 2);  // both seeds at 3 N; 6 N is beyond the breaking point and never runs
+  EXPECT_EQ(crashed, 2) << failures;  // both seeds at 3 N; 6 N is beyond the breaking point and never runs
   const nlohmann::json& b = j["breaking_points"];
   EXPECT_EQ(b["true_state_declared"]["pulse_amplitude"]["up"]["level_text"], "nominal");
   EXPECT_EQ(b["true_state_declared"]["pulse_amplitude"]["up"]["first_failing_level"], "3");
