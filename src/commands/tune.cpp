@@ -43,7 +43,11 @@ int command_tune(const TuneOptions& o, std::ostream& log) {
   study::check_resume(p.key, ro);
   log << fmt::format("tuning {} controller(s) of {} ({}): {} episodes each ({} per candidate x {} candidates x {} restarts){}\n",
                      p.targets.size(), s.name, s.preset, spec.episodes_used(), spec.episodes_per_candidate(),
-                     spec.candidates_per_restart(), spec.restarts, spec.front.enabled ? ", and as much again for the front" : "");
+                     spec.candidates_per_restart(), spec.restarts,
+                     spec.front.enabled ? fmt::format(", the front {} more in {} runs and the validation up to {} more",
+                                                      spec.front_episodes_used(), spec.front_runs() * spec.restarts,
+                                                      spec.front.finalists * spec.episodes_per_validation())
+                                        : std::string());
   study::RunSummary summary;
   const study::Records runs = study::run_study(
       p.key, p.ids,

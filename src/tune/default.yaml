@@ -23,7 +23,11 @@ cost:                    # J = sum over episodes of int (w_theta theta^2 + w_x (
 front:                   # `ipbench tune --front`: settling and peak against the control effort, by NSGA-II
   enabled: false         # also on without --front
   effort: energy         # energy: int u^2 dt [N^2 s]; max_u: max abs(u) [N]
-  objectives: [settling, peak]  # NSGA-II minimizes these and the effort (settling, peak, state_cost)
+  method: nsga2          # per_level: a CMA-ES run per level and metric (peak, settling); nsga2: one NSGA-II run
+  budget_episodes: ~     # the front's episodes per controller, all its runs together; ~: 2 x budget_episodes
+  effort_margin: 0.05    # a per-level run keeps its mean effort within level x (1 - margin): room for new seeds
+  population: 48         # candidates per generation of the front's runs (a multiple of 4)
+  objectives: [settling, peak]  # the front's non-dominated set is in these and the effort (NSGA-II minimizes them)
   levels: [0.4, 1.0, 3.0]  # effort levels of the front table (N^2 s for energy, N for max_u)
   finalists: 24          # candidates re-run on the validation seeds; the picks are chosen among them
-  max_points: 40         # front points evaluated on the test seeds (evenly spread in effort)
+  max_points: 16         # front points evaluated on the test seeds (evenly spread in effort)

@@ -60,6 +60,19 @@ int TuningSpec::candidates_per_restart() const { return candidates_per_restart(b
 
 int TuningSpec::episodes_used() const { return candidates_per_restart() * restarts * episodes_per_candidate(); }
 
+int TuningSpec::front_runs() const {
+  return front.method == FrontMethod::per_level ? 2 * static_cast<int>(front.levels.size()) : 1;
+}
+
+int TuningSpec::front_candidates_per_run() const {
+  const int per_run = front.budget_episodes / (front_runs() * restarts * episodes_per_candidate());
+  return front.population * (per_run / front.population);
+}
+
+int TuningSpec::front_episodes_used() const {
+  return front.enabled ? front_candidates_per_run() * front_runs() * restarts * episodes_per_candidate() : 0;
+}
+
 namespace {
 
 std::vector<std::uint64_t> seed_list(ConfigBlock& b, const std::string& key) {
@@ -166,6 +179,16 @@ TuningSpec tuning_spec(const sim::Scenario& s, const SpecOverrides& o) {
   ConfigBlock f = b.child("front");
   t.front.enabled = f.get_bool("enabled", false) || o.front;
   t.front.effort_is_energy = f.get_string("effort", std::vector<std::string>{"energy", "max_u"}) == "energy";
+  t.front.method = f.get_string("method", std::vector<std::string>{"per_level", "nsga2"}) == "nsga2" ? FrontMethod::nsga2
+                                                                                                 : FrontMethod::per_level;
+  // ~ (null): twice the scalar budget.
+  const YAML::Node front_budget = f.value("budget_episodes");
+  t.front.budget_episodes = front_budget.IsDefined() && !front_budget.IsNull()
+                                ? f.get_int("budget_episodes", Range::closed(1, 100000000))
+                                : 2 * t.budget_episodes;
+  t.front.effort_margin = f.get_double("effort_margin", Range{0.0, 0.5, true}.finite());
+  t.front.population = f.get_int("population", Range::closed(8, 10000));
+  if (t.front.population % 4) f.fail("population", "a multiple of 4 (NSGA-II pairs its parents)");
   for (const std::string& word : f.get_string_list("objectives", {}, {"settling", "peak", "state_cost"})) {
     const FrontObjective o = word == "settling" ? FrontObjective::settling
                              : word == "peak"   ? FrontObjective::peak
@@ -189,6 +212,12 @@ TuningSpec tuning_spec(const sim::Scenario& s, const SpecOverrides& o) {
       throw ConfigError(fmt::format("{}: tuning.budget_curve: expected budgets up to budget_episodes = {}, got {}", s.file,
                                     t.budget_episodes, v));
   const int minimum = 2 * t.population * t.restarts * t.episodes_per_candidate();
+  const int front_minimum = 2 * t.front.population * t.restarts * t.episodes_per_candidate();
+  if (t.front.enabled && t.front.budget_episodes < front_minimum * t.front_runs())
+    throw ConfigError(fmt::format(
+        "{}: tuning.front.budget_episodes: expected at least 2 generations in each of the front's {} runs = {} "
+        "episodes, got {} (with --budget B the front gets 2 B unless tuning.front.budget_episodes says otherwise)",
+        s.file, t.front_runs(), front_minimum * t.front_runs(), t.front.budget_episodes));
   if (t.budget_episodes < minimum)
     throw ConfigError(fmt::format(
         "{}: tuning.budget_episodes: expected at least 2 generations = 2 x population {} x restarts {} x episodes per "
@@ -198,6 +227,7 @@ TuningSpec tuning_spec(const sim::Scenario& s, const SpecOverrides& o) {
   t.resolved["budget_episodes"] = t.budget_episodes;
   t.resolved["seed"] = t.seed;
   t.resolved["front"]["enabled"] = t.front.enabled;
+  t.resolved["front"]["budget_episodes"] = t.front.budget_episodes;
   return t;
 }
 
@@ -289,6 +319,7 @@ struct CandidateScore {
   double settling_s = 0.0;  ///< mean settling time; NaN unless every episode settled
   double settling_objective = 0.0;  ///< mean last exit from the band [s] + penalty: the front's settling objective
   double peak_objective = 0.0;      ///< mean peak abs(theta) [rad] + penalty: the front's peak objective
+  double settling_worst = 0.0;      ///< the largest last exit from the band over the episodes [s] + penalty
   int failed_episodes = 0;
   std::string note;         ///< the first failure, or why the design failed
 };
@@ -311,7 +342,7 @@ class Evaluator {
       // A design that fails costs its episodes like a failed run: budgets stay equal.
       c.failed_episodes = static_cast<int>(episodes_.size());
       c.cost = c.front_cost = c.effort = 2.0 * spec_.cost.failure_penalty;
-      c.settling_objective = c.peak_objective = 2.0 * spec_.cost.failure_penalty;
+      c.settling_objective = c.peak_objective = c.settling_worst = 2.0 * spec_.cost.failure_penalty;
       c.settling_s = std::nan("");
       c.note = e.what();
       return c;
@@ -327,6 +358,7 @@ class Evaluator {
       c.settling_s += (e.settled ? r.metrics.settling_time_s : std::nan("")) / K;
       c.settling_objective += (e.last_band_exit_s + e.penalty) / K;
       c.peak_objective += (r.metrics.max_abs_theta_rad + e.penalty) / K;
+      c.settling_worst = std::max(c.settling_worst, e.last_band_exit_s + e.penalty);
       if (e.failed) {
         if (c.failed_episodes == 0)
           c.note = fmt::format("seed {}{}: {} at t = {:.3f} s", s.seed, ep.plant >= 0 ? fmt::format(", plant {}", ep.plant) : "",
@@ -359,7 +391,7 @@ class Evaluator {
     json j = {{"values", values}, {"cost", c.cost}, {"front_cost", c.front_cost}, {"effort", c.effort},
               {"failed_episodes", c.failed_episodes}, {"peak_rad", c.peak_rad},
               {"settling_s", std::isfinite(c.settling_s) ? json(c.settling_s) : json(nullptr)},
-              {"settling_objective", c.settling_objective}};
+              {"settling_objective", c.settling_objective}, {"settling_worst", c.settling_worst}};
     if (!c.note.empty()) j["note"] = c.note;
     log_.push_back(std::move(j));
   }
@@ -385,7 +417,7 @@ struct ScalarProblem {
 pagmo::vector_double front_objectives(const CandidateScore& c, const FrontOptions& front) {
   pagmo::vector_double f;
   for (FrontObjective o : front.objectives)
-    f.push_back(o == FrontObjective::settling ? c.settling_objective
+    f.push_back(o == FrontObjective::settling ? c.settling_worst
                 : o == FrontObjective::peak   ? c.peak_objective
                                               : c.front_cost);
   f.push_back(c.effort);
@@ -405,6 +437,31 @@ struct FrontProblem {
   }
 };
 
+// A per-level front run's objective: its metric (peak or settling, penalty included), multiplied up by how far the
+// mean effort exceeds the level x (1 - margin), so CMA-ES is led back inside: 1 % over doubles it. Scale-free, so
+// the same rule serves a metric in rad and one in s.
+double level_objective(const CandidateScore& c, const TuningSpec& spec, const RunKind& kind) {
+  // Settling: the worst episode, not the mean. A pick must settle on every validation seed, and a noise-driven late
+  // exit from the 2 mrad floor of the band on one seed is what makes a mean over two seeds a lucky number.
+  const double m = kind.metric == 0 ? c.peak_objective : c.settling_worst;
+  const double bound = spec.front.levels[static_cast<std::size_t>(kind.level)] * (1.0 - spec.front.effort_margin);
+  const double excess = std::max(0.0, c.effort / bound - 1.0);
+  return m * (1.0 + 100.0 * excess);
+}
+
+struct LevelProblem {
+  std::shared_ptr<Evaluator> evaluator;
+  std::size_t dimension = 1;
+  const TuningSpec* spec = nullptr;
+  RunKind kind;
+  pagmo::vector_double fitness(const pagmo::vector_double& u) const {
+    return {level_objective(evaluator->evaluate_unit(u), *spec, kind)};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {pagmo::vector_double(dimension, 0.0), pagmo::vector_double(dimension, 1.0)};
+  }
+};
+
 // The seed of restart r: the same for every controller, so all start from the same draws of the unit box.
 unsigned restart_seed(const TuningSpec& spec, int restart) {
   return static_cast<unsigned>((spec.seed + static_cast<std::uint64_t>(restart)) & 0xffffffffu);
@@ -413,40 +470,47 @@ unsigned restart_seed(const TuningSpec& spec, int restart) {
 }  // namespace
 
 std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec,
-                     const std::vector<Episode>& episodes, int restart, bool front) {
+                     const std::vector<Episode>& episodes, int restart, RunKind kind) {
   auto evaluator = std::make_shared<Evaluator>(ex, target, spec, episodes);
   const std::size_t n = target.tunables.size();
-  const unsigned seed = restart_seed(spec, restart);
-  const auto lambda = static_cast<pagmo::population::size_type>(spec.population);
-  const int generations = spec.candidates_per_restart() / spec.population - 1;
+  const bool per_level = kind.front && spec.front.method == FrontMethod::per_level;
+  // Per-level runs of one restart differ in their draws too: level and metric enter the seed.
+  const unsigned seed = per_level ? restart_seed(spec, restart) + 7919u * static_cast<unsigned>(1 + 2 * kind.level + kind.metric)
+                                  : restart_seed(spec, restart);
+  const int population = kind.front ? spec.front.population : spec.population;
+  const auto lambda = static_cast<pagmo::population::size_type>(population);
+  const int generations = (kind.front ? spec.front_candidates_per_run() : spec.candidates_per_restart()) / population - 1;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  pagmo::vector_double default_unit(n);
+  for (std::size_t i = 0; i < n; ++i) default_unit[i] = to_unit(target.tunables[i], target.default_values[i]);
   auto random_point = [&] {
     pagmo::vector_double u(n);
     for (auto& v : u) v = unit(rng);
     return u;
   };
-  auto fill = [&](pagmo::population& pop, bool multi) {
+  auto fill = [&](pagmo::population& pop, const std::function<pagmo::vector_double(const CandidateScore&)>& objectives) {
     // Restart 0 starts from the controller's defaults (scored exactly as configured, not through the box), so
     // "tuned" is never worse than "default" on the tuning episodes.
-    if (restart == 0) {
-      const CandidateScore c = evaluator->evaluate_default();
-      pagmo::vector_double u(n);
-      for (std::size_t i = 0; i < n; ++i) u[i] = to_unit(target.tunables[i], target.default_values[i]);
-      pop.push_back(u, multi ? front_objectives(c, spec.front) : pagmo::vector_double{c.cost});
-    }
+    if (restart == 0) pop.push_back(default_unit, objectives(evaluator->evaluate_default()));
     while (pop.size() < lambda) pop.push_back(random_point());
   };
-  if (!front) {
+  // Memory on: one evolve() call per generation keeps the adapted step and covariance; the tolerances are off so
+  // every run spends its whole budget.
+  auto cmaes = [&] { return pagmo::algorithm{pagmo::cmaes(1u, -1, -1, -1, -1, spec.step_size, 0.0, 0.0, true, true, seed)}; };
+  if (!kind.front) {
     pagmo::population pop{pagmo::problem{ScalarProblem{evaluator, n}}, 0u, seed};
-    fill(pop, false);
-    // Memory on: one evolve() call per generation keeps the adapted step and covariance; the tolerances are off
-    // so every run spends its whole budget.
-    pagmo::algorithm algo{pagmo::cmaes(1u, -1, -1, -1, -1, spec.step_size, 0.0, 0.0, true, true, seed)};
+    fill(pop, [](const CandidateScore& c) { return pagmo::vector_double{c.cost}; });
+    pagmo::algorithm algo = cmaes();
+    for (int g = 0; g < generations; ++g) pop = algo.evolve(pop);
+  } else if (per_level) {
+    pagmo::population pop{pagmo::problem{LevelProblem{evaluator, n, &spec, kind}}, 0u, seed};
+    fill(pop, [&](const CandidateScore& c) { return pagmo::vector_double{level_objective(c, spec, kind)}; });
+    pagmo::algorithm algo = cmaes();
     for (int g = 0; g < generations; ++g) pop = algo.evolve(pop);
   } else {
     pagmo::population pop{pagmo::problem{FrontProblem{evaluator, n, spec.front}}, 0u, seed};
-    fill(pop, true);
+    fill(pop, [&](const CandidateScore& c) { return front_objectives(c, spec.front); });
     pagmo::algorithm algo{pagmo::nsga2(1u, 0.95, 10.0, 1.0 / static_cast<double>(std::max<std::size_t>(n, 1)), 20.0, seed)};
     for (int g = 0; g < generations; ++g) pop = algo.evolve(pop);
   }
@@ -524,11 +588,20 @@ TuneStudy prepare_study(const TuneOptions& o) {
   });
   std::vector<OptimizerItem> items;
   std::vector<std::string> ids;
-  for (bool front : spec.front.enabled ? std::vector<bool>{false, true} : std::vector<bool>{false})
+  std::vector<RunKind> kinds{RunKind{}};
+  if (spec.front.enabled && spec.front.method == FrontMethod::nsga2) kinds.push_back({true, -1, 0});
+  if (spec.front.enabled && spec.front.method == FrontMethod::per_level)
+    for (int l = 0; l < static_cast<int>(spec.front.levels.size()); ++l)
+      for (int m = 0; m < 2; ++m) kinds.push_back({true, l, m});
+  for (const RunKind& kind : kinds)
     for (std::size_t c = 0; c < targets.size(); ++c)
       for (int r = 0; r < spec.restarts; ++r) {
-        items.push_back({c, r, front});
-        ids.push_back(fmt::format("tune/{}/{}{}", targets[c].entry.name, front ? "front/" : "", r));
+        items.push_back({c, r, kind});
+        const std::string front = !kind.front      ? ""
+                                  : kind.level < 0 ? "front/"
+                                                   : fmt::format("front/{:g}/{}/", spec.front.levels[static_cast<std::size_t>(kind.level)],
+                                                                 kind.metric == 0 ? "peak" : "settling");
+        ids.push_back(fmt::format("tune/{}/{}{}", targets[c].entry.name, front, r));
       }
   study::StudyKey key;
   key.kind = "tune";
@@ -548,7 +621,7 @@ TuneStudy prepare_study(const TuneOptions& o) {
 
 json run_optimizer_item(const TuneStudy& p, std::size_t i) {
   const OptimizerItem& it = p.items[i];
-  return json::parse(optimize(p.ex, p.targets[it.target], p.spec, p.episodes.tuning, it.restart, it.front));
+  return json::parse(optimize(p.ex, p.targets[it.target], p.spec, p.episodes.tuning, it.restart, it.kind));
 }
 
 int finish_study(const TuneOptions& o, const TuneStudy& p, const study::Records& runs, outputs::OutputFolder& out,
@@ -568,11 +641,11 @@ int finish_study(const TuneOptions& o, const TuneStudy& p, const study::Records&
     r.default_values = targets[it.target].default_values;
     const json& j = runs.at(p.ids[i]);
     if (study::is_worker_failure(j)) {
-      r.failures.push_back(fmt::format("{} restart {}: {}: {}", it.front ? "front" : "tuning", it.restart,
+      r.failures.push_back(fmt::format("{} restart {}: {}: {}", it.kind.front ? "front" : "tuning", it.restart,
                                        j["failure_reason"].get<std::string>(), j["failure_detail"].get<std::string>()));
       continue;
     }
-    (it.front ? r.front_candidates : r.candidates).push_back(j);
+    (it.kind.front ? r.front_candidates : r.candidates).push_back(j);
   }
   for (ControllerTuning& r : results) summarize(r, spec);
 

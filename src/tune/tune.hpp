@@ -38,10 +38,20 @@ enum class FrontObjective {
 /// The word of an objective in YAML and in the outputs.
 const char* front_objective_name(FrontObjective o);
 
+/// How the front is searched (`tuning.front.method`).
+enum class FrontMethod {
+  per_level,  ///< one CMA-ES run per effort level and reported metric (peak, settling), the effort a constraint
+  nsga2,      ///< one NSGA-II run on `objectives` and the effort
+};
+
 /// `tuning.front`: the trade-off between what Table 4 reports (settling, peak) and the control effort.
 struct FrontOptions {
   bool enabled = false;
   bool effort_is_energy = true;  ///< true: int u^2 dt [N^2 s]; false: max abs(u) [N]
+  FrontMethod method = FrontMethod::per_level;
+  int budget_episodes = 0;       ///< the front's episodes per controller (all its runs together)
+  int population = 0;            ///< candidates per generation of the front's runs
+  double effort_margin = 0.0;    ///< a per-level run's constraint is effort <= level x (1 - margin)
   std::vector<FrontObjective> objectives;  ///< NSGA-II's objectives; the effort is always the last one
   std::vector<double> levels;    ///< effort levels of the front table
   int finalists = 0;             ///< candidates re-run on the validation seeds, the pool of the front table's picks
@@ -78,6 +88,12 @@ struct TuningSpec {
   int candidates_per_restart() const;
   /// Episodes every controller uses: candidates_per_restart x restarts x episodes_per_candidate (<= budget).
   int episodes_used() const;
+  /// The front's optimizer runs per restart: levels x 2 metrics (per_level) or 1 (nsga2).
+  int front_runs() const;
+  /// Candidates one front run evaluates: population x whole generations of front.budget_episodes.
+  int front_candidates_per_run() const;
+  /// Episodes the front's runs use per controller (<= front.budget_episodes).
+  int front_episodes_used() const;
 };
 
 /// Command-line overrides of the tuning block.
@@ -136,10 +152,17 @@ struct TuneTarget {
 };
 /// Checks a scenario entry's tunables against its block; ConfigError when it has none or a key does not resolve.
 TuneTarget make_target(const engine::Experiment& ex, const sim::ControllerEntry& entry);
-/// One optimizer run (restart r; CMA-ES, or NSGA-II for the front) of one controller in this process: the log of
-/// every candidate in evaluation order (values, cost, front_cost, effort, failed_episodes, note) as JSON.
+/// Which optimizer run: the scalar J (CMA-ES), a per-level front run (CMA-ES on one metric within one effort
+/// level) or the NSGA-II front.
+struct RunKind {
+  bool front = false;
+  int level = -1;   ///< per-level runs: index into front.levels
+  int metric = 0;   ///< per-level runs: 0 peak, 1 settling
+};
+/// One optimizer run (restart r) of one controller in this process: the log of every candidate in evaluation order
+/// (values, cost, front_cost, effort, failed_episodes, peak_rad, settling_s, settling_objective, note) as JSON.
 std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec,
-                     const std::vector<Episode>& episodes, int restart, bool front);
+                     const std::vector<Episode>& episodes, int restart, RunKind kind);
 
 struct TuneOptions {
   std::string scenario_path;
@@ -159,7 +182,7 @@ struct TuneOptions {
 struct OptimizerItem {
   std::size_t target;
   int restart;
-  bool front;
+  RunKind kind;
 };
 
 /// A tuning prepared before any optimizer runs (bad input fails while preparing it, exit 2): the experiment, the

@@ -39,6 +39,9 @@ json test_json(const TestSummary& t, bool per_seed = true) {
           {key(MetricId::settling_time_s), std::isfinite(t.settling_time_s) ? json(t.settling_time_s) : json(nullptr)},
           {key(MetricId::control_energy), t.control_energy},
           {key(MetricId::max_abs_u), t.max_abs_u},
+          {"sd_max_abs_theta_rad", t.sd_theta_rad},
+          {"sd_settling_time_s", t.sd_settling_s},
+          {"slowest_settling_time_s", std::isfinite(t.max_settling_s) ? json(t.max_settling_s) : json(nullptr)},
           {"first_failure", t.first_failure},
           {"per_seed", per_seed ? t.per_seed : json(nullptr)}};
 }
@@ -94,7 +97,7 @@ TestSummary test_summary(const json& rows) {
   if (!rows.is_array()) {  // the worker failed
     t.first_failure = rows.value("worker_failure", std::string("worker failed")) + ": " + rows.value("detail", std::string());
     t.failed = t.episodes = 1;
-    t.max_abs_theta_rad = t.settling_time_s = t.control_energy = t.max_abs_u = t.cost = kNaN;
+    t.max_abs_theta_rad = t.settling_time_s = t.max_settling_s = t.control_energy = t.max_abs_u = t.cost = kNaN;
     return t;
   }
   double settling = 0.0;
@@ -124,6 +127,7 @@ TestSummary test_summary(const json& rows) {
     }
   }
   t.sd_theta_rad = sample_sd(peaks);
+  t.max_settling_s = settlings.empty() ? kNaN : *std::max_element(settlings.begin(), settlings.end());
   t.sd_settling_s = sample_sd(settlings);
   const double n = std::max(1, t.episodes);
   t.cost /= n;
@@ -133,9 +137,6 @@ TestSummary test_summary(const json& rows) {
   t.settling_time_s = t.settled > 0 ? settling / t.settled : kNaN;
   return t;
 }
-
-// A finalist's tuning effort may sit a little above a level while its validation effort is within it.
-constexpr double kFinalistEffortSlack = 0.1;
 
 void summarize(ControllerTuning& r, const TuningSpec& spec) {
   const int K = spec.episodes_per_candidate();
@@ -186,24 +187,27 @@ void summarize(ControllerTuning& r, const TuningSpec& spec) {
   auto objectives_of = [&](const json& c) {
     std::vector<double> f;
     for (FrontObjective o : spec.front.objectives)
-      f.push_back(o == FrontObjective::settling ? c.value("settling_objective", kNaN)
+      f.push_back(o == FrontObjective::settling ? c.value("settling_worst", kNaN)
                   : o == FrontObjective::peak   ? c.value("peak_rad", kNaN)
                                                 : c["front_cost"].get<double>());
     return f;
   };
-  // Finalists: for each level and each of peak and settling, the pool ranked on the tuning seeds; taken in turn,
+  // Finalists: for each level and each of peak and settling, the pool ranked on the tuning seeds (settling by the
+  // worst episode: a pick must settle on every validation seed); taken in turn,
   // rank by rank, until `finalists` distinct candidates are chosen.
   std::vector<std::vector<const json*>> ranked;
   for (double level : spec.front.levels)
     for (int metric = 0; metric < 2; ++metric) {
       std::vector<const json*> list;
       for (const json* c : pool) {
-        if (!((*c)["effort"].get<double>() <= level * (1.0 + kFinalistEffortSlack))) continue;
+        // Within the level less the margin on the tuning seeds: the best-ranked candidates crowd the level's edge,
+        // and new seeds move the effort by a few per cent either way.
+        if (!((*c)["effort"].get<double>() <= level * (1.0 - spec.front.effort_margin))) continue;
         if (metric == 1 && !(*c)["settling_s"].is_number()) continue;
         list.push_back(c);
       }
       auto value = [&](const json* c) {
-        return metric == 0 ? (*c)["peak_rad"].get<double>() : (*c)["settling_s"].get<double>();
+        return metric == 0 ? (*c)["peak_rad"].get<double>() : c->value("settling_worst", (*c)["settling_s"].get<double>());
       };
       std::stable_sort(list.begin(), list.end(), [&](const json* a, const json* b) { return value(a) < value(b); });
       ranked.push_back(std::move(list));
@@ -271,9 +275,11 @@ void pick_levels(ControllerTuning& r, const TuningSpec& spec) {
       if (v.failed > 0 || !(effort <= level)) continue;
       if (std::isfinite(v.max_abs_theta_rad) && (!l.best_peak || v.max_abs_theta_rad < l.best_peak->validation_value))
         l.best_peak = LevelPick{i, r.finalists[i].values, effort, v.max_abs_theta_rad, {}};
-      if (v.settled == v.episodes && std::isfinite(v.settling_time_s) &&
-          (!l.best_settling || v.settling_time_s < l.best_settling->validation_value))
-        l.best_settling = LevelPick{i, r.finalists[i].values, effort, v.settling_time_s, {}};
+      // Settling by the slowest validation episode: a noise-driven late exit from the band's floor on one seed in
+      // a few is what makes a mean over six seeds a lucky number, and a pick should settle fast on every seed.
+      if (v.settled == v.episodes && std::isfinite(v.max_settling_s) &&
+          (!l.best_settling || v.max_settling_s < l.best_settling->validation_value))
+        l.best_settling = LevelPick{i, r.finalists[i].values, effort, v.max_settling_s, {}};
     }
     r.levels.push_back(std::move(l));
   }
@@ -436,6 +442,24 @@ std::string objectives_text(const TuningSpec& spec, const std::string& effort) {
   return t + effort;
 }
 
+// How the front was searched, as a sentence.
+std::string front_search_text(const TuningSpec& spec, const std::string& effort) {
+  if (spec.front.method == FrontMethod::nsga2)
+    return fmt::format("The front runs NSGA-II on ({}), all minimized, each with the failure penalty: {} episodes per "
+                       "controller ({} candidates x {} restarts).",
+                       objectives_text(spec, effort), spec.front_episodes_used(), spec.front_candidates_per_run(), spec.restarts);
+  std::string levels;
+  for (double l : spec.front.levels) levels += (levels.empty() ? "" : ", ") + fmt::format("{:g}", l);
+  return fmt::format(
+      "The front runs CMA-ES once per effort level ({}) and reported metric: the mean peak abs(theta), and the mean "
+      "time from the onset to the last exit from the settling band (the settling time where settled, defined for "
+      "unsettled runs too), each with the failure penalty, multiplied up when the mean {} exceeds the level x (1 - "
+      "{:g}). That is {} runs x {} candidates x {} restarts = {} episodes per controller, every run starting from the "
+      "defaults.",
+      levels, effort, spec.front.effort_margin, spec.front_runs(), spec.front_candidates_per_run(), spec.restarts,
+      spec.front_episodes_used());
+}
+
 // "0.1712 +- 0.0213": a test-seed mean with its sample standard deviation over the seeds.
 std::string mean_sd(double mean, double sd) { return std::isfinite(mean) ? fmt::format("{:.4g} ± {:.2g}", mean, sd) : "-"; }
 
@@ -444,8 +468,7 @@ std::string front_md(const TuneReportInputs& in) {
   const int validation_episodes = spec.front.finalists * spec.episodes_per_validation();
   std::string md = fmt::format(
       "# Fronts: {} (preset {})\n\n{}\n\n"
-      "The front runs NSGA-II on ({}), all minimized, each with the failure penalty, with the same budget again "
-      "({} episodes). Every candidate of both runs that failed no tuning episode is pooled. From the pool, up to {} "
+      "{} Every candidate of the scalar and the front runs that failed no tuning episode is pooled. From the pool, up to {} "
       "finalists per controller (at each effort level, the best-ranked on the tuning seeds by peak and by settling, "
       "taken in turn) run again on the validation seeds [{}]: at most {} more episodes per controller, so at most "
       "{} in all, the same for every controller.\n\n"
@@ -456,9 +479,9 @@ std::string front_md(const TuneReportInputs& in) {
       "deviation over the test episodes, the effort column the test-seed effort. A larger level's pool holds every "
       "smaller level's, so its picks are never worse on the validation seeds (monotone by construction). The two "
       "picks may be different candidates: the front between them is in front.png and front/<controller>.csv.\n\n",
-      in.scenario.name, in.scenario.preset, how_made(in), objectives_text(spec, effort_name(spec, in.scenario.input_unit)),
-      spec.episodes_used(), spec.front.finalists, seeds_text(spec.validation_seeds), validation_episodes,
-      2 * spec.episodes_used() + validation_episodes);
+      in.scenario.name, in.scenario.preset, how_made(in), front_search_text(spec, effort_name(spec, in.scenario.input_unit)),
+      spec.front.finalists, seeds_text(spec.validation_seeds), validation_episodes,
+      spec.episodes_used() + spec.front_episodes_used() + validation_episodes);
   auto eff = [&](const TestSummary& t) { return summary_effort(t, spec); };
   md += "| controller | default: effort | peak [rad] | settling [s] |";
   for (double l : spec.front.levels)

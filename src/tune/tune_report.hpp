@@ -27,6 +27,7 @@ struct TestSummary {
   double max_abs_u = 0.0;
   double sd_theta_rad = 0.0;       ///< sample standard deviation over the episodes of the peak (0 for one episode)
   double sd_settling_s = 0.0;      ///< sample standard deviation over the settled episodes of the settling time
+  double max_settling_s = 0.0;     ///< the slowest settled episode's settling time (NaN when none settled)
   std::string first_failure;       ///< "seed S: reason" of the first failed seed
   nlohmann::json per_seed;         ///< the raw per-seed rows
 };
@@ -62,12 +63,12 @@ struct LevelPick {
   std::size_t finalist = 0;  ///< index into ControllerTuning::finalists
   std::vector<double> values;
   double validation_effort = 0.0;  ///< mean over the validation episodes
-  double validation_value = 0.0;   ///< the metric it was picked by (peak [rad] or settling [s]), validation episodes
+  double validation_value = 0.0;   ///< what it was picked by: mean peak [rad] or slowest settling [s], validation episodes
   TestSummary test;
 };
 /// For one effort level: among the finalists that failed no validation episode and whose mean validation effort is
-/// within the level, the one of smallest mean peak and the one of shortest mean settling (every validation episode
-/// settled). The pools of a larger level hold those of a smaller one, so the picks are monotone on validation.
+/// within the level, the one of smallest mean peak and the one whose slowest validation episode settles first
+/// (every validation episode settled). The pools of a larger level hold those of a smaller one, so the picks are monotone on validation.
 struct LevelPicks {
   double level = 0.0;
   std::optional<LevelPick> best_peak, best_settling;

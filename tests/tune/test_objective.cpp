@@ -123,7 +123,15 @@ TEST(TuningSpec, TheDocumentedDefaultsAreTheEmbeddedOnes) {
       if (kv.second.IsSequence()) {
         ASSERT_TRUE(doc.IsSequence()) << key;
         ASSERT_EQ(doc.size(), kv.second.size()) << key;
-        for (std::size_t i = 0; i < doc.size(); ++i) EXPECT_EQ(doc[i].as<double>(), kv.second[i].as<double>()) << key;
+        for (std::size_t i = 0; i < doc.size(); ++i) {
+          try {
+            EXPECT_EQ(doc[i].as<double>(), kv.second[i].as<double>()) << key;
+          } catch (const YAML::Exception&) {  // a list of words
+            EXPECT_EQ(doc[i].as<std::string>(), kv.second[i].as<std::string>()) << key;
+          }
+        }
+      } else if (kv.second.IsNull()) {
+        EXPECT_TRUE(doc.IsNull()) << key << ": documented " << documented[key] << ", the default is ~";
       } else {
         try {
           EXPECT_EQ(doc.as<double>(), kv.second.as<double>()) << key;
