@@ -52,7 +52,7 @@ void BM_TuningPerEpisode(benchmark::State& state, const std::string& controller)
   const tune::EpisodeSet episodes = tune::make_episodes(ex, spec, [](const std::vector<std::string>&) -> sim::Scenario {
     throw std::logic_error("no Monte Carlo plants in this benchmark");
   });
-  for (auto _ : state) benchmark::DoNotOptimize(tune::optimize(ex, target, spec, episodes.tuning, 0, false));
+  for (auto _ : state) benchmark::DoNotOptimize(tune::optimize(ex, target, spec, episodes.tuning, 0, tune::RunKind{}));
   state.counters["episodes"] = spec.episodes_used();
 }
 

@@ -12,7 +12,7 @@ episodes:                # the fixed episodes every candidate of every controlle
   plant_uncertainty: 0.3 # each plant parameter (masses, inertia, CoM distance, cart damping) scaled by U(1 -+ this)
   plant_seed: 101        # tuning plants: stream (plant_seed, k); validation (+ 2, k); test (+ 1, k); Table 4 draws from 2020
   variants: []           # robust tuning: lists of KEY=VALUE (as --set), every candidate runs each ([] = the scenario alone)
-validation_seeds: [3001, 3002, 3003, 3004, 3005, 3006]  # the front table's picks are chosen on these
+validation_seeds: [3001, 3002, 3003, 3004, 3005, 3006, 3007, 3008]  # the front table's picks are chosen on these
 test_seeds: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008]  # held-out seeds of every reported number
 budget_curve: []         # budgets [episodes] at which the scalar run's best so far is evaluated on the test seeds
 cost:                    # J = sum over episodes of int (w_theta theta^2 + w_x (x - r)^2 + w_u u^2) dt, / episodes

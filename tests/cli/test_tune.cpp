@@ -68,7 +68,8 @@ TEST(TuneCli, ByteIdenticalForAnyJobsAndIsolation) {
   const fs::path a = tmp_dir("tune_det_a"), b = tmp_dir("tune_det_b"), c = tmp_dir("tune_det_c");
   // Two restarts and the front, on fsmc (its conjugate pole pair exercises `also`), with few test evaluations.
   const std::string what = "--controller fsmc --front --set tuning.restarts=2 --budget 96 --set tuning.test_seeds=[7,8] "
-                           "--set tuning.front.max_points=4";
+                           "--set tuning.front.max_points=4 --set tuning.front.population=12 "
+                           "--set tuning.front.finalists=3 --set tuning.validation_seeds=[5,6]";
   ASSERT_EQ(run_ipbench(tune_args(a.string(), what + " --jobs 1")).code, 0);
   ASSERT_EQ(run_ipbench(tune_args(b.string(), what + " --jobs 2")).code, 0);
   ASSERT_EQ(run_ipbench(tune_args(c.string(), what + " --jobs 2 --isolation none")).code, 0);
@@ -99,7 +100,9 @@ TEST(TuneCli, ByteIdenticalForAnyJobsAndIsolation) {
 #ifndef IPBENCH_SANITIZED  // a second optimizer and twice the episodes: the sanitizers see the same code above
 TEST(TuneCli, FrontPointsAreNonDominatedAndThePicksAreTheValidationBestWithinEachLevel) {
   const fs::path out = tmp_dir("tune_front");
-  const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --front --set tuning.front.finalists=6"));
+  // The front's smallest budget: 2 generations of 48 on the 2 tuning seeds.
+  const auto r = run_ipbench(tune_args(out.string(), "--controller lqr --front --set tuning.front.finalists=6 "
+                                                     "--set tuning.front.budget_episodes=192"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(out / "front.png"));
   EXPECT_TRUE(fs::exists(out / "front.md"));
@@ -127,13 +130,13 @@ TEST(TuneCli, FrontPointsAreNonDominatedAndThePicksAreTheValidationBestWithinEac
     EXPECT_LE(f[i - 1]["tuning_effort"].get<double>(), f[i]["tuning_effort"].get<double>());  // sorted by effort
   const std::string csv = slurp(out / "front" / "lqr.csv");
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), f.size() + 1);
-  // Six finalists ran on the six validation seeds, counted per controller.
+  // Six finalists ran on the eight validation seeds, counted per controller.
   const nlohmann::json& finalists = lqr["finalists"];
   ASSERT_EQ(finalists.size(), 6u);
-  EXPECT_EQ(lqr["validation_episodes_used"], 36);
-  EXPECT_EQ(j["validation_seeds"].size(), 6u);
-  // Each level's pick is the validation-best finalist within it, recomputed here from the finalists' validation
-  // means; a larger level is never worse on validation.
+  EXPECT_EQ(lqr["validation_episodes_used"], 48);
+  EXPECT_EQ(j["validation_seeds"].size(), 8u);
+  // Each level's pick is the validation-best finalist within it (peak: the mean; settling: the slowest episode),
+  // recomputed here from the finalists' validation summaries; a larger level is never worse on validation.
   double last_peak = INFINITY, last_settling = INFINITY;
   for (const auto& l : lqr["front_levels"]) {
     const double level = l["level"];
@@ -142,7 +145,7 @@ TEST(TuneCli, FrontPointsAreNonDominatedAndThePicksAreTheValidationBestWithinEac
       const auto& v = fi["validation"];
       if (v["failed"].get<int>() > 0 || v["control_energy"].get<double>() > level) continue;
       best_peak = std::min(best_peak, v["max_abs_theta_rad"].get<double>());
-      if (v["settled"] == v["episodes"]) best_settling = std::min(best_settling, v["settling_time_s"].get<double>());
+      if (v["settled"] == v["episodes"]) best_settling = std::min(best_settling, v["slowest_settling_time_s"].get<double>());
     }
     if (std::isfinite(best_peak)) {
       ASSERT_TRUE(l["best_peak"].is_object()) << l.dump();

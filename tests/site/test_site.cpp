@@ -54,7 +54,7 @@ int make_results() {
           (r / "videos" / "small.mp4").string(),
       // The smallest tuning with a front (2 generations), then one stress ladder (input delay, 2 seeds a level) of
       // the defaults and of those tuned blocks.
-      "tune " + base + " --preset ctms --budget 48 --front --controller lqr --controller pid --out " +
+      "tune " + base + " --preset ctms --budget 48 --front --set tuning.front.population=12 --controller lqr --controller pid --out " +
           (r / "tuned" / "ctms").string(),
       "stress " + base + " --spec " + stress_spec() + " --preset ctms --controller lqr --controller pid --seeds 2 --out " +
           (r / "stress" / "small_base" / "ctms").string(),
