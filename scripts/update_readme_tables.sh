@@ -2,7 +2,8 @@
 # Copies results/table4/<preset>/table4.md into README.md between the markers
 # <!-- table4:PRESET --> and <!-- /table4:PRESET -->, and results/tuned/<preset>/tuned.md between
 # <!-- tuned:PRESET --> and <!-- /tuned:PRESET -->, and results/stress/impulse_1N/<preset>/summary.md between
-# <!-- stress:PRESET --> and <!-- /stress:PRESET -->, so the README shows what the last run wrote.
+# <!-- stress:PRESET --> and <!-- /stress:PRESET -->, and results/tuned/ctms/front.md between <!-- front:ctms -->
+# and <!-- /front:ctms -->, so the README shows what the last run wrote.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 copy() {  # copy KIND PRESET FILE: the file's lines, without its title, between the KIND:PRESET markers
@@ -21,6 +22,7 @@ copy() {  # copy KIND PRESET FILE: the file's lines, without its title, between 
   ' README.md > "$tmp"
   mv "$tmp" README.md
 }
+copy front ctms results/tuned/ctms/front.md
 for preset in paper ctms; do
   copy stress "$preset" "results/stress/impulse_1N/$preset/summary.md"
   copy table4 "$preset" "results/table4/$preset/table4.md"

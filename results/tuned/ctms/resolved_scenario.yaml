@@ -85,7 +85,10 @@ tuning:
     plants: 0
     plant_uncertainty: 0.29999999999999999
     plant_seed: 101
+    variants: []
+  validation_seeds: [3001, 3002, 3003, 3004, 3005, 3006, 3007, 3008]
   test_seeds: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008]
+  budget_curve: []
   cost:
     theta_weight: 10000
     x_weight: 100
@@ -94,5 +97,11 @@ tuning:
   front:
     enabled: true
     effort: energy
+    method: nsga2
+    effort_margin: 0.050000000000000003
+    population: 48
+    objectives: [settling, peak]
     levels: [0.4, 1.0, 3.0]
-    max_points: 40
+    finalists: 24
+    max_points: 16
+    budget_episodes: 960
