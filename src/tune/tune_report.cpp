@@ -434,8 +434,8 @@ json front_objective_words(const TuningSpec& spec) {
 std::string objectives_text(const TuningSpec& spec, const std::string& effort) {
   std::string t;
   for (FrontObjective o : spec.front.objectives)
-    t += std::string(o == FrontObjective::settling ? "settling (time from the onset to the last exit from the band, "
-                                                     "defined for unsettled runs too)"
+    t += std::string(o == FrontObjective::settling ? "settling (the slowest tuning episode's time from the onset to "
+                                                     "the last exit from the band, defined for unsettled runs too)"
                      : o == FrontObjective::peak   ? "peak abs(theta)"
                                                    : "state cost") +
          ", ";
@@ -469,18 +469,18 @@ std::string front_md(const TuneReportInputs& in) {
   std::string md = fmt::format(
       "# Fronts: {} (preset {})\n\n{}\n\n"
       "{} Every candidate of the scalar and the front runs that failed no tuning episode is pooled. From the pool, up to {} "
-      "finalists per controller (at each effort level, the best-ranked on the tuning seeds by peak and by settling, "
-      "taken in turn) run again on the validation seeds [{}]: at most {} more episodes per controller, so at most "
+      "finalists per controller (within each effort level less {:g} %, the best-ranked on the tuning seeds by peak and by "
+      "slowest settling, taken in turn) run again on the validation seeds [{}]: at most {} more episodes per controller, so at most "
       "{} in all, the same for every controller.\n\n"
-      "For each effort level the table gives the finalist of smallest mean peak abs(theta) and the finalist of "
-      "shortest mean settling time (settled on every validation episode) among those that failed no validation "
-      "episode and whose mean validation effort is within the level. Both picks are made on the validation seeds, "
+      "For each effort level the table gives, among the finalists that failed no validation episode and whose mean "
+      "validation effort is within the level, the one of smallest mean peak abs(theta) and the one whose slowest "
+      "validation episode settles first (settled on every validation episode). Both picks are made on the validation seeds, "
       "which neither the optimizer nor the report sees, and reported on the test seeds: mean ± sample standard "
       "deviation over the test episodes, the effort column the test-seed effort. A larger level's pool holds every "
       "smaller level's, so its picks are never worse on the validation seeds (monotone by construction). The two "
       "picks may be different candidates: the front between them is in front.png and front/<controller>.csv.\n\n",
       in.scenario.name, in.scenario.preset, how_made(in), front_search_text(spec, effort_name(spec, in.scenario.input_unit)),
-      spec.front.finalists, seeds_text(spec.validation_seeds), validation_episodes,
+      spec.front.finalists, 100 * spec.front.effort_margin, seeds_text(spec.validation_seeds), validation_episodes,
       spec.episodes_used() + spec.front_episodes_used() + validation_episodes);
   auto eff = [&](const TestSummary& t) { return summary_effort(t, spec); };
   md += "| controller | default: effort | peak [rad] | settling [s] |";
