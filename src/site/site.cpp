@@ -642,6 +642,12 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
     const std::string made = made_by(at(t, {"provenance"}), "ipbench tune " + text_of(at(t, {"scenario_file"}), "?"));
     site.html += "<p class=\"made\">" + made + " " +
                  site.file_links(dir, {"tuned.md", "front.md", "tuning.json", "tuned.csv", "resolved_scenario.yaml"}) + "</p>\n";
+    // A tuning without a front (a budget curve, a robust tuning) has no front chart, and its caption, table and
+    // figures are one click away, so the page stays short.
+    bool has_front = false;
+    for (const auto& [name, c] : at(t, {"controllers"}).items())
+      has_front = has_front || (c.contains("front") && at(c, {"front"}).is_array() && !at(c, {"front"}).empty());
+    if (!has_front) site.html += "<details><summary>Show how it was made, the table and the figures</summary>\n";
     site.html += "<p class=\"caption\">" + esc(text_of(at(t, {"how_made"}))) + "</p>\n";
     std::string head = "<th>controller</th><th>J default</th><th>J tuned</th>";
     for (const MetricId column : kTuningColumns) {
@@ -687,7 +693,8 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
     data += "}}";
     site.html += "</tbody></table></div>\n";
     site.data(id, data);
-    site.html += fmt::format(
+    if (has_front)
+      site.html += fmt::format(
         "<div class=\"charts\"><div class=\"chart wide\"><canvas class=\"ipbench-chart\" id=\"{0}-front\" data-kind=\"front\" "
         "data-source=\"{0}\" aria-label=\"front: peak against effort\"></canvas></div></div>\n"
         "<p class=\"note\">The front on the held-out test seeds: each point is one candidate of the NSGA-II front, "
@@ -695,6 +702,7 @@ void tuning_section(Site& site, const std::vector<fs::path>& tunings, int& figur
         id);
     const std::vector<fs::path> pngs = pngs_in(dir);
     site.html += figures_html(site, pngs, made);
+    if (!has_front) site.html += "</details>\n";
     figure_count += static_cast<int>(pngs.size());
     site.html += "</div>\n";
   }
@@ -959,8 +967,12 @@ void stress_section(Site& site, const std::vector<StressOut>& stresses, int& fig
                "scenario fails). The score is the mean over categories of the share of successful runs, with its "
                "Wilson 95 % interval (docs/stress.md). The defaults and the tuned controllers of a scenario and preset "
                "follow each other.</p>\n";
+  // The first defaults and the first tuned study of each scenario and preset show their table and figures; a
+  // further study of the same kind (another tuning's blocks) has them one click away, so the page stays short.
+  std::set<std::string> shown_kinds;
   for (const StressOut& s : stresses) {
     const json& j = s.j;
+    const bool figures_open = shown_kinds.insert(s.scenario + "\n" + s.preset + "\n" + (s.tuned ? "tuned" : "defaults")).second;
     const std::string made = made_by(at(j, {"provenance"}), "ipbench stress " + s.scenario + " --preset " + s.preset);
     site.html += fmt::format(
         "<div class=\"stress {}\" id=\"{}\">\n<h3>{}, preset <code>{}</code>: <span class=\"kind\">{}</span> "
@@ -984,6 +996,7 @@ void stress_section(Site& site, const std::vector<StressOut>& stresses, int& fig
                                                                 : "")
                 : std::string());
     }
+    if (!figures_open) site.html += "<details><summary>Show the table and the figures</summary>\n";
     if (fs::is_regular_file(s.dir / "summary.md"))
       site.html += md_html(read_text(s.dir / "summary.md"), "metrics stress-summary", [](const std::string& c) {
         return c == "none" || c.find("none /") != std::string::npos || c.find("/ none") != std::string::npos ? std::string("bad")
@@ -1008,6 +1021,7 @@ void stress_section(Site& site, const std::vector<StressOut>& stresses, int& fig
       ++figure_count;
     }
     if (!figs.empty()) site.html += "<div class=\"figures stress-figures\">\n" + figs + "</div>\n";
+    if (!figures_open) site.html += "</details>\n";
     site.html += "</div>\n";
   }
   site.html += "</section>\n";

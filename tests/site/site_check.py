@@ -61,9 +61,10 @@ import urllib.request
 CHROMIUM = os.environ.get("IPBENCH_CHROMIUM", "/usr/bin/chromium")
 CHROMEDRIVER = os.environ.get("IPBENCH_CHROMEDRIVER", "/usr/bin/chromedriver")
 WINDOW = (1400, 1000)
-# Chromium 156 captures 31000 px tall pages fine; the cap bounds memory (1400 x 40000 RGBA is 224 MB) for a
-# runaway page.
-MAX_SCREENSHOT_HEIGHT = 40000
+# Chromium captures pages of 40000 px and more fine (the repository's report is about that tall with the robust-
+# tuning and budget-curve studies in it, their tables one click away); the cap bounds memory (1400 x 48000 RGBA is
+# 269 MB) for a runaway page.
+MAX_SCREENSHOT_HEIGHT = 48000
 # Grey-level standard deviations (0..255): a blank page or a black video is ~0 (a flat frame's compression noise
 # should stay well below 2); the test site's page measures ~55 and the example video's middle frame ~35.
 BLANK_STD = 3.0
