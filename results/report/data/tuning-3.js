@@ -1,0 +1,2 @@
+window.ipbenchData = window.ipbenchData || {};
+window.ipbenchData["tuning-3"] = {"controllers":{"blqg":{"front":[],"default":[0.34577,0.0238126]},"fsmc":{"front":[],"default":[0.380637,0.0176652]},"fuzzy":{"front":[],"default":[0.358315,0.0169559]},"hinf":{"front":[],"default":[0.38772,0.0217083]},"kfmpc":{"front":[],"default":[0.391741,0.0373685]},"lqr":{"front":[],"default":[0.368484,0.0314894]},"pid":{"front":[],"default":[0.295731,0.0157347]},"smc":{"front":[],"default":[0.327155,0.0208989]}}};

@@ -1,0 +1,2 @@
+window.ipbenchData = window.ipbenchData || {};
+window.ipbenchData["tuning-4"] = {"controllers":{"blqg":{"front":[],"default":[1.70956,0.0132834]},"fsmc":{"front":[],"default":[1.46977,0.0100408]},"fuzzy":{"front":[],"default":[4.09406,0.0141604]},"hinf":{"front":[],"default":[3.37654,0.01225]},"kfmpc":{"front":[],"default":[0.341278,0.0109773]},"lqr":{"front":[],"default":[0.593635,0.00885624]},"pid":{"front":[],"default":[0.81127,0.00865291]},"smc":{"front":[],"default":[0.675629,0.00740442]}}};
