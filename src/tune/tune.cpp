@@ -317,7 +317,6 @@ struct CandidateScore {
   double effort = 0.0;      ///< front objective 2: energy or max |u|, + penalty
   double peak_rad = 0.0;    ///< mean peak abs(theta) (for the front table's picks, on the tuning seeds)
   double settling_s = 0.0;  ///< mean settling time; NaN unless every episode settled
-  double settling_objective = 0.0;  ///< mean last exit from the band [s] + penalty: the front's settling objective
   double peak_objective = 0.0;      ///< mean peak abs(theta) [rad] + penalty: the front's peak objective
   double settling_worst = 0.0;      ///< the largest last exit from the band over the episodes [s] + penalty
   int failed_episodes = 0;
@@ -342,7 +341,7 @@ class Evaluator {
       // A design that fails costs its episodes like a failed run: budgets stay equal.
       c.failed_episodes = static_cast<int>(episodes_.size());
       c.cost = c.front_cost = c.effort = 2.0 * spec_.cost.failure_penalty;
-      c.settling_objective = c.peak_objective = c.settling_worst = 2.0 * spec_.cost.failure_penalty;
+      c.peak_objective = c.settling_worst = 2.0 * spec_.cost.failure_penalty;
       c.settling_s = std::nan("");
       c.note = e.what();
       return c;
@@ -356,7 +355,6 @@ class Evaluator {
       c.effort += ((spec_.front.effort_is_energy ? e.energy_N2s : e.max_abs_u) + e.penalty) / K;
       c.peak_rad += r.metrics.max_abs_theta_rad / K;
       c.settling_s += (e.settled ? r.metrics.settling_time_s : std::nan("")) / K;
-      c.settling_objective += (e.last_band_exit_s + e.penalty) / K;
       c.peak_objective += (r.metrics.max_abs_theta_rad + e.penalty) / K;
       c.settling_worst = std::max(c.settling_worst, e.last_band_exit_s + e.penalty);
       if (e.failed) {
@@ -391,7 +389,7 @@ class Evaluator {
     json j = {{"values", values}, {"cost", c.cost}, {"front_cost", c.front_cost}, {"effort", c.effort},
               {"failed_episodes", c.failed_episodes}, {"peak_rad", c.peak_rad},
               {"settling_s", std::isfinite(c.settling_s) ? json(c.settling_s) : json(nullptr)},
-              {"settling_objective", c.settling_objective}, {"settling_worst", c.settling_worst}};
+              {"settling_worst", c.settling_worst}};
     if (!c.note.empty()) j["note"] = c.note;
     log_.push_back(std::move(j));
   }

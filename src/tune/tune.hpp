@@ -160,7 +160,7 @@ struct RunKind {
   int metric = 0;   ///< per-level runs: 0 peak, 1 settling
 };
 /// One optimizer run (restart r) of one controller in this process: the log of every candidate in evaluation order
-/// (values, cost, front_cost, effort, failed_episodes, peak_rad, settling_s, settling_objective, note) as JSON.
+/// (values, cost, front_cost, effort, failed_episodes, peak_rad, settling_s, settling_worst, note) as JSON.
 std::string optimize(const engine::Experiment& ex, const TuneTarget& target, const TuningSpec& spec,
                      const std::vector<Episode>& episodes, int restart, RunKind kind);
 
